@@ -1,0 +1,35 @@
+# Two commands for a user: `make demo` and `make test`. Both create .venv if missing.
+PY ?= python3.11
+VENV := .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+# Keep DDS discovery on this machine and away from other runs (tests, demos, CI).
+ROS_ENV := ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=$${ROS_DOMAIN_ID:-42} \
+	AMENT_PREFIX_PATH=$(abspath $(VENV)) RMW_IMPLEMENTATION=rmw_fastrtps_cpp MPLBACKEND=Agg
+
+.PHONY: setup demo test lint bench clean
+
+$(STAMP): requirements.txt requirements-dev.txt setup.py
+	test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q -r requirements-dev.txt
+	$(BIN)/python -m pip install -q --no-deps -e .
+	touch $@
+
+setup: $(STAMP)
+
+demo: setup
+	$(ROS_ENV) $(BIN)/sliding-force demo
+
+test: setup
+	$(BIN)/ruff check .
+	$(ROS_ENV) $(BIN)/python -m pytest -q test
+
+lint: setup
+	$(BIN)/ruff check .
+
+bench: setup
+	$(ROS_ENV) $(BIN)/python bench/core_speed.py
+
+clean:
+	rm -rf $(VENV) build install log .pytest_cache

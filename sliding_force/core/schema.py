@@ -1,0 +1,233 @@
+"""Every scenario value, declared once: type, unit, default, range, description, read-only.
+
+The scenario loader validates YAML against these specs, the ROS nodes declare their
+parameters from them, and ``docs/parameters.md`` is generated from them, so the three can
+not drift apart. Names are dotted ``section.key``; matrices are row-major 2x2.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from .mat2 import as_mat2, as_vec2
+
+PLANT, CONTROLLER = "plant_sim", "sliding_force_controller"
+BOTH = (PLANT, CONTROLLER)
+KINDS = ("float", "int", "bool", "str", "vec2", "mat2", "strlist")
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    name: str
+    kind: str
+    default: Any
+    unit: str
+    description: str
+    min: float | None = None
+    max: float | None = None
+    choices: tuple[str, ...] | None = None
+    read_only: bool = False
+    nodes: tuple[str, ...] = BOTH
+    exclusive_min: bool = False
+
+    @property
+    def section(self) -> str:
+        return self.name.split(".", 1)[0]
+
+    @property
+    def key(self) -> str:
+        return self.name.split(".", 1)[1]
+
+    def range_text(self) -> str:
+        if self.choices:
+            return " | ".join(self.choices)
+        lo = "" if self.min is None else f"{'>' if self.exclusive_min else '>='} {self.min:g}"
+        hi = "" if self.max is None else f"<= {self.max:g}"
+        return ", ".join(x for x in (lo, hi) if x)
+
+    def validate(self, value: Any) -> Any:
+        """Return the value normalised to its kind, or raise ValueError with the reason."""
+        k = self.kind
+        if k == "bool":
+            if not isinstance(value, bool):
+                raise ValueError(f"expected true or false, got {value!r}")
+            return value
+        if k == "str":
+            if not isinstance(value, str):
+                raise ValueError(f"expected a string, got {value!r}")
+            if self.choices and value not in self.choices:
+                raise ValueError(f"must be one of {', '.join(self.choices)}; got {value!r}")
+            return value
+        if k == "strlist":
+            if not (isinstance(value, list | tuple) and all(isinstance(v, str) for v in value)):
+                raise ValueError(f"expected a list of strings, got {value!r}")
+            if len(value) != 2:
+                raise ValueError(f"expected 2 names, got {len(value)}")
+            return tuple(value)
+        if k == "int":
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise ValueError(f"expected an integer, got {value!r}")
+            self._check_range(float(value))
+            return value
+        if isinstance(value, bool):
+            raise ValueError(f"expected a number, got {value!r}")
+        try:
+            if k == "float":
+                if not isinstance(value, int | float):
+                    raise ValueError
+                out: Any = float(value)
+                nums = [out]
+            elif k == "vec2":
+                out = as_vec2(value)
+                nums = list(out)
+            else:
+                out = as_mat2(value)
+                nums = list(out)
+        except (TypeError, ValueError):
+            shape = {"float": "a number", "vec2": "[x, y]", "mat2": "[[a, b], [c, d]]"}[k]
+            raise ValueError(f"expected {shape}, got {value!r}") from None
+        for v in nums:
+            if not math.isfinite(v):
+                raise ValueError(f"must be finite, got {value!r}")
+            self._check_range(v)
+        return out
+
+    def _check_range(self, v: float) -> None:
+        if self.min is not None and (v <= self.min if self.exclusive_min else v < self.min):
+            raise ValueError(f"{v:g} is out of range ({self.range_text()})")
+        if self.max is not None and v > self.max:
+            raise ValueError(f"{v:g} is out of range ({self.range_text()})")
+
+
+def _p(name: str, kind: str, default: Any, unit: str, description: str, **kw: Any) -> ParamSpec:
+    return ParamSpec(name, kind, default, unit, description, **kw)
+
+
+POS = {"min": 0.0, "exclusive_min": True}
+NONNEG = {"min": 0.0}
+
+SPECS: tuple[ParamSpec, ...] = (
+    # arm (known to the controller too: the paper assumes known robot dynamics)
+    _p("arm.lengths", "vec2", (1.0, 1.0), "m", "link lengths l1, l2", read_only=True, **POS),
+    _p("arm.masses", "vec2", (10.0, 10.0), "kg", "link masses m1, m2", read_only=True, **POS),
+    _p("arm.mass_model", "str", "point", "", "point: mass at each link's tip; rod: uniform rods",
+       choices=("point", "rod"), read_only=True),
+    _p("arm.gravity", "vec2", (0.0, 0.0), "m/s²", "gravity in the arm's plane ((0, 0): "
+       "horizontal plane)", read_only=True),
+    _p("arm.initial_joint_positions", "vec2", (0.0, math.pi / 2), "rad",
+       "pose at first contact (x_r = 0 there)", read_only=True),
+    _p("arm.joint_names", "strlist", ("joint1", "joint2"), "", "joint names in JointState",
+       read_only=True),
+    # sensor
+    _p("sensor.stiffness", "vec2", (1.0e4, 1.0e4), "N/m", "K_so diagonal (sensor frame)",
+       read_only=True, **POS),
+    _p("sensor.angle", "float", 0.0, "rad", "rotation R of the sensor frame", read_only=True),
+    _p("sensor.noise_std", "float", 0.0, "N", "white measurement noise, standard deviation",
+       nodes=(PLANT,), **NONNEG),
+    _p("sensor.bias", "vec2", (0.0, 0.0), "N", "constant measurement bias", nodes=(PLANT,)),
+    _p("sensor.quantum", "float", 0.0, "N", "quantisation step (0: none)", nodes=(PLANT,),
+       **NONNEG),
+    _p("sensor.seed", "int", 0, "", "seed of the noise generator", nodes=(PLANT,),
+       read_only=True),
+    # environment (unknown to the controller)
+    _p("environment.inertia", "mat2", (1.0, 0.0, 0.0, 1.0), "kg", "H_e", nodes=(PLANT,),
+       read_only=True),
+    _p("environment.damping", "mat2", (0.0, 0.0, 0.0, 0.0), "N·s/m", "C_e", nodes=(PLANT,)),
+    _p("environment.stiffness_model", "str", "linear", "", "linear: constant K_e; saturating: "
+       "section 4.2's f(x) on the diagonal", choices=("linear", "saturating"), nodes=(PLANT,)),
+    _p("environment.stiffness", "mat2", (1.0e3, 0.0, 0.0, 1.0e3), "N/m", "K_e (linear model)",
+       nodes=(PLANT,)),
+    _p("environment.slope", "float", 5.0e5, "N/m²", "f(x) = slope·|x| below the knee",
+       nodes=(PLANT,), **NONNEG),
+    _p("environment.knee", "float", 2.0e-3, "m", "deflection where f(x) saturates",
+       nodes=(PLANT,), **POS),
+    _p("environment.plateau", "float", 500.0, "N/m", "f(x) above the knee", nodes=(PLANT,), **POS),
+    _p("environment.coupling", "float", -10.0, "N/m", "off-diagonal stiffness (saturating model)",
+       nodes=(PLANT,)),
+    # controller (section 3.1)
+    _p("controller.Lambda", "vec2", (1.5, 1.5), "1/s", "Λ, sliding-surface gains (eq. 4)",
+       nodes=(CONTROLLER,), **POS),
+    _p("controller.N", "vec2", (50.0, 50.0), "m/s²", "N, robust gain (eq. 14)",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("controller.G", "mat2", (35.0, 0.0, 0.0, 35.0), "N·s/m", "G, absorption gain (eq. 18)",
+       nodes=(CONTROLLER,)),
+    _p("controller.delta", "float", 1.0e-3, "N/s", "δ in s/(‖s‖ + δ) (eq. 7)",
+       nodes=(CONTROLLER,), **POS),
+    _p("controller.K_e_hat", "mat2", (1.0e4, 0.0, 0.0, 1.0e4), "N/m",
+       "K̂_e, initial stiffness estimate (eq. 5)", nodes=(CONTROLLER,)),
+    _p("controller.C_e_hat", "mat2", (0.0, 0.0, 0.0, 0.0), "N·s/m", "Ĉ_e, damping estimate",
+       nodes=(CONTROLLER,)),
+    _p("controller.D_k", "mat2", (3.0, 0.0, 0.0, 3.0), "", "D_k, initial stiffness uncertainty "
+       "bound (eq. 2)", nodes=(CONTROLLER,), **NONNEG),
+    _p("controller.D_c", "mat2", (0.0, 0.0, 0.0, 0.0), "", "D_c, damping uncertainty bound",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("controller.H_e", "mat2", (1.0, 0.0, 0.0, 1.0), "kg", "known tool/environment inertia",
+       nodes=(CONTROLLER,), read_only=True),
+    _p("controller.switching", "str", "sign", "", "sign: eq. 15; saturation: sat(s_i/phi_i)",
+       choices=("sign", "saturation"), nodes=(CONTROLLER,)),
+    _p("controller.phi", "vec2", (1.0, 1.0), "N/s", "boundary-layer width of the saturation",
+       nodes=(CONTROLLER,), **POS),
+    _p("controller.bound", "str", "elementwise", "", "elementwise: |H_e⁻¹|(D|Ĉẋ|+D|K̂x|); "
+       "paper: |a1|+|a2| (eq. 16)", choices=("elementwise", "paper"), nodes=(CONTROLLER,)),
+    _p("controller.absorption", "str", "squared", "", "eq. 18 normalisation: squared (‖w‖²), "
+       "paper (‖w‖) or off", choices=("squared", "paper", "off"), nodes=(CONTROLLER,)),
+    _p("controller.epsilon", "float", 1.0e-9, "(m/s)²", "ε added to eq. 18's denominator",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("controller.force_rate_cutoff_hz", "float", 0.0, "Hz", "low-pass on the Ḟ_s backward "
+       "difference (0: none)", nodes=(CONTROLLER,), **NONNEG),
+    # estimator (section 3.2)
+    _p("estimator.enabled", "bool", False, "", "run the stiffness estimator (eqs. 24–34)",
+       nodes=(CONTROLLER,)),
+    _p("estimator.gamma", "float", 100.0, "1/(m²·s) or 1/s", "γ (eq. 26); 1/s when normalised",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("estimator.normalised", "bool", False, "", "divide the gradient by mu + ‖x_e‖²",
+       nodes=(CONTROLLER,)),
+    _p("estimator.mu", "float", 1.0e-6, "m²", "floor of the normalisation",
+       nodes=(CONTROLLER,), **POS),
+    _p("estimator.structure", "str", "diagonal", "", "parameters of K̂_e: diagonal or symmetric",
+       choices=("diagonal", "symmetric"), nodes=(CONTROLLER,), read_only=True),
+    _p("estimator.start_time", "float", 0.0, "s", "adaptation starts at this model time",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("estimator.bound_update", "bool", True, "", "update D_k with eqs. 30–34",
+       nodes=(CONTROLLER,)),
+    _p("estimator.min_deflection", "float", 1.0e-5, "m", "hold D_k below this ‖x_e‖ (eq. 34 "
+       "is singular at 0)", nodes=(CONTROLLER,), **POS),
+    # reference
+    _p("reference.kind", "str", "step", "", "desired force profile",
+       choices=("constant", "step", "ramp", "sine"), nodes=(CONTROLLER,)),
+    _p("reference.value", "vec2", (10.0, 10.0), "N", "final desired force", nodes=(CONTROLLER,)),
+    _p("reference.initial", "vec2", (0.0, 0.0), "N", "desired force before start",
+       nodes=(CONTROLLER,)),
+    _p("reference.start", "float", 0.0, "s", "time the profile starts", nodes=(CONTROLLER,),
+       **NONNEG),
+    _p("reference.ramp_time", "float", 1.0, "s", "duration of the smooth ramp",
+       nodes=(CONTROLLER,), **POS),
+    _p("reference.amplitude", "vec2", (0.0, 0.0), "N", "sine amplitude", nodes=(CONTROLLER,)),
+    _p("reference.frequency_hz", "float", 0.5, "Hz", "sine frequency", nodes=(CONTROLLER,),
+       **NONNEG),
+    # simulation
+    _p("simulation.control_rate", "float", 1000.0, "Hz", "controller sample rate",
+       read_only=True, min=1.0, max=1.0e6),
+    _p("simulation.integration_step", "float", 5.0e-4, "s", "RK4 step (at most)",
+       nodes=(PLANT,), read_only=True, max=0.01, **POS),
+    _p("simulation.duration", "float", 10.0, "s", "model time to run", nodes=(PLANT,), **POS),
+    _p("limits.max_joint_speed", "float", 50.0, "rad/s", "divergence bound on |q̇|",
+       nodes=(PLANT,), **POS),
+    _p("limits.max_displacement", "float", 0.5, "m", "divergence bound on |x_r| and |x_e|",
+       nodes=(PLANT,), **POS),
+    _p("limits.max_force", "float", 1.0e5, "N", "divergence bound on |F_s|", nodes=(PLANT,),
+       **POS),
+)
+
+BY_NAME: dict[str, ParamSpec] = {s.name: s for s in SPECS}
+SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(s.section for s in SPECS))
+
+
+def defaults() -> dict[str, Any]:
+    return {s.name: s.default for s in SPECS}
+
+
+def specs_for(node: str) -> list[ParamSpec]:
+    return [s for s in SPECS if node in s.nodes]

@@ -1,0 +1,81 @@
+"""Scenario files: bad input is refused with the file and key; the examples meet their goals;
+the published scenarios behave as docs/reproduction.md says."""
+
+from pathlib import Path
+
+import pytest
+from helpers import SCENARIOS
+
+from sliding_force.analysis.report import check_claims
+from sliding_force.core.scenario import ScenarioError, load_scenario
+from sliding_force.core.simulation import simulate, summary
+
+GOOD = (SCENARIOS / "example1.yaml").read_text()
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda t: t.replace("  N: [50.0, 50.0]", "  N: [50.0, 50.0]\n  Nn: 3"),
+     "controller.Nn: unknown key"),
+    (lambda t: t.replace("arm:", "armm:"), "armm: unknown section"),
+    (lambda t: t.replace("masses: [10.0, 10.0]", "masses: [10.0, -1.0]"),
+     "arm.masses: -1 is out of range"),
+    (lambda t: t.replace("stiffness: [[1.0e3, 0.0], [0.0, 1.0e3]]",
+                         "stiffness: [[1.0e3, 0.0, 3.0], [0.0, 1.0e3]]"),
+     "environment.stiffness: expected [[a, b], [c, d]]"),
+    (lambda t: t.replace("stiffness: [[1.0e3, 0.0], [0.0, 1.0e3]]",
+                         "stiffness: [[1.0e3, 0.0], [0.0, -5.0]]"),
+     "environment: stiffness matrix"),
+    (lambda t: t.replace("stiffness: [[1.0e3, 0.0], [0.0, 1.0e3]]",
+                         "stiffness: [[1.0e3, 40.0], [0.0, 1.0e3]]"),
+     "not conservative"),
+    (lambda t: t.replace("switching: saturation", "switching: sigmoid"),
+     "controller.switching: must be one of sign, saturation"),
+    (lambda t: t.replace("enabled: true", "enabled: 3"), "estimator.enabled: expected true"),
+    (lambda t: t + "\n  bogus: [1,\n", "not valid YAML"),
+])
+def test_bad_scenario_files_name_the_file_and_the_key(tmp_path: Path, edit, message) -> None:
+    f = tmp_path / "bad.yaml"
+    f.write_text(edit(GOOD))
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(f)
+    assert str(f) in str(err.value)
+    assert message in str(err.value)
+
+
+def test_missing_file_is_a_clear_error(tmp_path: Path) -> None:
+    with pytest.raises(ScenarioError, match="cannot read"):
+        load_scenario(tmp_path / "nope.yaml")
+
+
+def test_exponents_without_sign_are_numbers(tmp_path: Path) -> None:
+    f = tmp_path / "e.yaml"
+    f.write_text("environment:\n  slope: 5.0e5\n  stiffness_model: saturating\n")
+    assert load_scenario(f).environment.stiffness.slope == 5.0e5
+
+
+@pytest.mark.parametrize("name", ["example1", "example2"])
+def test_1khz_examples_meet_the_accuracy_goal(name: str) -> None:
+    """Steady-state error < 0.2 %, 2 % settling <= 2.5 s, chattering < 0.5 % of F_d, and for
+    example 1 K̂_e within 0.01 % of K_e by the end."""
+    sc = load_scenario(SCENARIOS / f"{name}.yaml")
+    assert sc.control_rate == 1000.0
+    s = summary(simulate(sc))
+    assert not s["diverged"]
+    checks = check_claims(s, sc.claims)
+    assert checks and all(checks.values()), (checks, s["axes"], s["stiffness_error_pct"])
+    for ax in s["axes"]:
+        assert ax["steady_state_error_pct"] < 0.2
+        assert ax["settling_time_s"] <= 2.5
+        assert ax["chattering_pp_N"] < 0.005 * abs(ax["desired_N"])
+    if name == "example1":
+        assert s["stiffness_error_pct"] < 0.01
+
+
+@pytest.mark.parametrize("name, before", [("paper_example1", 0.5), ("paper_example2", 0.3)])
+def test_published_scenarios_diverge_when_sampled_at_1khz(name: str, before: float) -> None:
+    """docs/reproduction.md: with the published values the sampled law leaves physical bounds
+    within a fraction of a second, and the run stops there instead of integrating NaNs."""
+    r = simulate(load_scenario(SCENARIOS / f"{name}.yaml"))
+    assert r.diverged and r.diverged_at < before
+    assert r.divergence_reason
+    assert len(r.data) == round(r.diverged_at * 1000)
