@@ -1,0 +1,166 @@
+"""CDR serialization of rclpy messages, trimmed to the exact payload length.
+
+``rclpy.serialization.serialize_message`` (rmw_fastrtps, Jazzy) returns a buffer of the
+*estimated* serialized size, which can be several bytes longer than the encoded message; the
+tail is uninitialised memory. DDS delivers (and rosbag2 records) the exact payload, and strict
+readers such as ``rosbags`` reject data with more than 3 trailing bytes. :func:`serialize`
+computes the real CDR length from the message fields (XCDR1 alignment, 4-byte encapsulation
+header) and cuts the buffer there. For each message class the first trimmed buffer is
+deserialized and compared with the message; if that ever fails (or the class has fields this
+module cannot size, e.g. wstring) buffers of that class are left untrimmed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from rclpy.serialization import deserialize_message, serialize_message
+from rosidl_parser import definition as idl
+
+from .msgdefs import UnknownMessageTypeError, message_class
+
+__all__ = ["cdr_size", "serialize"]
+
+_PRIMITIVE_SIZES = {
+    "boolean": 1,
+    "octet": 1,
+    "char": 1,
+    "int8": 1,
+    "uint8": 1,
+    "int16": 2,
+    "uint16": 2,
+    "int32": 4,
+    "uint32": 4,
+    "float": 4,
+    "int64": 8,
+    "uint64": 8,
+    "double": 8,
+}
+_ENCAPSULATION = 4  # CDR encapsulation header in front of the payload
+
+Walker = Callable[[Any, int], int]  # (message, position in payload) -> position after it
+
+
+class _UnsupportedError(Exception):
+    pass
+
+
+def _str_end(value: str, pos: int) -> int:
+    n = len(value) if value.isascii() else len(value.encode("utf-8"))
+    return ((pos + 3) & ~3) + 4 + n + 1
+
+
+def _element(t: Any) -> tuple[str, Any]:
+    """Classify an element type: ("prim", size) | ("str", None) | ("msg", walker)."""
+    if isinstance(t, idl.BasicType):
+        size = _PRIMITIVE_SIZES.get(t.typename)
+        if size is None:
+            raise _UnsupportedError(t.typename)
+        return "prim", size
+    if isinstance(t, idl.AbstractWString):
+        raise _UnsupportedError("wstring")
+    if isinstance(t, idl.AbstractString):
+        return "str", None
+    if isinstance(t, idl.NamespacedType):
+        try:
+            cls = message_class("/".join([*t.namespaces, t.name]))
+        except UnknownMessageTypeError as err:
+            raise _UnsupportedError(str(err)) from None
+        return "msg", _walker(cls)
+    raise _UnsupportedError(type(t).__name__)
+
+
+def _field_walker(attr: str, t: Any) -> Walker:
+    if isinstance(t, idl.AbstractNestedType):
+        kind, arg = _element(t.value_type)
+        prefixed = isinstance(t, idl.AbstractSequence)
+        fixed = None if prefixed else t.size
+    else:
+        kind, arg = _element(t)
+        if kind == "prim":
+            size = arg
+
+            def prim(msg: Any, pos: int) -> int:
+                return ((pos + size - 1) & -size) + size
+
+            return prim
+        if kind == "str":
+            return lambda msg, pos: _str_end(getattr(msg, attr), pos)
+        sub: Walker = arg
+        return lambda msg, pos: sub(getattr(msg, attr), pos)
+
+    def nested(msg: Any, pos: int) -> int:
+        values = getattr(msg, attr)
+        if prefixed:
+            pos = ((pos + 3) & ~3) + 4
+        n = len(values) if prefixed else fixed
+        if kind == "prim":
+            return ((pos + arg - 1) & -arg) + n * arg if n else pos
+        if kind == "str":
+            for value in values:
+                pos = _str_end(value, pos)
+            return pos
+        for value in values:
+            pos = arg(value, pos)
+        return pos
+
+    return nested
+
+
+_walkers: dict[type[Any], Walker] = {}
+
+
+def _walker(cls: type[Any]) -> Walker:
+    walker = _walkers.get(cls)
+    if walker is not None:
+        return walker
+    fields = [s[1:] for s in cls.__slots__ if s != "_check_fields"]
+    types = list(cls.SLOT_TYPES)
+    if not fields:  # empty messages carry one uint8 placeholder member
+        walker = _field_walker("", idl.BasicType("uint8"))
+    else:
+        parts = [_field_walker(a, t) for a, t in zip(fields, types, strict=True)]
+
+        def walker(msg: Any, pos: int) -> int:
+            for part in parts:
+                pos = part(msg, pos)
+            return pos
+
+    _walkers[cls] = walker
+    return walker
+
+
+def cdr_size(message: Any) -> int | None:
+    """Exact CDR length in bytes (with the 4-byte header) of an rclpy message, or None."""
+    try:
+        return _ENCAPSULATION + _walker(type(message))(message, 0)
+    except _UnsupportedError:
+        return None
+
+
+_verified: dict[type[Any], bool] = {}  # class -> trimming is known to be correct
+
+
+def serialize(message: Any) -> bytes:
+    """CDR bytes of an rclpy message (``serialize_message``, trimmed to the payload length)."""
+    data = serialize_message(message)
+    cls = type(message)
+    ok = _verified.get(cls)
+    if ok is False:
+        return data
+    size = cdr_size(message)
+    if size is None or size > len(data):
+        _verified[cls] = False
+        return data
+    trimmed = data[:size]
+    if ok is None:
+        try:
+            decoded = deserialize_message(trimmed, cls)
+            # repr() as fallback: NaN fields make == false although the data is intact
+            _verified[cls] = decoded == message or repr(decoded) == repr(message)
+        except Exception:  # the trimmed buffer did not decode: keep the rmw buffer as is
+            _verified[cls] = False
+        if not _verified[cls]:
+            return data
+    return trimmed
