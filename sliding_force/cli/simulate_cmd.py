@@ -71,7 +71,8 @@ def main(args: argparse.Namespace) -> int:
         return 2
     summ = summary(result)
     claims = result.scenario.claims
-    out = Path(args.out) if args.out else Path("out") / f"simulate_{result.scenario.name}"
+    suffix = "_continuous" if args.control == "continuous" else ""
+    out = Path(args.out) if args.out else Path("out") / f"simulate_{result.scenario.name}{suffix}"
     written = write_outputs(result, out, figure=not args.no_figure)
     if args.json:
         summ["claims"] = claims
@@ -80,6 +81,11 @@ def main(args: argparse.Namespace) -> int:
         print(json.dumps(summ))
     else:
         print(format_table(summ, claims))
+        solver = summ.get("solver")
+        if solver:
+            print(f"solver: {solver['method']}, {solver['steps']} steps, "
+                  f"{solver['rejected_steps']} rejected, {solver['nfev']} RHS evaluations, "
+                  f"{solver['status']}")
         for kind, path in written.items():
             print(f"{kind}: {path}")
     return 0
