@@ -4,8 +4,8 @@ import math
 import random
 
 import numpy as np
-from helpers import scenario
 
+from helpers import scenario
 from sliding_force.core import mat2 as m2
 from sliding_force.core.law import Reference, environment_state
 from sliding_force.core.simulation import build_loop, simulate

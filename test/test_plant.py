@@ -5,8 +5,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from helpers import SCENARIOS, scenario
 
+from helpers import SCENARIOS, scenario
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import build_loop, simulate
 

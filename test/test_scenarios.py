@@ -4,8 +4,8 @@ the published scenarios behave as docs/reproduction.md says."""
 from pathlib import Path
 
 import pytest
-from helpers import SCENARIOS
 
+from helpers import SCENARIOS
 from sliding_force.analysis.report import check_claims
 from sliding_force.core.scenario import ScenarioError, load_scenario
 from sliding_force.core.simulation import simulate, summary

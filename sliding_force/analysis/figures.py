@@ -60,6 +60,7 @@ def paper_figure(series: Mapping[str, np.ndarray], title: str, path: str | Path)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
+    titles = [a.get_title() for a in axes.flat]
+    fig.savefig(path, dpi=90, metadata={"Description": "panels: " + " | ".join(titles)})
     plt.close(fig)
     return path

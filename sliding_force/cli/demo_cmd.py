@@ -22,7 +22,7 @@ def main(args: argparse.Namespace) -> int:
     print(f"== headless simulation of {args.scenario}")
     sim_args = argparse.Namespace(scenario=args.scenario, duration=None, control_rate=None,
                                   control="sampled", json=False, out="out/demo_headless",
-                                  no_figure=False)
+                                  no_figure=False, no_bag=False)
     rc = simulate_cmd.main(sim_args)
     if rc or args.headless_only or importlib.util.find_spec("sliding_force.cli.run_cmd") is None:
         return rc

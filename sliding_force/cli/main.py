@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 COMMANDS = ("simulate", "demo", "run", "param", "record", "bag", "replay", "plot", "compare",
@@ -34,6 +35,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # ROS wheels in a venv: ament_index finds share/ only through AMENT_PREFIX_PATH.
+    if not os.environ.get("AMENT_PREFIX_PATH"):
+        os.environ["AMENT_PREFIX_PATH"] = sys.prefix
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "_main", None):

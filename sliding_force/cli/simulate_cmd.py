@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -26,10 +27,12 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--out", help="folder for the time series, figure and bag "
                    "(default out/simulate_<scenario>)")
     p.add_argument("--no-figure", action="store_true", help="skip the PNG")
+    p.add_argument("--no-bag", action="store_true", help="skip the rosbag2 bag")
     return p
 
 
-def write_outputs(result: SimResult, out: Path, figure: bool = True) -> dict[str, str]:
+def write_outputs(result: SimResult, out: Path, figure: bool = True,
+                  bag: bool = True) -> dict[str, str]:
     """Time series as CSV, the paper-style PNG and, if available, a rosbag2 bag."""
     out.mkdir(parents=True, exist_ok=True)
     written: dict[str, str] = {}
@@ -42,11 +45,13 @@ def write_outputs(result: SimResult, out: Path, figure: bool = True) -> dict[str
         series = {c: result.col(c) for c in COLUMNS}
         title = f"{result.scenario.name} at {result.scenario.control_rate:g} Hz"
         written["figure"] = str(paper_figure(series, title, out / "figure.png"))
-    try:
-        from sliding_force.bag.from_result import write_result_bag
-    except ImportError:
-        return written
-    written["bag"] = str(write_result_bag(result, out / "bag"))
+    if bag:
+        from sliding_force.bag.suite import write_result_bag
+
+        target = out / "bag"
+        if target.exists():
+            shutil.rmtree(target)
+        written["bag"] = str(write_result_bag(result, target))
     return written
 
 
@@ -73,7 +78,8 @@ def main(args: argparse.Namespace) -> int:
     claims = result.scenario.claims
     suffix = "_continuous" if args.control == "continuous" else ""
     out = Path(args.out) if args.out else Path("out") / f"simulate_{result.scenario.name}{suffix}"
-    written = write_outputs(result, out, figure=not args.no_figure)
+    written = write_outputs(result, out, figure=not args.no_figure,
+                            bag=not getattr(args, "no_bag", False))
     if args.json:
         summ["claims"] = claims
         summ["claims_met"] = check_claims(summ, claims)

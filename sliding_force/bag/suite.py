@@ -1,0 +1,202 @@
+"""The suite's topics in a bag: write a headless run with them, and rebuild the time series
+(one row per sample, ``simulation.COLUMNS``) from any bag of the suite.
+
+A run's scenario travels with it on ``/sliding_force/scenario`` (std_msgs/String, YAML of the
+validated dotted values plus ``name`` and ``claims``), so `plot` can print the same metrics
+as `simulate` from the bag alone.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from builtin_interfaces.msg import Time
+from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
+
+from sliding_force.core.scenario import Scenario, build_scenario, validate_values
+from sliding_force.core.schema import CONTROLLER, PLANT
+from sliding_force.core.simulation import COLUMNS, SimResult
+
+from .errors import BagTruncatedWarning
+from .reader import BagError, read_messages
+from .writer import BagWriter
+
+P, C = f"/{PLANT}", f"/{CONTROLLER}"
+SCENARIO_TOPIC = "/sliding_force/scenario"
+# topic -> (type name, key, stamped, COLUMNS it fills)
+SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
+    "/joint_states": ("sensor_msgs/msg/JointState", "js", True, ("q_1", "q_2", "dq_1", "dq_2")),
+    "/ft_sensor/wrench": ("geometry_msgs/msg/WrenchStamped", "Fm", True, ("Fm_x", "Fm_y")),
+    "/effort_controller/commands": ("std_msgs/msg/Float64MultiArray", "tau", False,
+                                    ("tau_1", "tau_2")),
+    f"{P}/ground_truth/wrench": ("geometry_msgs/msg/WrenchStamped", "F", True, ("F_x", "F_y")),
+    f"{P}/ground_truth/deformation": ("geometry_msgs/msg/Vector3Stamped", "xe", True,
+                                      ("xe_x", "xe_y")),
+    f"{P}/ground_truth/deformation_rate": ("geometry_msgs/msg/Vector3Stamped", "dxe", True,
+                                           ("dxe_x", "dxe_y")),
+    f"{P}/ground_truth/stiffness": ("std_msgs/msg/Float64MultiArray", "K", False,
+                                    ("K_11", "K_12", "K_21", "K_22")),
+    f"{C}/state/desired_force": ("geometry_msgs/msg/Vector3Stamped", "Fd", True,
+                                 ("Fd_x", "Fd_y")),
+    f"{C}/state/sliding_surface": ("geometry_msgs/msg/Vector3Stamped", "s", True,
+                                   ("s_x", "s_y")),
+    f"{C}/state/estimator_error": ("geometry_msgs/msg/Vector3Stamped", "e", True,
+                                   ("e_x", "e_y")),
+    f"{C}/state/stiffness_estimate": ("std_msgs/msg/Float64MultiArray", "Khat", False,
+                                      ("Khat_11", "Khat_12", "Khat_21", "Khat_22")),
+    f"{C}/state/uncertainty_bound": ("std_msgs/msg/Float64MultiArray", "Dk", False,
+                                     ("Dk_11", "Dk_12", "Dk_21", "Dk_22")),
+}
+FRAME = "ft_sensor"
+
+
+def _stamp(ns: int) -> Time:
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def _vec(cls: type, stamp: Time, frame: str, x: float, y: float) -> Any:
+    m = cls()
+    m.header.stamp = stamp
+    m.header.frame_id = frame
+    target = m.wrench.force if cls is WrenchStamped else m.vector
+    target.x, target.y = float(x), float(y)
+    return m
+
+
+def _mat(values: Iterable[float]) -> Float64MultiArray:
+    m = Float64MultiArray()
+    m.layout.dim = [MultiArrayDimension(label="rows", size=2, stride=4),
+                    MultiArrayDimension(label="cols", size=2, stride=2)]
+    m.data = [float(v) for v in values]
+    return m
+
+
+def scenario_message(scenario: Scenario) -> String:
+    doc = {"name": scenario.name, "claims": scenario.claims,
+           "values": {k: list(v) if isinstance(v, tuple) else v
+                      for k, v in scenario.values.items()}}
+    return String(data=yaml.safe_dump(doc, sort_keys=True))
+
+
+def write_result_bag(result: SimResult, path: str | Path) -> Path:
+    """A headless run as a rosbag2 bag with the nodes' topics, stamped with model time."""
+    sc = result.scenario
+    names = list(sc.values.get("arm.joint_names", ("joint1", "joint2")))
+    with BagWriter(path) as bag:
+        bag.add_topic(SCENARIO_TOPIC, "std_msgs/msg/String")
+        for topic, (type_name, *_rest) in SUITE.items():
+            bag.add_topic(topic, type_name)
+        bag.write(SCENARIO_TOPIC, scenario_message(sc), 0)
+        col = {c: result.col(c) for c in COLUMNS}
+        prev_tau = (0.0, 0.0)
+        for k in range(len(result.data)):
+            ns = round(float(col["t"][k]) * 1e9)
+            st = _stamp(ns)
+
+            row = {c: float(col[c][k]) for c in COLUMNS}
+            v = row.__getitem__
+            js = JointState()
+            js.header.stamp = st
+            js.name = names
+            js.position = [v("q_1"), v("q_2")]
+            js.velocity = [v("dq_1"), v("dq_2")]
+            js.effort = list(prev_tau)
+            bag.write("/joint_states", js, ns)
+            bag.write("/ft_sensor/wrench", _vec(WrenchStamped, st, FRAME, v("Fm_x"), v("Fm_y")),
+                      ns)
+            bag.write(f"{P}/ground_truth/wrench",
+                      _vec(WrenchStamped, st, FRAME, v("F_x"), v("F_y")), ns)
+            bag.write(f"{P}/ground_truth/deformation",
+                      _vec(Vector3Stamped, st, "environment", v("xe_x"), v("xe_y")), ns)
+            bag.write(f"{P}/ground_truth/deformation_rate",
+                      _vec(Vector3Stamped, st, "environment", v("dxe_x"), v("dxe_y")), ns)
+            bag.write(f"{P}/ground_truth/stiffness",
+                      _mat(v(c) for c in ("K_11", "K_12", "K_21", "K_22")), ns)
+            tau = [v("tau_1"), v("tau_2")]
+            bag.write("/effort_controller/commands", Float64MultiArray(data=tau), ns)
+            for topic, cols in ((f"{C}/state/desired_force", ("Fd_x", "Fd_y")),
+                                (f"{C}/state/sliding_surface", ("s_x", "s_y")),
+                                (f"{C}/state/estimator_error", ("e_x", "e_y"))):
+                bag.write(topic, _vec(Vector3Stamped, st, FRAME, v(cols[0]), v(cols[1])), ns)
+            bag.write(f"{C}/state/stiffness_estimate",
+                      _mat(v(c) for c in ("Khat_11", "Khat_12", "Khat_21", "Khat_22")), ns)
+            bag.write(f"{C}/state/uncertainty_bound",
+                      _mat(v(c) for c in ("Dk_11", "Dk_12", "Dk_21", "Dk_22")), ns)
+            prev_tau = tuple(tau)
+    return Path(path)
+
+
+def _payload(key: str, msg: Any) -> tuple[float, ...]:
+    if key == "js":
+        return (*msg.position[:2], *msg.velocity[:2])
+    if hasattr(msg, "wrench"):
+        return (msg.wrench.force.x, msg.wrench.force.y)
+    if hasattr(msg, "vector"):
+        return (msg.vector.x, msg.vector.y)
+    return tuple(msg.data)
+
+
+def load_run(path: str | Path) -> tuple[np.ndarray, Scenario | None]:
+    """(rows in COLUMNS order, the scenario if the bag carries it) from a suite bag.
+
+    Stamped topics are matched by header stamp; the unstamped Float64MultiArray topics by
+    order, the k-th message belonging to the k-th sample (the nodes publish one per sample).
+    Columns of topics missing from the bag are NaN; a bag without joint states or wrench
+    is refused with a BagError.
+    """
+    stamped: dict[str, dict[int, tuple[float, ...]]] = {}
+    ordered: dict[str, list[tuple[float, ...]]] = {}
+    scenario_doc: dict[str, Any] | None = None
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", BagTruncatedWarning)
+        messages = list(read_messages(path, topics=[SCENARIO_TOPIC, *SUITE]))
+    truncated = [w for w in caught if issubclass(w.category, BagTruncatedWarning)]
+    if truncated and not messages:
+        why = truncated[0].message
+        raise BagError(Path(path), f"truncated, no complete chunk to read ({why}); "
+                       "try `sliding-force bag repair`")
+    for m in messages:
+        if m.topic == SCENARIO_TOPIC:
+            scenario_doc = yaml.safe_load(m.message.data)
+            continue
+        _, key, is_stamped, _ = SUITE[m.topic]
+        if is_stamped:
+            s = m.message.header.stamp
+            ns = s.sec * 1_000_000_000 + s.nanosec
+            stamped.setdefault(key, {})[ns] = _payload(key, m.message)
+        else:
+            ordered.setdefault(key, []).append(_payload(key, m.message))
+    if "js" not in stamped and "F" not in stamped and "Fm" not in stamped:
+        raise BagError(Path(path), "no /joint_states or wrench messages: not a sliding_force bag")
+    base = stamped.get("F") or stamped.get("Fm") or stamped["js"]
+    times = sorted(base)
+    n = len(times)
+    data = np.full((n, len(COLUMNS)), math.nan)
+    data[:, 0] = np.array(times, dtype=float) * 1e-9
+    for _, key, is_stamped, cols in SUITE.values():
+        idx = [COLUMNS.index(c) for c in cols]
+        if is_stamped and key in stamped:
+            src = stamped[key]
+            for i, t in enumerate(times):
+                if t in src:
+                    data[i, idx] = src[t]
+        elif key in ordered:
+            seq = ordered[key][:n]
+            data[: len(seq), idx] = np.array(seq, dtype=float)
+    if "Fm" in stamped and "F" not in stamped:  # no ground truth recorded: use the sensor
+        data[:, COLUMNS.index("F_x")] = data[:, COLUMNS.index("Fm_x")]
+        data[:, COLUMNS.index("F_y")] = data[:, COLUMNS.index("Fm_y")]
+    scenario = None
+    if scenario_doc is not None:
+        values = validate_values(scenario_doc.get("values") or {}, f"{path}:{SCENARIO_TOPIC}")
+        scenario = build_scenario(values, scenario_doc.get("name", "bag"), str(path),
+                                  claims=scenario_doc.get("claims") or {})
+    return data, scenario
