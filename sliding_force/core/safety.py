@@ -1,0 +1,154 @@
+"""Fail-safe pieces of the controller, pure and testable (issue 5; docs/reliability.md).
+
+- ``InputGuard``: a sample with a non-finite or physically impossible value is dropped.
+- ``Watchdog``: an input not refreshed for ``timeout_periods`` periods is stale.
+- ``SafeEffort``: what is sent while stale: zero at once, or the last good effort held for
+  ``hold_time`` and then decayed to zero with time constant ``decay_time``.
+- ``EffortLimiter``: per-joint saturation (N·m) and rate limit (N·m per ms), applied last.
+- ``GainBlender``: a live gain change is blended linearly over ``blend_time``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+from typing import Any
+
+from .mat2 import Vec2
+
+SAFE_MODES = ("zero", "hold_decay")
+
+
+@dataclass(frozen=True)
+class SafetyParams:
+    """max_effort: N·m per joint (inf: none); max_effort_rate: N·m per ms (inf: none);
+    timeout_periods: periods without fresh input before going safe; hold_time, decay_time,
+    blend_time: s; max_force (N) and max_joint_speed (rad/s): beyond them an input is
+    physically impossible."""
+
+    max_effort: Vec2 = (math.inf, math.inf)
+    max_effort_rate: Vec2 = (math.inf, math.inf)
+    timeout_periods: int = 5
+    safe_mode: str = "hold_decay"
+    hold_time: float = 0.005
+    decay_time: float = 0.02
+    blend_time: float = 0.05
+    max_force: float = 1.0e4
+    max_joint_speed: float = 50.0
+
+    def __post_init__(self) -> None:
+        if min(self.max_effort) <= 0 or min(self.max_effort_rate) <= 0:
+            raise ValueError("effort limits must be > 0 (inf for none)")
+        if self.timeout_periods < 1:
+            raise ValueError("timeout_periods must be >= 1")
+        if self.safe_mode not in SAFE_MODES:
+            raise ValueError(f"safe_mode must be one of {SAFE_MODES}")
+        if min(self.hold_time, self.decay_time, self.blend_time) < 0:
+            raise ValueError("hold, decay and blend times must be >= 0")
+
+
+def input_problem(values: tuple[float, ...], limit: float, what: str) -> str:
+    """'' if every value is finite and within ±limit, else why not."""
+    for v in values:
+        if not math.isfinite(v):
+            return f"non-finite {what}"
+        if abs(v) > limit:
+            return f"{what} {v:.4g} beyond ±{limit:g}"
+    return ""
+
+
+class Watchdog:
+    """Counts the periods since an input was last refreshed."""
+
+    def __init__(self, timeout_periods: int) -> None:
+        self.timeout = timeout_periods
+        self.age = 0
+        self.ever = False
+
+    def fresh(self) -> None:
+        self.age = 0
+        self.ever = True
+
+    def tick(self) -> None:
+        self.age += 1
+
+    @property
+    def stale(self) -> bool:
+        return self.ever and self.age >= self.timeout
+
+
+class SafeEffort:
+    """The effort while stale, as a function of the time since going safe (s)."""
+
+    def __init__(self, params: SafetyParams) -> None:
+        self.params = params
+
+    def __call__(self, last: Vec2, since: float) -> Vec2:
+        p = self.params
+        if p.safe_mode == "zero":
+            return (0.0, 0.0)
+        if since <= p.hold_time:
+            return last
+        if p.decay_time == 0.0:
+            return (0.0, 0.0)
+        k = math.exp(-(since - p.hold_time) / p.decay_time)
+        return (last[0] * k, last[1] * k)
+
+
+class EffortLimiter:
+    """Saturation then rate limit, per joint; ``period`` in s."""
+
+    def __init__(self, params: SafetyParams, period: float) -> None:
+        self.params = params
+        self.period = period
+        self.last: Vec2 = (0.0, 0.0)
+
+    def __call__(self, tau: Vec2) -> Vec2:
+        p = self.params
+        out = []
+        for i in range(2):
+            v = max(-p.max_effort[i], min(p.max_effort[i], tau[i]))
+            step = p.max_effort_rate[i] * self.period / 1e-3
+            v = max(self.last[i] - step, min(self.last[i] + step, v))
+            out.append(v)
+        self.last = (out[0], out[1])
+        return self.last
+
+
+def _blend(a: Any, b: Any, w: float) -> Any:
+    if isinstance(a, bool) or isinstance(a, str) or a == b:
+        return b
+    if isinstance(a, float | int):
+        return a + w * (b - a)
+    if isinstance(a, tuple) and all(isinstance(x, float | int) for x in a):
+        return tuple(x + w * (y - x) for x, y in zip(a, b, strict=True))
+    return b
+
+
+class GainBlender:
+    """Blends numeric fields of a frozen dataclass from ``old`` to ``new`` over ``duration``
+    s; non-numeric fields (modes, nested estimator settings) switch at once."""
+
+    def __init__(self, current: Any) -> None:
+        self.old = self.new = current
+        self.left = 0.0
+        self.duration = 0.0
+
+    def start(self, new: Any, duration: float) -> None:
+        self.old = self.value(0.0)
+        self.new = new
+        self.duration = self.left = max(0.0, duration)
+
+    def value(self, dt: float) -> Any:
+        """The blended parameters after advancing ``dt`` s."""
+        self.left = max(0.0, self.left - dt)
+        if self.left == 0.0 or self.duration == 0.0:
+            return self.new
+        w = 1.0 - self.left / self.duration
+        changes = {f.name: _blend(getattr(self.old, f.name), getattr(self.new, f.name), w)
+                   for f in fields(self.new)}
+        return replace(self.new, **changes)
+
+    @property
+    def active(self) -> bool:
+        return self.left > 0.0
