@@ -310,6 +310,9 @@ def simulate_continuous(
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {tuple(METHODS)}, got {method!r}")
+    if scenario.controller_type != "sliding":
+        raise ValueError("the continuous-time loop implements the sliding law only, got "
+                         f"controller.type {scenario.controller_type!r}")
     duration = scenario.duration if duration is None else float(duration)
     plant, ctrl = build_loop(scenario)
     loop = ClosedLoop(plant, ctrl, scenario)

@@ -15,6 +15,7 @@ from typing import Any
 import yaml
 
 from .arm import Arm, ArmParams
+from .baselines import AdmittanceParams, PIParams
 from .environment import Environment, LinearStiffness, SaturatingStiffness
 from .estimator import EstimatorParams
 from .law import SlidingParams
@@ -73,10 +74,19 @@ class Scenario:
     description: str = ""
     claims: dict[str, Any] = field(default_factory=dict)
     values: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+    controller_type: str = "sliding"
+    pi: PIParams = field(default_factory=PIParams)
+    admittance: AdmittanceParams = field(default_factory=AdmittanceParams)
 
     @property
     def period(self) -> float:
         return 1.0 / self.control_rate
+
+    @property
+    def law_params(self) -> SlidingParams | PIParams | AdmittanceParams:
+        """The parameters of the selected controller (what its ``set_params`` takes)."""
+        return {"sliding": self.controller, "pi": self.pi,
+                "admittance": self.admittance}[self.controller_type]
 
 
 def flatten(doc: dict[str, Any], where: str) -> dict[str, Any]:
@@ -145,9 +155,19 @@ def build_estimator(v: dict[str, Any]) -> EstimatorParams:
 
 
 def build_controller(v: dict[str, Any]) -> SlidingParams:
-    c = {s.key: v[s.name] for s in BY_NAME.values() if s.section == "controller"}
+    c = {s.key: v[s.name] for s in BY_NAME.values()
+         if s.section == "controller" and s.key != "type"}
     c["lam"] = c.pop("Lambda")
     return SlidingParams(**c, estimator=build_estimator(v))
+
+
+def build_pi(v: dict[str, Any]) -> PIParams:
+    return PIParams(**{s.key: v[s.name] for s in BY_NAME.values() if s.section == "pi"})
+
+
+def build_admittance(v: dict[str, Any]) -> AdmittanceParams:
+    return AdmittanceParams(**{s.key: v[s.name] for s in BY_NAME.values()
+                               if s.section == "admittance"})
 
 
 def build_reference(v: dict[str, Any]) -> ReferenceProfile:
@@ -175,6 +195,9 @@ def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = 
         description=description,
         claims=dict(claims or {}),
         values=dict(values),
+        controller_type=values["controller.type"],
+        pi=_section(where, "pi", lambda: build_pi(values)),
+        admittance=_section(where, "admittance", lambda: build_admittance(values)),
     )
 
 

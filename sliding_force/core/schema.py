@@ -147,6 +147,9 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("environment.coupling", "float", -10.0, "N/m", "off-diagonal stiffness (saturating model)",
        nodes=(PLANT,)),
     # controller (section 3.1)
+    _p("controller.type", "str", "sliding", "", "force law: sliding (the paper's, eqs. 4-18), "
+       "pi (explicit PI force control) or admittance (core/baselines.py)",
+       choices=("sliding", "pi", "admittance"), nodes=(CONTROLLER,), read_only=True),
     _p("controller.Lambda", "vec2", (1.5, 1.5), "1/s", "Λ, sliding-surface gains (eq. 4)",
        nodes=(CONTROLLER,), **POS),
     _p("controller.N", "vec2", (50.0, 50.0), "m/s²", "N, robust gain (eq. 14)",
@@ -194,6 +197,26 @@ SPECS: tuple[ParamSpec, ...] = (
        nodes=(CONTROLLER,)),
     _p("estimator.min_deflection", "float", 1.0e-5, "m", "hold D_k below this ‖x_e‖ (eq. 34 "
        "is singular at 0)", nodes=(CONTROLLER,), **POS),
+    # baselines (core/baselines.py): explicit PI force control (Volpe & Khosla 1993)
+    _p("pi.K_p", "vec2", (3.0, 3.0), "", "K_p, proportional force gain (N per N)",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("pi.K_i", "vec2", (10.0, 10.0), "1/s", "K_i, integral force gain",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("pi.K_v", "vec2", (100.0, 200.0), "N·s/m", "K_v, active damping on the end-point "
+       "velocity", nodes=(CONTROLLER,), **NONNEG),
+    _p("pi.integral_limit", "float", 100.0, "N", "anti-windup bound on K_i·∫(F_d − F_s)",
+       nodes=(CONTROLLER,), **NONNEG),
+    # baselines: admittance control (ros2_controllers' admittance_controller, Hogan 1985)
+    _p("admittance.mass", "vec2", (1.0, 1.0), "kg", "M, virtual mass of M ẍ_c + D ẋ_c + "
+       "K x_c = F_d − F_s", nodes=(CONTROLLER,), **POS),
+    _p("admittance.damping", "vec2", (200.0, 200.0), "N·s/m", "D, virtual damping",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("admittance.stiffness", "vec2", (0.0, 0.0), "N/m", "K, virtual stiffness (0: force "
+       "regulation; > 0 leaves F_s = F_d k_c/(K + k_c))", nodes=(CONTROLLER,), **NONNEG),
+    _p("admittance.K_pd", "vec2", (2500.0, 2500.0), "1/s²", "inner Cartesian PD: position "
+       "gain on x_c − x_r", nodes=(CONTROLLER,), **NONNEG),
+    _p("admittance.K_dd", "vec2", (100.0, 100.0), "1/s", "inner Cartesian PD: velocity gain "
+       "on ẋ_c − ẋ_r", nodes=(CONTROLLER,), **NONNEG),
     # reference
     _p("reference.kind", "str", "step", "", "desired force profile",
        choices=("constant", "step", "ramp", "sine"), nodes=(CONTROLLER,)),

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from .arm import Arm
+from .baselines import AdmittanceController, PIForceController
 from .law import Sample, SlidingForceController
 from .metrics import axis_metrics
 from .plant import Plant, State
@@ -43,13 +44,27 @@ class SimResult:
         return self.data[:, COLUMNS.index(name)]
 
 
-def build_loop(scenario: Scenario) -> tuple[Plant, SlidingForceController]:
+Controller = SlidingForceController | PIForceController | AdmittanceController
+
+
+def build_controller_for(scenario: Scenario, K_s: tuple[float, float, float, float]
+                         ) -> Controller:
+    """The controller ``controller.type`` selects: sliding (core/law.py), pi or admittance
+    (core/baselines.py), with its own Arm model."""
+    arm, T, kind = Arm(scenario.arm), scenario.period, scenario.controller_type
+    if kind == "pi":
+        return PIForceController(arm, K_s, scenario.pi, T)
+    if kind == "admittance":
+        return AdmittanceController(arm, K_s, scenario.admittance, T)
+    return SlidingForceController(arm, K_s, scenario.controller, T)
+
+
+def build_loop(scenario: Scenario) -> tuple[Plant, Controller]:
+    """The plant and the selected controller (``SlidingForceController`` by default)."""
     arm = Arm(scenario.arm)
     sensor = Sensor(scenario.sensor)
     plant = Plant(arm, sensor, scenario.environment)
-    ctrl = SlidingForceController(Arm(scenario.arm), sensor.K_s, scenario.controller,
-                                  scenario.period)
-    return plant, ctrl
+    return plant, build_controller_for(scenario, sensor.K_s)
 
 
 def check_bounds(x: State, F: tuple[float, float], scenario: Scenario, plant: Plant) -> str:
@@ -127,7 +142,8 @@ def summary(result: SimResult, window: float = 1.0) -> dict[str, Any]:
         v = [float(last[COLUMNS.index(f"{prefix}_{ij}")]) for ij in ("11", "12", "21", "22")]
         return [v[:2], v[2:]]
 
-    K_hat, D_k = mat("Khat"), mat("Dk")
+    sliding = sc.controller_type == "sliding"
+    K_hat, D_k = (mat("Khat"), mat("Dk")) if sliding else (None, None)
     K_true, rel = None, None
     if sc.environment.stiffness.constant:
         Kt = sc.environment.stiffness.matrix_at((0.0, 0.0))
@@ -137,6 +153,7 @@ def summary(result: SimResult, window: float = 1.0) -> dict[str, Any]:
                                 / np.linalg.norm(np.array(K_true)))
     return {
         "scenario": sc.name,
+        **({} if sliding else {"controller_type": sc.controller_type}),
         "duration_s": float(t[-1]) if len(t) else 0.0,
         "control_rate_hz": sc.control_rate,
         "diverged": result.diverged,
@@ -147,7 +164,7 @@ def summary(result: SimResult, window: float = 1.0) -> dict[str, Any]:
         "stiffness_true": K_true,
         "stiffness_error_pct": rel,
         "uncertainty_bound": D_k,
-        "estimator_enabled": sc.controller.estimator.enabled,
+        "estimator_enabled": sliding and sc.controller.estimator.enabled,
         "wall_time_s": result.wall_time,
         **result.extra,
     }
