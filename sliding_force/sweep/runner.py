@@ -248,8 +248,11 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None,
             for b in batches:
                 record(ENGINES[engine](b, spec.duration, spec.window))
         else:
-            fork = "fork" in mp.get_all_start_methods()
-            ctx = mp.get_context("fork") if fork else mp.get_context()
+            # Never plain fork: a parent with threads (rclpy, DDS) can leave a lock held in
+            # the child, which then hangs (seen in the test suite). The fork server is a
+            # fresh single-threaded process that forks the workers.
+            methods = mp.get_all_start_methods()
+            ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
             with ctx.Pool(min(workers, len(batches))) as pool:
                 args = [(engine, b, spec.duration, spec.window) for b in batches]
                 for rows in pool.imap_unordered(_run_batch_args, args):
