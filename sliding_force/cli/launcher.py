@@ -1,0 +1,106 @@
+"""Start the nodes as child processes (what a launch file does) and stop them cleanly.
+
+Each child runs in its own session, so a Ctrl-C in the terminal reaches only ``run``, which
+then stops the children in order: SIGINT, then SIGTERM, then SIGKILL after timeouts.
+The last lines of each child's output are kept to say why it died.
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+from collections.abc import Callable
+
+SUMMARY = re.compile(r"^(\w+) summary: (\{.*\})\s*$")
+DIVERGED = re.compile(r"model diverged at t=([-+0-9.eE]+) s: (.*?); state")
+MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
+           "sliding_force_controller": "sliding_force.nodes.controller_node"}
+
+
+def ros_env(base: dict[str, str] | None = None) -> dict[str, str]:
+    """The environment for a child node: AMENT_PREFIX_PATH defaults to this Python's prefix
+    (a venv without a ROS install); DDS discovery settings are inherited, never forced."""
+    env = dict(os.environ if base is None else base)
+    env.setdefault("AMENT_PREFIX_PATH", sys.prefix)
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+class NodeProcess:
+    """One node in a child process; output lines are collected by a reader thread."""
+
+    def __init__(self, name: str, ros_args: list[str],
+                 echo: Callable[[str, str], None] | None = None) -> None:
+        self.name = name
+        cmd = [sys.executable, "-m", MODULES[name], "--ros-args", *ros_args]
+        self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, env=ros_env(),
+                                     start_new_session=True, text=True, bufsize=1)
+        self.pid = self.proc.pid
+        self.tail: collections.deque[str] = collections.deque(maxlen=12)
+        self.summary: dict | None = None
+        self.diverged: tuple[float, str] | None = None
+        self._echo = echo
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
+
+    def _read(self) -> None:
+        assert self.proc.stdout is not None
+        for line in self.proc.stdout:
+            line = line.rstrip("\n")
+            m = SUMMARY.match(line)
+            if m:
+                try:
+                    self.summary = json.loads(m.group(2))
+                except json.JSONDecodeError:
+                    pass
+                continue
+            d = DIVERGED.search(line)
+            if d:
+                self.diverged = (float(d.group(1)), d.group(2))
+            self.tail.append(line)
+            if self._echo and ("[WARN]" in line or "[ERROR]" in line or "[FATAL]" in line
+                               or "Traceback" in line):
+                self._echo(self.name, line)
+
+    def poll(self) -> int | None:
+        return self.proc.poll()
+
+    def describe_exit(self) -> str:
+        rc = self.proc.returncode
+        if rc is None:
+            return "still running"
+        if rc < 0:
+            try:
+                return f"killed by {signal.Signals(-rc).name}"
+            except ValueError:
+                return f"killed by signal {-rc}"
+        return f"exit code {rc}"
+
+    def stop(self, timeout: float = 5.0) -> int:
+        """SIGINT, then SIGTERM, then SIGKILL; returns the exit code."""
+        for sig, wait in ((signal.SIGINT, timeout), (signal.SIGTERM, 2.0),
+                          (signal.SIGKILL, 2.0)):
+            if self.proc.poll() is not None:
+                break
+            try:
+                self.proc.send_signal(sig)
+            except ProcessLookupError:
+                break
+            try:
+                self.proc.wait(wait)
+            except subprocess.TimeoutExpired:
+                continue
+        self.proc.wait()
+        self._reader.join(1.0)
+        return self.proc.returncode
+
+    def wait_output(self, timeout: float = 1.0) -> None:
+        """After the process exited: let the reader thread consume the rest."""
+        self._reader.join(timeout)

@@ -1,0 +1,166 @@
+"""`sliding-force run`: both nodes as separate processes over DDS, metrics as `simulate`.
+
+Sequence: write one parameter file for both nodes (plant ``paused``), start the two
+processes, wait until this process's monitor sees every topic, un-pause the plant through
+its parameter service, wait for the loop to close, show progress, and when the plant
+reaches the scenario's duration (or diverges) stop the controller. A node that dies stops
+the rest and is named with its last output lines. Exit: 0, 1 (a node failed or the loop
+did not close), 130 (Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from sliding_force.cli.launcher import NodeProcess
+from sliding_force.core import schema
+from sliding_force.core.scenario import (
+    Scenario,
+    ScenarioError,
+    build_scenario,
+    load_scenario,
+    validate_values,
+)
+from sliding_force.core.schema import CONTROLLER, PLANT
+from sliding_force.core.simulation import SimResult, summary
+from sliding_force.nodes.export import params_yaml
+from sliding_force.nodes.params import NODE_BY_NAME
+
+DEFAULT_SCENARIO = Path(__file__).resolve().parents[2] / "config" / "scenarios" / "example1.yaml"
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser("run", help="run a scenario through the two ROS 2 nodes")
+    src = p.add_mutually_exclusive_group()
+    src.add_argument("--scenario", help="scenario YAML (default: config/scenarios/example1.yaml "
+                     "if present, else the schema defaults)")
+    src.add_argument("--params", nargs="+", metavar="FILE",
+                     help="node parameter files (node: ros__parameters: form), merged in order")
+    p.add_argument("--mode", choices=("realtime", "lockstep"), help="timing mode (default: "
+                   "the parameter files' mode, else lockstep)")
+    p.add_argument("--executor", choices=("events", "single"), help="rclpy executor of both "
+                   "nodes (default events)")
+    p.add_argument("--duration", type=float, help="model time to run (s)")
+    p.add_argument("--record", metavar="BAG", help="record every suite topic into this bag")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead")
+    return p
+
+
+def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        name = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flatten(v, name + "."))
+        else:
+            out[name] = v
+    return out
+
+
+def read_param_files(paths: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(scenario values by dotted name, node-level values) from node parameter files."""
+    flat: dict[str, Any] = {}
+    for path in paths:
+        try:
+            doc = yaml.safe_load(Path(path).read_text())
+        except (OSError, yaml.YAMLError) as exc:
+            raise ScenarioError(f"{path}: cannot read: {exc}") from None
+        if not isinstance(doc, dict):
+            raise ScenarioError(f"{path}: expected `node_name: ros__parameters:` mappings")
+        for node, body in doc.items():
+            params = (body or {}).get("ros__parameters") if isinstance(body, dict) else None
+            if node.lstrip("/") not in (PLANT, CONTROLLER, "**") or not isinstance(params, dict):
+                raise ScenarioError(f"{path}: {node}: expected {PLANT} or {CONTROLLER} with "
+                                    "ros__parameters")
+            flat.update(_flatten(params))
+    scen = {k: _from_file(k, v) for k, v in flat.items() if k in schema.BY_NAME}
+    node = {k: v for k, v in flat.items() if k in NODE_BY_NAME}
+    unknown = sorted(set(flat) - set(scen) - set(node) - {"use_sim_time"})
+    if unknown:
+        raise ScenarioError(f"{', '.join(paths)}: unknown parameters: {', '.join(unknown)}")
+    return scen, node
+
+
+def _from_file(name: str, value: Any) -> Any:
+    if schema.BY_NAME[name].kind == "mat2" and isinstance(value, list) and len(value) == 4:
+        return [value[:2], value[2:]]
+    return value
+
+
+def load(args: argparse.Namespace) -> tuple[Scenario, dict[str, Any]]:
+    node_values: dict[str, Any] = {}
+    if args.params:
+        flat, node_values = read_param_files(args.params)
+        where = ", ".join(args.params)
+        scenario = build_scenario(validate_values(flat, where), Path(args.params[0]).stem,
+                                  where)
+    elif args.scenario or DEFAULT_SCENARIO.exists():
+        scenario = load_scenario(args.scenario or DEFAULT_SCENARIO)
+    else:
+        scenario = build_scenario(validate_values({}, "defaults"), "defaults", "defaults")
+    if args.duration is not None:
+        values = dict(scenario.values, **{"simulation.duration": args.duration})
+        scenario = build_scenario(validate_values(values, "--duration"), scenario.name,
+                                  "--duration", scenario.description, scenario.claims)
+    node_values["mode"] = args.mode or node_values.get("mode", "lockstep")
+    if args.executor:
+        node_values["executor"] = args.executor
+    return scenario, node_values
+
+
+def _print_metrics(summ: dict[str, Any], claims: dict[str, Any], as_json: bool) -> None:
+    try:
+        from sliding_force.analysis.report import check_claims, format_table
+    except ImportError:
+        check_claims = format_table = None
+    if as_json:
+        summ["claims"] = claims
+        if check_claims is not None:
+            summ["claims_met"] = check_claims(summ, claims)
+        print(json.dumps(summ))
+    elif format_table is not None:
+        print(format_table(summ, claims))
+    else:  # fallback until sliding_force.analysis.report exists
+        print(f"scenario {summ['scenario']}: {summ['duration_s']:g} s at "
+              f"{summ['control_rate_hz']:g} Hz, diverged={summ['diverged']}")
+        for ax in summ["axes"]:
+            print("  " + "  ".join(f"{k}={v}" for k, v in ax.items()))
+
+
+def main(args: argparse.Namespace) -> int:
+    try:
+        scenario, node_values = load(args)
+    except ScenarioError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    from sliding_force.cli.session import Session
+
+    with tempfile.TemporaryDirectory(prefix="sliding_force_run_") as tmp:
+        pfile = Path(tmp) / "params.yaml"
+        pfile.write_text(params_yaml(scenario, node_values={**node_values, "paused": True}))
+        session = Session(scenario, pfile, node_values["mode"], record=args.record)
+        code, result = session.run()
+    if result is not None:
+        _print_metrics(summary(result), scenario.claims, args.json)
+    return code
+
+
+def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
+                 missing: int, received: dict[str, int] | None = None) -> SimResult:
+    plant = nodes[PLANT]
+    div = plant.diverged
+    ps = plant.summary or {}
+    res = SimResult(scenario, data, div is not None, div[0] if div else None,
+                    div[1] if div else "", float(ps.get("wall_time_s") or 0.0))
+    keys = ("mode", "executor", "deadline_misses", "deadline_met_pct", "latency_us",
+            "effort_period_jitter_us", "realtime_factor", "rejected_commands")
+    res.extra["ros"] = {k: ps.get(k) for k in keys} | {"incomplete_samples": missing,
+                                                        "received": received or {}}
+    return res

@@ -1,0 +1,176 @@
+"""One `run`: the two node processes, the monitor node, start, progress and stop."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from rclpy.signals import SignalHandlerOptions
+
+from sliding_force.cli.launcher import NodeProcess, ros_env
+from sliding_force.cli.monitor import Monitor, open_recorder
+from sliding_force.core.scenario import Scenario
+from sliding_force.core.schema import CONTROLLER, PLANT
+from sliding_force.core.simulation import SimResult
+
+STARTUP_TIMEOUT = 30.0  # s of wall time for the processes to start and the loop to close
+DRAIN_TIMEOUT = 2.0  # s to receive the last samples after the plant finished
+
+
+def _err(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+class Session:
+    def __init__(self, scenario: Scenario, params_file: Path, mode: str,
+                 record: str | None = None, full: bool = False) -> None:
+        self.scenario, self.params_file, self.mode, self.record = (
+            scenario, params_file, mode, record)
+        self.full = full  # monitor every column (not only what summary() needs)
+        self.nodes: dict[str, NodeProcess] = {}
+        self.failure = ""
+
+    def run(self) -> tuple[int, SimResult | None]:
+        """(exit code, result or None). Never leaves a child process behind."""
+        os.environ.setdefault("AMENT_PREFIX_PATH", ros_env()["AMENT_PREFIX_PATH"])
+        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+        recorder = None
+        monitor = None
+        code = 0
+        result = None
+        try:
+            if self.record:
+                recorder = open_recorder(self.record)
+                _err(f"run: recording to {self.record}" if recorder else
+                     "run: recording unavailable (sliding_force.bag.writer not importable)")
+            monitor = Monitor(self.scenario.control_rate, recorder, self.full)
+            from sliding_force.nodes.runtime import make_executor
+
+            executor = make_executor("events")
+            executor.add_node(monitor)
+            args = ["--params-file", str(self.params_file)]
+            for name in (CONTROLLER, PLANT):
+                self.nodes[name] = NodeProcess(name, args, echo=self._echo)
+            code = self._loop(executor, monitor)
+            data, _ = monitor.result_rows()
+            missing = max(0, getattr(self, "expected", 0) - len(data))
+            from sliding_force.cli.run_cmd import build_result
+
+            if code == 0 or self.nodes[PLANT].diverged:
+                result = build_result(self.scenario, data, self.nodes, missing,
+                                      {k: len(v) for k, v in monitor.raw.items()})
+        except KeyboardInterrupt:
+            _err("\nrun: interrupted; stopping the nodes")
+            code = 130
+        finally:
+            self._stop_all()
+            if recorder is not None:
+                recorder.close()
+            if monitor is not None:
+                monitor.destroy_node()
+            rclpy.try_shutdown()
+        if self.failure:
+            _err(self.failure)
+        return code, result
+
+    def _echo(self, name: str, line: str) -> None:
+        _err(f"[{name}] {line}")
+
+    def _dead(self) -> NodeProcess | None:
+        for n in self.nodes.values():
+            if n.poll() is not None:
+                return n
+        return None
+
+    def _fail(self, node: NodeProcess, what: str) -> int:
+        node.wait_output()
+        lines = "\n".join(f"    {ln}" for ln in node.tail) or "    (no output)"
+        self.failure = (f"run: {node.name} {what} ({node.describe_exit()}) at model t = "
+                        f"{self._t():.3f} s; its last output:\n{lines}")
+        return 1
+
+    def _t(self) -> float:
+        return max(0, self._monitor.last_k) / self.scenario.control_rate
+
+    def _loop(self, executor, monitor: Monitor) -> int:
+        self._monitor = monitor
+        T_end = self.scenario.duration
+        t0 = time.monotonic()
+        unpaused = closed = False
+        client = AsyncParameterClient(monitor, PLANT)
+        future = None
+        connected_at = None
+        last_progress = 0.0
+        tty = sys.stderr.isatty()
+        plant = self.nodes[PLANT]
+        while True:
+            executor.spin_once(timeout_sec=0.02)
+            now = time.monotonic()
+            dead = self._dead()
+            if dead is not None and not (dead is plant and dead.poll() in (0, 2)):
+                return self._fail(dead, "died")
+            if dead is plant:
+                break
+            if not unpaused:
+                if connected_at is None and monitor.connected() and client.services_are_ready():
+                    connected_at = now
+                if connected_at is not None and now - connected_at > 0.3 and future is None:
+                    future = client.set_parameters([Parameter("paused", value=False)])
+                if future is not None and future.done():
+                    res = future.result()
+                    if res is None or not res.results[0].successful:
+                        self.failure = "run: could not start the plant (set paused=false failed)"
+                        return 1
+                    unpaused = True
+            if not closed and monitor.loop_closed():
+                closed = True
+                _err(f"run: loop closed ({self.mode}); running {T_end:g} s of model time")
+            if not closed and now - t0 > STARTUP_TIMEOUT:
+                self.failure = (f"run: the loop did not close within {STARTUP_TIMEOUT:g} s "
+                                "(nodes up but no effort seen)")
+                return 1
+            if closed and now - last_progress > (0.25 if tty else 2.0):
+                last_progress = now
+                msg = f"run: t = {self._t():7.3f} / {T_end:g} s"
+                if tty:
+                    print("\r" + msg, end="", file=sys.stderr, flush=True)
+                else:
+                    _err(msg)
+        if tty:
+            print(file=sys.stderr)
+        plant.wait_output()
+        if plant.diverged:
+            _err(f"run: the model diverged at t = {plant.diverged[0]:.4f} s: "
+                 f"{plant.diverged[1]}")
+        n_last = int(round((plant.diverged[0] if plant.diverged else T_end)
+                           * self.scenario.control_rate)) - (1 if plant.diverged else 0)
+        # drain: until every topic has all samples, or nothing arrived for DRAIN_TIMEOUT s
+        self.expected = n_last + 1
+        last_total, last_change = -1, time.monotonic()
+        while time.monotonic() - last_change < DRAIN_TIMEOUT:
+            executor.spin_once(timeout_sec=0.02)
+            if all(len(v) > n_last for v in monitor.raw.values()):
+                break
+            total = sum(len(v) for v in monitor.raw.values())
+            if total != last_total:
+                last_total, last_change = total, time.monotonic()
+        if self.nodes[CONTROLLER].poll() is not None:
+            return self._fail(self.nodes[CONTROLLER], "died")
+        return 0
+
+    def _stop_all(self) -> None:
+        """Stop the children; a second Ctrl-C meanwhile must not leave one behind."""
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            for name in (PLANT, CONTROLLER):
+                node = self.nodes.get(name)
+                if node is not None:
+                    node.stop()
+        finally:
+            signal.signal(signal.SIGINT, previous)

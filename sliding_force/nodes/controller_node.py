@@ -1,0 +1,190 @@
+"""``sliding_force_controller``: the sliding-mode force law of ``core.law`` as a ROS 2 node.
+
+Subscribes ``/joint_states`` and ``/ft_sensor/wrench``; when both carry the same stamp (one
+sample), runs ``controller.update`` once and publishes ``/effort_controller/commands``
+(Float64MultiArray, N·m per joint) and its state on ``~/state/...`` (see docs/nodes.md).
+The model time of a sample is its stamp; the period is ``simulation.control_rate``.
+``~/reference`` (WrenchStamped, force.x/y in N) overrides the reference profile until
+``reference_timeout_periods`` samples pass without a new message.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from typing import Any
+
+from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from sliding_force.core import scenario as sc_mod
+from sliding_force.core import simulation
+from sliding_force.core.law import Reference, Sample
+from sliding_force.core.schema import CONTROLLER
+from sliding_force.nodes import params, runtime
+from sliding_force.nodes.stats import percentiles
+
+# Initial values of the estimator state and the derivative filter: fixed at start
+# (SlidingForceController.set_params keeps the running state), so a live set is refused.
+RESTART_ONLY = ("controller.K_e_hat", "controller.D_k", "controller.force_rate_cutoff_hz")
+
+
+class ControllerNode(Node):
+    """Callbacks store the newest joint state and wrench; a complete sample runs the law."""
+
+    def __init__(self) -> None:
+        super().__init__(CONTROLLER)
+        self.specs = params.node_specs(CONTROLLER)
+        self.values: dict[str, Any] = params.declare_all(self, self.specs)
+        self.scenario = self._scenario(self.values)
+        _, self.ctrl = simulation.build_loop(self.scenario)
+        self.reference = self.scenario.reference
+        self.mode: str = self.values["mode"]
+        self.executor_kind: str = self.values["executor"]
+        self.add_on_set_parameters_callback(
+            params.on_set_callback(self, self.specs, self.values, self._rebuild))
+        if self.mode == "lockstep" and not self.get_parameter("use_sim_time").value:
+            self.set_parameters([Parameter("use_sim_time", value=True)])
+        names = self.values["arm.joint_names"]
+        self.joint_names = tuple(names)
+        # pending halves of samples by index: a joint state k+1 arriving before wrench k
+        # must not replace joint state k (a skipped sample breaks the Ḟ_s difference)
+        self._js: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
+        self._wrench: dict[int, tuple[float, float]] = {}
+        self._last_k = -1
+        self._override: Reference | None = None
+        self._override_left = 0
+        self.samples = 0
+        self.skipped = 0  # samples that never arrived complete
+        self.compute: list[float] = []
+        self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
+                                                runtime.PUB_QOS)
+        st, q = "~/state/", runtime.PUB_QOS
+        self.pub_s = self.create_publisher(Vector3Stamped, st + "sliding_surface", q)
+        self.pub_fd = self.create_publisher(Vector3Stamped, st + "desired_force", q)
+        self.pub_dfs = self.create_publisher(Vector3Stamped, st + "force_rate", q)
+        self.pub_err = self.create_publisher(Vector3Stamped, st + "estimator_error", q)
+        self.pub_khat = self.create_publisher(Float64MultiArray, st + "stiffness_estimate", q)
+        self.pub_dk = self.create_publisher(Float64MultiArray, st + "uncertainty_bound", q)
+        sq = runtime.QOS
+        self.create_subscription(JointState, runtime.JOINT_STATES, self._on_joint_states, sq)
+        self.create_subscription(WrenchStamped, runtime.WRENCH, self._on_wrench, sq)
+        self.create_subscription(WrenchStamped, "~/reference", self._on_reference, sq)
+        self.get_logger().info(f"mode={self.mode} executor={self.executor_kind}; waiting for "
+                               f"{runtime.JOINT_STATES} and {runtime.WRENCH}")
+
+    @staticmethod
+    def _scenario(values: dict[str, Any]) -> sc_mod.Scenario:
+        flat = {k: v for k, v in values.items() if k in sc_mod.BY_NAME}
+        return sc_mod.build_scenario(sc_mod.validate_values(flat, CONTROLLER), CONTROLLER,
+                                     CONTROLLER)
+
+    def _rebuild(self, new: dict[str, Any], changed: set[str]):
+        fixed = [n for n in RESTART_ONLY if n in changed]
+        if fixed:
+            raise ValueError(f"{', '.join(fixed)}: initial state of the estimator/filter, "
+                             "fixed at start; restart the node to change it")
+        scen = self._scenario(new)
+
+        def install() -> None:
+            self.ctrl.set_params(scen.law_params)  # the selected law's parameters
+            self.reference = scen.reference
+            self.scenario = scen
+
+        return install
+
+    # -- callbacks: convert and store ---------------------------------------------------
+    def _on_joint_states(self, msg: JointState) -> None:
+        try:
+            idx = [msg.name.index(n) for n in self.joint_names] if msg.name else [0, 1]
+            q = (msg.position[idx[0]], msg.position[idx[1]])
+            dq = (msg.velocity[idx[0]], msg.velocity[idx[1]])
+        except (ValueError, IndexError):
+            self.get_logger().warning("joint_states without the arm's joints; ignored",
+                                      throttle_duration_sec=1.0)
+            return
+        self._js[runtime.sample_index(msg.header.stamp, self.scenario.control_rate)] = (q, dq)
+        self._maybe_step()
+
+    def _on_wrench(self, msg: WrenchStamped) -> None:
+        f = msg.wrench.force
+        self._wrench[runtime.sample_index(msg.header.stamp, self.scenario.control_rate)] = (
+            f.x, f.y)
+        self._maybe_step()
+
+    def _on_reference(self, msg: WrenchStamped) -> None:
+        if self._override is None:
+            self.get_logger().info("~/reference: overriding the reference profile")
+        self._override = Reference((msg.wrench.force.x, msg.wrench.force.y))
+        self._override_left = self.values["reference_timeout_periods"]
+
+    # -- samples ---------------------------------------------------------------------------
+    def _maybe_step(self) -> None:
+        """Run every complete sample newer than the last one, oldest first."""
+        while True:
+            ready = self._js.keys() & self._wrench.keys()
+            if not ready:
+                if len(self._js) + len(self._wrench) > 100:  # a half that never completes
+                    self._drop_upto(max([*self._js, *self._wrench]) - 50)
+                return
+            k = min(ready)
+            (q, dq), F = self._js[k], self._wrench[k]
+            self._drop_upto(k)
+            if k > self._last_k:
+                self._step(k, q, dq, F)
+
+    def _drop_upto(self, k: int) -> None:
+        for d in (self._js, self._wrench):
+            for old in [i for i in d if i <= k]:
+                del d[old]
+
+    def _step(self, k: int, q: tuple[float, float], dq: tuple[float, float],
+              F: tuple[float, float]) -> None:
+        """One sample: read -> core -> write."""
+        if k != self._last_k + 1 and self._last_k >= 0:
+            self.skipped += k - self._last_k - 1
+            self.get_logger().warning(f"samples {self._last_k + 1}..{k - 1} never arrived",
+                                      throttle_duration_sec=1.0)
+        self._last_k = k
+        t = k * self.scenario.period
+        c0 = time.perf_counter()
+        ref = self._reference(t)
+        out = self.ctrl.update(t, Sample(q, dq, F), ref)
+        self.pub_effort.publish(Float64MultiArray(data=[out.tau[0], out.tau[1]]))
+        self.compute.append(time.perf_counter() - c0)
+        self.samples += 1
+        stamp = runtime.stamp_of(k, self.scenario.control_rate)
+        frame = runtime.SENSOR_FRAME
+        self.pub_s.publish(runtime.vector3(stamp, frame, out.s))
+        self.pub_fd.publish(runtime.vector3(stamp, frame, out.F_d))
+        self.pub_dfs.publish(runtime.vector3(stamp, frame, out.dF_s))
+        self.pub_err.publish(runtime.vector3(stamp, frame, out.estimator_error))
+        self.pub_khat.publish(runtime.matrix2(out.K_hat))
+        self.pub_dk.publish(runtime.matrix2(out.D_k))
+
+    def _reference(self, t: float) -> Reference:
+        if self._override is not None:
+            if self._override_left > 0:
+                self._override_left -= 1
+                return self._override
+            self._override = None
+            self.get_logger().info("~/reference timed out: back to the reference profile")
+        return self.reference(t)
+
+    def on_shutdown(self) -> None:
+        s = {"samples": self.samples, "skipped": self.skipped,
+             "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time()}
+        print("sliding_force_controller summary: " + json.dumps(s), file=sys.stderr,
+              flush=True)
+
+
+def main(args: list[str] | None = None) -> int:
+    return runtime.run_node(ControllerNode, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

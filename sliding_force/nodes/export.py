@@ -1,0 +1,107 @@
+"""Generated files: node parameter YAML from a scenario, and docs/parameters.md.
+
+``sliding-force param export SCENARIO -o FILE`` and ``sliding-force param docs -o FILE``
+call these; tests check that the committed files equal their output.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from sliding_force.core import schema
+from sliding_force.core.scenario import Scenario, load_scenario
+from sliding_force.core.schema import CONTROLLER, PLANT
+from sliding_force.nodes.params import NODE_SPECS, TYPE_NAME, node_specs, to_ros
+
+NODES = (PLANT, CONTROLLER)
+
+
+def _nest(flat: dict[str, Any]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for name, value in flat.items():
+        d = out
+        *parents, leaf = name.split(".")
+        for p in parents:
+            d = d.setdefault(p, {})
+        d[leaf] = value
+    return out
+
+
+class _Dumper(yaml.SafeDumper):
+    """Block mappings, flow lists (``[1.0, 0.0]``), as ROS parameter files are written."""
+
+
+_Dumper.add_representer(
+    list, lambda d, v: d.represent_sequence("tag:yaml.org,2002:seq", v, flow_style=True))
+
+
+def params_document(values: dict[str, Any], node_values: dict[str, Any] | None = None
+                    ) -> dict[str, Any]:
+    """``{node: {ros__parameters: {...}}}`` for both nodes from validated scenario values;
+    ``node_values`` sets node-level parameters (mode, executor, paused, use_sim_time...)."""
+    node_values = node_values or {}
+    doc: dict[str, Any] = {}
+    for node in NODES:
+        flat: dict[str, Any] = {}
+        for spec in node_specs(node):
+            if spec.name in values:
+                flat[spec.name] = to_ros(spec, values[spec.name])
+            elif spec.name in node_values:
+                flat[spec.name] = node_values[spec.name]
+            else:
+                flat[spec.name] = to_ros(spec, spec.default)
+        for k, v in node_values.items():
+            if k not in flat and (k == "use_sim_time" or k not in {s.name for s in NODE_SPECS}):
+                flat[k] = v
+        doc[node] = {"ros__parameters": _nest(flat)}
+    return doc
+
+
+def params_yaml(scenario: Scenario, source: str = "", node_values: dict | None = None) -> str:
+    head = (f"# Node parameters for scenario '{scenario.name}'"
+            + (f" (generated from {source} by `sliding-force param export`; do not edit)"
+               if source else "") + "\n")
+    body = yaml.dump(params_document(scenario.values, node_values), Dumper=_Dumper,
+                     sort_keys=False, default_flow_style=False, width=100)
+    return head + body
+
+
+def export_scenario(path: str | Path) -> str:
+    """The parameter file text for a scenario file (path shown relative as given)."""
+    return params_yaml(load_scenario(path), f"config/scenarios/{Path(path).name}")
+
+
+def parameters_markdown() -> str:
+    """docs/parameters.md: every declared parameter of both nodes."""
+    lines = [
+        "# Node parameters",
+        "",
+        "Generated from `sliding_force.core.schema.SPECS` and `sliding_force.nodes.params."
+        "NODE_SPECS` by `sliding-force param docs -o docs/parameters.md`; do not edit.",
+        "",
+        "Dotted names are nested YAML under `ros__parameters` (e.g. `controller.Lambda` is "
+        "`controller: {Lambda: [...]}`). Types: 2x2 matrices are row-major double arrays of "
+        "4. Read-only parameters can only be set at start (`--params-file`, `-p`). "
+        "Nodes: P = `plant_sim`, C = `sliding_force_controller`.",
+        "",
+        "| name | type | unit | default | range | read-only | node | description |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for spec in (*schema.SPECS, *NODE_SPECS):
+        default = to_ros(spec, spec.default)
+        if isinstance(default, list):
+            default = "[" + ", ".join(f"{v:g}" if isinstance(v, float) else str(v)
+                                      for v in default) + "]"
+        elif isinstance(default, bool):
+            default = str(default).lower()
+        elif isinstance(default, float):
+            default = f"{default:g}"
+        nodes = "".join("P" if n == PLANT else "C" for n in NODES if n in spec.nodes)
+        desc = spec.description.replace("|", "\\|")
+        lines.append(f"| `{spec.name}` | {TYPE_NAME[spec.kind]} | {spec.unit} | {default} | "
+                     f"{spec.range_text().replace('|', '/')} | "
+                     f"{'yes' if spec.read_only else ''} | {nodes} | {desc} |")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,152 @@
+"""ROS parameters from ``core.schema``: declaration, reading, and validated live sets.
+
+Each :class:`ParamSpec` becomes one ROS parameter of the same dotted name (nested YAML under
+``ros__parameters``). Types: float → double, int → integer, bool, str → string,
+vec2 / mat2 → double array of length 2 / 4 (mat2 row-major), strlist → string array.
+:data:`NODE_SPECS` adds the node-level parameters (timing mode, executor, ...) that are not
+part of a scenario.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+    SetParametersResult,
+)
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from sliding_force.core import schema
+from sliding_force.core.schema import CONTROLLER, PLANT, ParamSpec
+
+NODE_SPECS: tuple[ParamSpec, ...] = (
+    ParamSpec("mode", "str", "realtime", "", "timing: realtime (wall-clock 1 kHz timer in the "
+              "plant) or lockstep (plant publishes /clock, advances when the effort arrived)",
+              choices=("realtime", "lockstep"), read_only=True),
+    ParamSpec("executor", "str", "events", "", "rclpy executor: events (EventsExecutor driven "
+              "by spin_once) or single (SingleThreadedExecutor)",
+              choices=("events", "single"), read_only=True),
+    ParamSpec("paused", "bool", False, "", "hold the model (no integration, no samples); the "
+              "loop starts when this is false and the controller is connected", nodes=(PLANT,)),
+    ParamSpec("reference_timeout_periods", "int", 100, "periods", "a ~/reference message "
+              "overrides the profile until this many samples pass without a new one",
+              min=1, nodes=(CONTROLLER,)),
+)
+NODE_BY_NAME = {s.name: s for s in NODE_SPECS}
+
+ROS_TYPE = {
+    "float": ParameterType.PARAMETER_DOUBLE, "int": ParameterType.PARAMETER_INTEGER,
+    "bool": ParameterType.PARAMETER_BOOL, "str": ParameterType.PARAMETER_STRING,
+    "vec2": ParameterType.PARAMETER_DOUBLE_ARRAY, "mat2": ParameterType.PARAMETER_DOUBLE_ARRAY,
+    "strlist": ParameterType.PARAMETER_STRING_ARRAY,
+}
+TYPE_NAME = {"float": "double", "int": "integer", "bool": "bool", "str": "string",
+             "vec2": "double[2]", "mat2": "double[4] (row-major 2x2)", "strlist": "string[2]"}
+
+
+def node_specs(node: str) -> list[ParamSpec]:
+    """Every parameter ``node`` declares: the scenario's, then the node-level ones."""
+    return schema.specs_for(node) + [s for s in NODE_SPECS if node in s.nodes]
+
+
+def to_ros(spec: ParamSpec, value: Any) -> Any:
+    """A normalised spec value as the Python value of its ROS parameter."""
+    if spec.kind in ("vec2", "mat2"):
+        return [float(v) for v in value]
+    if spec.kind == "strlist":
+        return [str(v) for v in value]
+    return value
+
+
+def from_ros(spec: ParamSpec, value: Any) -> Any:
+    """A ROS parameter value in the form ``spec.validate`` expects (raises ValueError)."""
+    if spec.kind == "mat2":
+        v = list(value)
+        if len(v) != 4:
+            raise ValueError(f"expected 4 numbers (row-major 2x2), got {len(v)}")
+        return [[v[0], v[1]], [v[2], v[3]]]
+    if spec.kind in ("vec2", "strlist"):
+        return list(value)
+    return value
+
+
+def descriptor(spec: ParamSpec) -> ParameterDescriptor:
+    """Description with unit, type, range (scalars) and read-only flag."""
+    unit = f" [{spec.unit}]" if spec.unit else ""
+    d = ParameterDescriptor(name=spec.name, type=ROS_TYPE[spec.kind], read_only=spec.read_only,
+                            description=f"{spec.description}{unit}")
+    rng = spec.range_text()
+    if rng:
+        d.additional_constraints = rng
+    if spec.kind == "float" and (spec.min is not None or spec.max is not None):
+        lo = -math.inf if spec.min is None else spec.min
+        hi = math.inf if spec.max is None else spec.max
+        d.floating_point_range = [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
+    elif spec.kind == "int" and (spec.min is not None or spec.max is not None):
+        lo = -(2**63) if spec.min is None else int(spec.min)
+        hi = 2**63 - 1 if spec.max is None else int(spec.max)
+        d.integer_range = [IntegerRange(from_value=lo, to_value=hi, step=0)]
+    return d
+
+
+def declare_all(node: Node, specs: list[ParamSpec]) -> dict[str, Any]:
+    """Declare ``specs`` on ``node`` (overrides from --params-file / -p apply) and return the
+    validated values by dotted name. Raises ValueError naming the parameter."""
+    values: dict[str, Any] = {}
+    for spec in specs:
+        node.declare_parameter(spec.name, to_ros(spec, spec.default), descriptor(spec))
+        raw = node.get_parameter(spec.name).value
+        try:
+            values[spec.name] = spec.validate(from_ros(spec, raw))
+        except ValueError as exc:
+            raise ValueError(f"parameter {spec.name}: {exc}") from None
+    return values
+
+
+Builder = Callable[[dict[str, Any], set[str]], Callable[[], None]]
+
+
+def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
+                    build: Builder) -> Callable[[list[Parameter]], SetParametersResult]:
+    """An ``add_on_set_parameters_callback`` callback.
+
+    Each new value is validated with its spec and overlaid on a copy of ``values``;
+    ``build(new_values, changed_names)`` must construct every affected model object (raising
+    ValueError/ScenarioError with the reason) and return a function that installs them. The
+    install runs, and ``values`` is updated, only if everything succeeded: a rejected set
+    changes nothing.
+    """
+    by_name = {s.name: s for s in specs}
+
+    def callback(params: list[Parameter]) -> SetParametersResult:
+        new = dict(values)
+        changed: set[str] = set()
+        for p in params:
+            spec = by_name.get(p.name)
+            if spec is None:  # e.g. use_sim_time: rclpy handles it
+                continue
+            try:
+                new[p.name] = spec.validate(from_ros(spec, p.value))
+            except (ValueError, TypeError) as exc:
+                return SetParametersResult(successful=False, reason=f"{p.name}: {exc}")
+            if new[p.name] != values[p.name]:
+                changed.add(p.name)
+        if not changed:
+            return SetParametersResult(successful=True)
+        try:
+            install = build(new, changed)
+        except ValueError as exc:
+            return SetParametersResult(successful=False, reason=str(exc))
+        install()
+        values.update(new)
+        node.get_logger().info("parameters changed: " + ", ".join(sorted(changed)))
+        return SetParametersResult(successful=True)
+
+    return callback

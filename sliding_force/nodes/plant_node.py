@@ -1,0 +1,259 @@
+"""``plant_sim``: the arm, F/T sensor and environment of a scenario, as a ROS 2 node.
+
+Publishes, once per control period and stamped with the model time of the sample:
+``/joint_states`` (JointState: position rad, velocity rad/s, effort N·m being applied),
+``/ft_sensor/wrench`` (WrenchStamped, frame ``ft_sensor``, measured force N) and the ground
+truth ``~/ground_truth/{wrench,deformation,deformation_rate,stiffness}``; in lockstep mode
+also ``/clock``. Subscribes ``/effort_controller/commands`` (Float64MultiArray, N·m per
+joint) and holds the last valid effort. See docs/nodes.md.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+import time
+from typing import Any
+
+from geometry_msgs.msg import WrenchStamped
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, UInt64
+
+from sliding_force.core import scenario as sc_mod
+from sliding_force.core import simulation
+from sliding_force.core.plant import Plant
+from sliding_force.core.schema import PLANT
+from sliding_force.core.sensor import Sensor
+from sliding_force.nodes import params, runtime
+from sliding_force.nodes.stats import percentiles
+
+EXIT_DIVERGED = 2
+
+
+class PlantNode(Node):
+    """Integrates the model one period per sample; all physics is in ``core``."""
+
+    def __init__(self) -> None:
+        super().__init__(PLANT)
+        self.specs = params.node_specs(PLANT)
+        self.values: dict[str, Any] = params.declare_all(self, self.specs)
+        self.scenario = sc_mod.build_scenario(sc_mod.validate_values(
+            {k: v for k, v in self.values.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
+        self.plant, _ = simulation.build_loop(self.scenario)
+        self.mode: str = self.values["mode"]
+        self.executor_kind: str = self.values["executor"]
+        self.add_on_set_parameters_callback(
+            params.on_set_callback(self, self.specs, self.values, self._rebuild))
+        if self.mode == "lockstep" and not self.get_parameter("use_sim_time").value:
+            self.set_parameters([Parameter("use_sim_time", value=True)])
+        self.finished: int | None = None
+        self.x = self.plant.initial_state()
+        self.k = 0
+        self.tau = (0.0, 0.0)
+        self.started = False
+        self.efforts = 0  # valid effort messages received
+        self.answered_at = 0  # value of self.efforts when the current sample was published
+        self.misses = 0
+        self.rejected = 0
+        self._last_warn = -math.inf
+        self._t_sample = 0.0
+        self._t_effort: float | None = None
+        self.latency: list[float] = []  # s, sample publish -> first effort after it
+        self.effort_period: list[float] = []  # s, between effort arrivals
+        self._wall0 = 0.0
+        names = self.values["arm.joint_names"]
+        self.joint_names = list(names)
+        q = runtime.PUB_QOS
+        self.pub_js = self.create_publisher(JointState, runtime.JOINT_STATES, q)
+        self.pub_wrench = self.create_publisher(WrenchStamped, runtime.WRENCH, q)
+        gt = "~/ground_truth/"
+        self.pub_gt_wrench = self.create_publisher(WrenchStamped, gt + "wrench", q)
+        self.pub_gt_xe = self.create_publisher(runtime.Vector3Stamped, gt + "deformation", q)
+        self.pub_gt_dxe = self.create_publisher(runtime.Vector3Stamped, gt + "deformation_rate",
+                                                q)
+        self.pub_gt_k = self.create_publisher(Float64MultiArray, gt + "stiffness", q)
+        self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", q)
+        self.pub_clock = (self.create_publisher(ClockMsg, runtime.CLOCK, q)
+                          if self.mode == "lockstep" else None)
+        self.create_subscription(Float64MultiArray, runtime.EFFORT, self._on_effort,
+                                 runtime.effort_qos(self.mode))
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(0.05, self._supervise, clock=self.steady)
+        self.tick_timer = None
+        self.get_logger().info(
+            f"mode={self.mode} executor={self.executor_kind} "
+            f"rate={self.scenario.control_rate:g} Hz "
+            f"duration={self.scenario.duration:g} s; waiting for the controller")
+
+    # -- parameters ---------------------------------------------------------------------
+    def _rebuild(self, new: dict[str, Any], changed: set[str]):
+        scen = sc_mod.build_scenario(sc_mod.validate_values(
+            {k: v for k, v in new.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
+        sensor = (Sensor(scen.sensor) if any(n.startswith("sensor.") for n in changed)
+                  else self.plant.sensor)
+        plant = Plant(self.plant.arm, sensor, scen.environment)
+
+        def install() -> None:
+            self.scenario, self.plant = scen, plant
+
+        return install
+
+    @property
+    def n_samples(self) -> int:
+        return int(round(self.scenario.duration * self.scenario.control_rate))
+
+    # -- callbacks ----------------------------------------------------------------------
+    def _on_effort(self, msg: Float64MultiArray) -> None:
+        data = msg.data
+        if len(data) != 2 or not all(math.isfinite(v) for v in data):
+            self.rejected += 1
+            now = time.monotonic()
+            if now - self._last_warn > 1.0:
+                self._last_warn = now
+                self.get_logger().warning(
+                    f"rejected effort command {list(data)!r}: expected 2 finite values (N·m); "
+                    f"{self.rejected} rejected so far")
+            return
+        now = time.perf_counter()
+        if self.started and self.efforts == self.answered_at:
+            self.latency.append(now - self._t_sample)
+        if self._t_effort is not None:
+            self.effort_period.append(now - self._t_effort)
+        self._t_effort = now
+        self.tau = (float(data[0]), float(data[1]))
+        self.efforts += 1
+        if self.mode == "realtime" and self.started and self.tick_timer is None:
+            self._start_ticks()  # the first answer arrived: periods start (no cold-start miss)
+        elif self.mode == "lockstep" and self.started and not self.values["paused"]:
+            self._step()
+
+    def _start_ticks(self) -> None:
+        self.tick_timer = self.create_timer(self.scenario.period, self._tick, clock=self.steady)
+
+    def _tick(self) -> None:
+        """Realtime: one wall-clock period has passed."""
+        if self.values["paused"] or self.finished is not None:
+            return
+        if self.efforts == self.answered_at:
+            self.misses += 1
+            self.pub_misses.publish(UInt64(data=self.misses))
+        self._step()
+
+    def _supervise(self) -> None:
+        """Slow steady-clock timer: start the loop, resume lockstep after a pause."""
+        if self.finished is not None:
+            return
+        if not self.started:
+            if self.values["paused"] or not self._controller_connected():
+                return
+            self.started = True
+            self._wall0 = time.perf_counter()
+            self.get_logger().info("controller connected: loop closed")
+            self._publish_sample()
+        elif (self.mode == "lockstep" and not self.values["paused"]
+              and self.efforts > self.answered_at):
+            self._step()
+        elif (self.mode == "realtime" and self.tick_timer is None
+              and time.perf_counter() - self._wall0 > 1.0):
+            self.get_logger().warning("no effort within 1 s of the first sample; starting "
+                                      "the realtime clock anyway")
+            self._start_ticks()
+
+    def _controller_connected(self) -> bool:
+        return (self.count_publishers(runtime.EFFORT) >= 1
+                and self.pub_js.get_subscription_count() >= 1
+                and self.pub_wrench.get_subscription_count() >= 1)
+
+    # -- one sample -----------------------------------------------------------------------
+    def _step(self) -> None:
+        """The effort answering sample k is held over [t_k, t_k+1]; then publish k+1."""
+        if self.finished is not None:
+            return
+        if self.k >= self.n_samples:
+            self.finished = 0
+            return
+        sc = self.scenario
+        self.x = self.plant.advance(self.x, self.tau, sc.period,
+                                    min(sc.integration_step, sc.period))
+        self.k += 1
+        self._publish_sample()
+
+    def _publish_sample(self) -> None:
+        sc, x = self.scenario, self.x
+        F = self.plant.contact_force(x)
+        reason = simulation.check_bounds(x, F, sc, self.plant)
+        t = self.k * sc.period
+        if reason:
+            self.get_logger().error(
+                f"model diverged at t={t:.6f} s: {reason}; state q=({x[0]:.6g}, {x[1]:.6g}) rad "
+                f"dq=({x[2]:.6g}, {x[3]:.6g}) rad/s x_e=({x[4]:.6g}, {x[5]:.6g}) m "
+                f"dx_e=({x[6]:.6g}, {x[7]:.6g}) m/s F=({F[0]:.6g}, {F[1]:.6g}) N")
+            self.finished = EXIT_DIVERGED
+            return
+        Fm = self.plant.sensor.measure(F)
+        stamp = runtime.stamp_of(self.k, sc.control_rate)
+        if self.pub_clock is not None:
+            self.pub_clock.publish(ClockMsg(clock=stamp))
+        js = JointState()
+        js.header.stamp = stamp
+        js.name = self.joint_names
+        js.position = [x[0], x[1]]
+        js.velocity = [x[2], x[3]]
+        js.effort = [self.tau[0], self.tau[1]]
+        w = WrenchStamped()
+        w.header.stamp = stamp
+        w.header.frame_id = runtime.SENSOR_FRAME
+        w.wrench.force.x, w.wrench.force.y = Fm[0], Fm[1]
+        self.answered_at = self.efforts
+        self._t_sample = time.perf_counter()
+        self.pub_js.publish(js)
+        self.pub_wrench.publish(w)
+        # the controller has its sample: the ground truth follows
+        gt = WrenchStamped()
+        gt.header = w.header
+        gt.wrench.force.x, gt.wrench.force.y = F[0], F[1]
+        self.pub_gt_wrench.publish(gt)
+        self.pub_gt_xe.publish(runtime.vector3(stamp, "environment", (x[4], x[5])))
+        self.pub_gt_dxe.publish(runtime.vector3(stamp, "environment", (x[6], x[7])))
+        self.pub_gt_k.publish(runtime.matrix2(sc.environment.stiffness.matrix_at((x[4], x[5]))))
+
+    # -- end ------------------------------------------------------------------------------
+    def summary(self) -> dict[str, Any]:
+        T = self.scenario.period
+        wall = time.perf_counter() - self._wall0 if self.started else 0.0
+        model = self.k * T
+        jitter = [abs(p - T) for p in self.effort_period]
+        return {
+            "mode": self.mode, "executor": self.executor_kind, "samples": self.k + 1,
+            "model_time_s": model, "wall_time_s": wall,
+            "realtime_factor": model / wall if wall > 0 else None,
+            "deadline_misses": self.misses if self.mode == "realtime" else None,
+            "deadline_met_pct": (100.0 * (1.0 - self.misses / self.k)
+                                 if self.mode == "realtime" and self.k else None),
+            "rejected_commands": self.rejected, "cpu_s": time.process_time(),
+            "latency_us": percentiles(self.latency, 1e6),
+            "effort_period_jitter_us": percentiles(jitter, 1e6),
+        }
+
+    def on_shutdown(self) -> None:
+        if self.finished is not None and not runtime.flush_publishers(self):
+            self.get_logger().warning("some subscribers did not acknowledge the last samples")
+        s = self.summary()
+        print("plant_sim summary: " + json.dumps(s), file=sys.stderr, flush=True)
+        if self.mode == "realtime" and self.k:
+            self.get_logger().info(
+                f"{self.misses} deadline misses in {self.k} periods "
+                f"({s['deadline_met_pct']:.2f} % on time)")
+
+
+def main(args: list[str] | None = None) -> int:
+    return runtime.run_node(PlantNode, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,40 @@
+"""A node that dies mid-run: `run` stops the other, names the dead one, exits non-zero."""
+
+from __future__ import annotations
+
+import os
+import signal
+import time
+from pathlib import Path
+
+from ros_helpers import EXAMPLE1, alive, children, kill_all, next_domain, start_cli, wait_for_line
+
+
+def _cmdline(pid: int) -> str:
+    return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+
+
+def test_killed_controller_stops_the_run():
+    d = next_domain()
+    run = start_cli(d, "run", "--scenario", str(EXAMPLE1), "--duration", "120",
+                    "--mode", "lockstep")
+    kids: list[int] = []
+    try:
+        wait_for_line(run.stderr, "loop closed", 30)
+        kids = children(run.pid)
+        ctrl = [p for p in kids if "controller_node" in _cmdline(p)]
+        assert len(ctrl) == 1 and len(kids) == 2
+        time.sleep(0.5)
+        os.kill(ctrl[0], signal.SIGKILL)
+        out, err = run.communicate(timeout=30)
+        assert run.returncode == 1
+        assert "run: sliding_force_controller died (killed by SIGKILL)" in err, err
+        assert "its last output" in err
+        assert "Traceback" not in err
+        assert out == ""  # no metrics for a failed run
+        time.sleep(0.5)
+        assert not [p for p in kids if alive(p)], "orphan node processes"
+    finally:
+        if run.poll() is None:
+            run.kill()
+        kill_all(kids)

@@ -1,0 +1,69 @@
+"""Installed layout (colcon build from the venv's colcon) and generated files up to date."""
+
+from __future__ import annotations
+
+import py_compile
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from sliding_force.nodes.export import export_scenario, parameters_markdown
+
+ROOT = Path(__file__).resolve().parents[1]
+COLCON = Path(sys.prefix) / "bin" / "colcon"
+PACKAGE_FILES = ("setup.py", "setup.cfg", "package.xml", "resource", "sliding_force", "config",
+                 "launch", "README.md")
+
+
+@pytest.mark.parametrize("name", ["example1", "example2"])
+def test_node_parameter_files_match_the_generator(name):
+    committed = (ROOT / "config" / f"{name}.yaml").read_text()
+    generated = export_scenario(ROOT / "config" / "scenarios" / f"{name}.yaml")
+    assert committed == generated, (f"config/{name}.yaml is stale: run `sliding-force param "
+                                    f"export config/scenarios/{name}.yaml -o config/{name}.yaml`")
+
+
+def test_parameters_doc_is_up_to_date():
+    assert (ROOT / "docs" / "parameters.md").read_text() == parameters_markdown(), (
+        "docs/parameters.md is stale: run `sliding-force param docs -o docs/parameters.md`")
+
+
+def test_launch_file_compiles(tmp_path):
+    py_compile.compile(str(ROOT / "launch" / "sliding_force.launch.py"),
+                       cfile=str(tmp_path / "launch.pyc"), doraise=True)
+
+
+def test_colcon_build_installs_an_ament_python_package(tmp_path):
+    if not COLCON.exists():
+        pytest.skip("colcon not installed in this environment")
+    src = tmp_path / "ws" / "src" / "sliding_force"
+    src.mkdir(parents=True)
+    ignore = shutil.ignore_patterns("__pycache__", "*.egg-info")
+    for name in PACKAGE_FILES:
+        p = ROOT / name
+        if p.is_dir():
+            shutil.copytree(p, src / name, ignore=ignore)
+        elif p.exists():
+            shutil.copy2(p, src / name)
+    from colcon_core.package_identification import (
+        get_package_identification_extensions,
+        identify,
+    )
+
+    desc = identify(get_package_identification_extensions(), str(src))
+    assert (desc.type, desc.name) == ("ros.ament_python", "sliding_force")
+    ws = tmp_path / "ws"
+    r = subprocess.run([str(COLCON), "build"], cwd=ws, capture_output=True, text=True,
+                       timeout=180)
+    assert r.returncode == 0, r.stdout + r.stderr
+    inst = ws / "install" / "sliding_force"
+    for rel in ("lib/sliding_force/plant_sim", "lib/sliding_force/sliding_force_controller",
+                "share/ament_index/resource_index/packages/sliding_force",
+                "share/sliding_force/package.xml", "share/sliding_force/config/example1.yaml",
+                "share/sliding_force/config/example2.yaml",
+                "share/sliding_force/config/scenarios/example1.yaml",
+                "share/sliding_force/launch/sliding_force.launch.py"):
+        assert (inst / rel).exists(), rel
