@@ -16,14 +16,13 @@ from typing import Any
 
 import numpy as np
 import yaml
-from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String
+from std_msgs.msg import Float64MultiArray, String
 
 from sliding_force.core.scenario import Scenario, build_scenario, validate_values
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.core.simulation import COLUMNS, SimResult
+from sliding_force.messages import matrix2, stamp_ns, vector3, wrench
 
 from .errors import BagTruncatedWarning
 from .reader import BagError, read_messages
@@ -58,27 +57,6 @@ SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
 FRAME = "ft_sensor"
 
 
-def _stamp(ns: int) -> Time:
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
-def _vec(cls: type, stamp: Time, frame: str, x: float, y: float) -> Any:
-    m = cls()
-    m.header.stamp = stamp
-    m.header.frame_id = frame
-    target = m.wrench.force if cls is WrenchStamped else m.vector
-    target.x, target.y = float(x), float(y)
-    return m
-
-
-def _mat(values: Iterable[float]) -> Float64MultiArray:
-    m = Float64MultiArray()
-    m.layout.dim = [MultiArrayDimension(label="rows", size=2, stride=4),
-                    MultiArrayDimension(label="cols", size=2, stride=2)]
-    m.data = [float(v) for v in values]
-    return m
-
-
 def scenario_message(scenario: Scenario) -> String:
     doc = {"name": scenario.name, "claims": scenario.claims,
            "values": {k: list(v) if isinstance(v, tuple) else v
@@ -99,7 +77,7 @@ def write_result_bag(result: SimResult, path: str | Path) -> Path:
         prev_tau = (0.0, 0.0)
         for k in range(len(result.data)):
             ns = round(float(col["t"][k]) * 1e9)
-            st = _stamp(ns)
+            st = stamp_ns(ns)
 
             row = {c: float(col[c][k]) for c in COLUMNS}
             v = row.__getitem__
@@ -110,26 +88,26 @@ def write_result_bag(result: SimResult, path: str | Path) -> Path:
             js.velocity = [v("dq_1"), v("dq_2")]
             js.effort = list(prev_tau)
             bag.write("/joint_states", js, ns)
-            bag.write("/ft_sensor/wrench", _vec(WrenchStamped, st, FRAME, v("Fm_x"), v("Fm_y")),
+            bag.write("/ft_sensor/wrench", wrench(st, FRAME, (v("Fm_x"), v("Fm_y"))),
                       ns)
             bag.write(f"{P}/ground_truth/wrench",
-                      _vec(WrenchStamped, st, FRAME, v("F_x"), v("F_y")), ns)
+                      wrench(st, FRAME, (v("F_x"), v("F_y"))), ns)
             bag.write(f"{P}/ground_truth/deformation",
-                      _vec(Vector3Stamped, st, "environment", v("xe_x"), v("xe_y")), ns)
+                      vector3(st, "environment", (v("xe_x"), v("xe_y"))), ns)
             bag.write(f"{P}/ground_truth/deformation_rate",
-                      _vec(Vector3Stamped, st, "environment", v("dxe_x"), v("dxe_y")), ns)
+                      vector3(st, "environment", (v("dxe_x"), v("dxe_y"))), ns)
             bag.write(f"{P}/ground_truth/stiffness",
-                      _mat(v(c) for c in ("K_11", "K_12", "K_21", "K_22")), ns)
+                      matrix2(v(c) for c in ("K_11", "K_12", "K_21", "K_22")), ns)
             tau = [v("tau_1"), v("tau_2")]
             bag.write("/effort_controller/commands", Float64MultiArray(data=tau), ns)
             for topic, cols in ((f"{C}/state/desired_force", ("Fd_x", "Fd_y")),
                                 (f"{C}/state/sliding_surface", ("s_x", "s_y")),
                                 (f"{C}/state/estimator_error", ("e_x", "e_y"))):
-                bag.write(topic, _vec(Vector3Stamped, st, FRAME, v(cols[0]), v(cols[1])), ns)
+                bag.write(topic, vector3(st, FRAME, (v(cols[0]), v(cols[1]))), ns)
             bag.write(f"{C}/state/stiffness_estimate",
-                      _mat(v(c) for c in ("Khat_11", "Khat_12", "Khat_21", "Khat_22")), ns)
+                      matrix2(v(c) for c in ("Khat_11", "Khat_12", "Khat_21", "Khat_22")), ns)
             bag.write(f"{C}/state/uncertainty_bound",
-                      _mat(v(c) for c in ("Dk_11", "Dk_12", "Dk_21", "Dk_22")), ns)
+                      matrix2(v(c) for c in ("Dk_11", "Dk_12", "Dk_21", "Dk_22")), ns)
             prev_tau = tuple(tau)
     return Path(path)
 
@@ -144,39 +122,16 @@ def _payload(key: str, msg: Any) -> tuple[float, ...]:
     return tuple(msg.data)
 
 
-def load_run(path: str | Path) -> tuple[np.ndarray, Scenario | None]:
-    """(rows in COLUMNS order, the scenario if the bag carries it) from a suite bag.
+def assemble(stamped: dict[str, dict[int, tuple[float, ...]]],
+             ordered: dict[str, list[tuple[float, ...]]]) -> np.ndarray:
+    """Rows in COLUMNS order from messages grouped by SUITE key.
 
-    Stamped topics are matched by header stamp; the unstamped Float64MultiArray topics by
-    order, the k-th message belonging to the k-th sample (the nodes publish one per sample).
-    Columns of topics missing from the bag are NaN; a bag without joint states or wrench
-    is refused with a BagError.
+    ``stamped[key]`` maps a header stamp (ns) to the payload; ``ordered[key]`` lists the
+    payloads of the unstamped (Float64MultiArray) topics, the k-th belonging to the k-th
+    sample (the nodes publish one per sample, in order). The samples are those of the true
+    force (or, without ground truth, the sensor or joint states); missing values are NaN.
     """
-    stamped: dict[str, dict[int, tuple[float, ...]]] = {}
-    ordered: dict[str, list[tuple[float, ...]]] = {}
-    scenario_doc: dict[str, Any] | None = None
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", BagTruncatedWarning)
-        messages = list(read_messages(path, topics=[SCENARIO_TOPIC, *SUITE]))
-    truncated = [w for w in caught if issubclass(w.category, BagTruncatedWarning)]
-    if truncated and not messages:
-        why = truncated[0].message
-        raise BagError(Path(path), f"truncated, no complete chunk to read ({why}); "
-                       "try `sliding-force bag repair`")
-    for m in messages:
-        if m.topic == SCENARIO_TOPIC:
-            scenario_doc = yaml.safe_load(m.message.data)
-            continue
-        _, key, is_stamped, _ = SUITE[m.topic]
-        if is_stamped:
-            s = m.message.header.stamp
-            ns = s.sec * 1_000_000_000 + s.nanosec
-            stamped.setdefault(key, {})[ns] = _payload(key, m.message)
-        else:
-            ordered.setdefault(key, []).append(_payload(key, m.message))
-    if "js" not in stamped and "F" not in stamped and "Fm" not in stamped:
-        raise BagError(Path(path), "no /joint_states or wrench messages: not a sliding_force bag")
-    base = stamped.get("F") or stamped.get("Fm") or stamped["js"]
+    base = stamped.get("F") or stamped.get("Fm") or stamped.get("js") or {}
     times = sorted(base)
     n = len(times)
     data = np.full((n, len(COLUMNS)), math.nan)
@@ -188,15 +143,49 @@ def load_run(path: str | Path) -> tuple[np.ndarray, Scenario | None]:
             for i, t in enumerate(times):
                 if t in src:
                     data[i, idx] = src[t]
-        elif key in ordered:
+        elif key in ordered and ordered[key]:
             seq = ordered[key][:n]
             data[: len(seq), idx] = np.array(seq, dtype=float)
-    if "Fm" in stamped and "F" not in stamped:  # no ground truth recorded: use the sensor
-        data[:, COLUMNS.index("F_x")] = data[:, COLUMNS.index("Fm_x")]
-        data[:, COLUMNS.index("F_y")] = data[:, COLUMNS.index("Fm_y")]
+    if "F" not in stamped and "Fm" in stamped:  # no ground truth: the sensor's force
+        for ax in "xy":
+            data[:, COLUMNS.index(f"F_{ax}")] = data[:, COLUMNS.index(f"Fm_{ax}")]
+    return data
+
+
+def group(records: Iterable[tuple[str, Any]]) -> tuple[dict, dict]:
+    """(stamped, ordered) payloads per SUITE key from (topic, decoded message) pairs."""
+    stamped: dict[str, dict[int, tuple[float, ...]]] = {}
+    ordered: dict[str, list[tuple[float, ...]]] = {}
+    for topic, msg in records:
+        _, key, is_stamped, _ = SUITE[topic]
+        if is_stamped:
+            s = msg.header.stamp
+            stamped.setdefault(key, {})[s.sec * 1_000_000_000 + s.nanosec] = _payload(key, msg)
+        else:
+            ordered.setdefault(key, []).append(_payload(key, msg))
+    return stamped, ordered
+
+
+def load_run(path: str | Path) -> tuple[np.ndarray, Scenario | None]:
+    """(rows in COLUMNS order, the scenario if the bag carries it) from a suite bag; a bag
+    without joint states or wrench is refused with a BagError."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", BagTruncatedWarning)
+        messages = list(read_messages(path, topics=[SCENARIO_TOPIC, *SUITE]))
+    truncated = [w for w in caught if issubclass(w.category, BagTruncatedWarning)]
+    if truncated and not messages:
+        why = truncated[0].message
+        raise BagError(Path(path), f"truncated, no complete chunk to read ({why}); "
+                       "try `sliding-force bag repair`")
+    docs = [yaml.safe_load(m.message.data) for m in messages if m.topic == SCENARIO_TOPIC]
+    stamped, ordered = group((m.topic, m.message) for m in messages
+                             if m.topic != SCENARIO_TOPIC)
+    if not ({"js", "F", "Fm"} & set(stamped)):
+        raise BagError(Path(path), "no /joint_states or wrench messages: not a sliding_force bag")
     scenario = None
-    if scenario_doc is not None:
-        values = validate_values(scenario_doc.get("values") or {}, f"{path}:{SCENARIO_TOPIC}")
-        scenario = build_scenario(values, scenario_doc.get("name", "bag"), str(path),
-                                  claims=scenario_doc.get("claims") or {})
-    return data, scenario
+    if docs:
+        doc = docs[-1]
+        values = validate_values(doc.get("values") or {}, f"{path}:{SCENARIO_TOPIC}")
+        scenario = build_scenario(values, doc.get("name", "bag"), str(path),
+                                  claims=doc.get("claims") or {})
+    return assemble(stamped, ordered), scenario

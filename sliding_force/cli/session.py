@@ -46,7 +46,7 @@ class Session:
         result = None
         try:
             if self.record:
-                recorder = open_recorder(self.record)
+                recorder = open_recorder(self.record, self.scenario)
                 _err(f"run: recording to {self.record}" if recorder else
                      "run: recording unavailable (sliding_force.bag.writer not importable)")
             monitor = Monitor(self.scenario.control_rate, recorder, self.full)

@@ -16,7 +16,7 @@ import sys
 import time
 from typing import Any
 
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -73,8 +73,8 @@ class PlantNode(Node):
         self.pub_wrench = self.create_publisher(WrenchStamped, runtime.WRENCH, q)
         gt = "~/ground_truth/"
         self.pub_gt_wrench = self.create_publisher(WrenchStamped, gt + "wrench", q)
-        self.pub_gt_xe = self.create_publisher(runtime.Vector3Stamped, gt + "deformation", q)
-        self.pub_gt_dxe = self.create_publisher(runtime.Vector3Stamped, gt + "deformation_rate",
+        self.pub_gt_xe = self.create_publisher(Vector3Stamped, gt + "deformation", q)
+        self.pub_gt_dxe = self.create_publisher(Vector3Stamped, gt + "deformation_rate",
                                                 q)
         self.pub_gt_k = self.create_publisher(Float64MultiArray, gt + "stiffness", q)
         self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", q)

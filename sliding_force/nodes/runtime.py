@@ -10,16 +10,16 @@ from __future__ import annotations
 import signal
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 
 import rclpy
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Vector3Stamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
-from std_msgs.msg import Float64MultiArray, MultiArrayDimension
+
+from sliding_force.messages import matrix2, vector3  # noqa: F401 - re-exported for the nodes
 
 JOINT_STATES = "/joint_states"
 WRENCH = "/ft_sensor/wrench"
@@ -61,21 +61,8 @@ def sample_index(stamp: Time, rate: float) -> int:
     return round((stamp.sec + stamp.nanosec * 1.0e-9) * rate)
 
 
-def vector3(stamp: Time, frame: str, v: Sequence[float]) -> Vector3Stamped:
-    msg = Vector3Stamped()
-    msg.header.stamp = stamp
-    msg.header.frame_id = frame
-    msg.vector.x, msg.vector.y = float(v[0]), float(v[1])
-    return msg
 
 
-def matrix2(m: Sequence[float]) -> Float64MultiArray:
-    """A row-major 2x2 matrix as Float64MultiArray (layout rows x cols)."""
-    msg = Float64MultiArray()
-    msg.layout.dim = [MultiArrayDimension(label="rows", size=2, stride=4),
-                      MultiArrayDimension(label="cols", size=2, stride=2)]
-    msg.data = [float(x) for x in m]
-    return msg
 
 
 def flush_publishers(node: Node, budget: float = 5.0) -> bool:
