@@ -88,8 +88,13 @@ def test_sigkilled_recorder_leaves_a_readable_bag_that_repair_mends(
     domain = next_domain()
     bag = tmp_path / "killed"
     rec = _record(domain, bag)
-    play = start_cli(domain, "replay", str(three_seconds), "--wait", "5")
-    time.sleep(4.0)  # a second or two into the replay
+    play = start_cli(domain, "replay", str(three_seconds), "--wait", "5", "--rate", "0.5")
+    mcap = bag / "killed_0.mcap"
+    deadline = time.monotonic() + 30.0
+    # Kill once the recorder has flushed some chunks (it flushes every second), mid-replay.
+    while time.monotonic() < deadline and (not mcap.exists() or mcap.stat().st_size < 200_000):
+        time.sleep(0.1)
+    assert play.poll() is None, "the replay ended before the recorder was killed"
     rec.send_signal(signal.SIGKILL)
     rec.communicate(timeout=10)
     play.communicate(timeout=60)
