@@ -94,6 +94,16 @@ sliding_force_controller:
       frequency_hz: 0.5
     simulation:
       control_rate: 1000.0
+    safety:
+      max_effort: [1000000.0, 1000000.0]
+      max_effort_rate: [1000000.0, 1000000.0]
+      timeout_periods: 5
+      safe_mode: hold_decay
+      hold_time: 0.005
+      decay_time: 0.02
+      blend_time: 0.05
+      max_force: 10000.0
+      max_joint_speed: 100.0
     mode: realtime
     executor: events
     reference_timeout_periods: 100

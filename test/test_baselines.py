@@ -34,7 +34,7 @@ def _final(res, col: str) -> float:
 def test_sliding_type_is_the_unchanged_law():
     sc = load_scenario(EX1, {"simulation.duration": 3.0})
     assert sc.controller_type == "sliding"
-    assert isinstance(build_loop(sc)[1], SlidingForceController)
+    assert isinstance(build_loop(sc)[1].inner, SlidingForceController)
     a = simulate(sc)
     b = simulate(load_scenario(EX1, {"simulation.duration": 3.0, "controller.type": "sliding"}))
     assert (a.data == b.data).all()

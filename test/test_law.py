@@ -77,11 +77,11 @@ def test_vdot_below_eq19_bound_under_example2_uncertainty() -> None:
 def test_paper_bound_is_not_a_bound_with_mixed_signs() -> None:
     """ERRATA 3: |a_1| + |a_2| under-estimates the uncertainty when signs mix."""
     sc = scenario(**EXAMPLE2, controller__bound="paper")
-    _, ctrl = build_loop(sc)
+    law = build_loop(sc)[1].inner
     cx, kx = (0.4, -0.5), (30.0, -80.0)
-    paper = ctrl._uncertainty_bound(cx, kx, sc.controller.D_k)
-    ctrl.params = scenario(**EXAMPLE2).controller
-    true = ctrl._uncertainty_bound(cx, kx, sc.controller.D_k)
+    paper = law._uncertainty_bound(cx, kx, sc.controller.D_k)
+    law.params = scenario(**EXAMPLE2).controller
+    true = law._uncertainty_bound(cx, kx, sc.controller.D_k)
     assert true[0] > paper[0] and true[1] > paper[1]
 
 

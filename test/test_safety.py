@@ -70,3 +70,51 @@ def test_bad_safety_parameters_are_refused() -> None:
         SafetyParams(safe_mode="explode")
     with pytest.raises(ValueError, match="effort limits"):
         SafetyParams(max_effort=(0.0, 1.0))
+
+
+def test_simulate_applies_the_effort_limits_last() -> None:
+    import numpy as np
+
+    from helpers import SCENARIOS
+    from sliding_force.core.scenario import load_scenario
+    from sliding_force.core.simulation import simulate
+
+    sc = load_scenario(SCENARIOS / "example1.yaml",
+                       {"safety.max_effort": [6.0, 6.0], "safety.max_effort_rate": [0.5, 0.5],
+                        "simulation.duration": 2.0})
+    r = simulate(sc)
+    tau = r.data[:, 13:15]
+    assert np.abs(tau).max() <= 6.0 + 1e-12
+    assert np.abs(np.diff(tau, axis=0)).max() <= 0.5 + 1e-12
+    free = simulate(load_scenario(SCENARIOS / "example1.yaml", {"simulation.duration": 2.0}))
+    assert np.abs(free.data[:, 13:15]).max() > 6.0  # the limits did bind
+
+
+def test_live_gain_change_is_blended_without_a_jump() -> None:
+    """A Λ step through SafeController.set_params moves the effort no more per period than
+    the same change spread over blend_time does."""
+    from helpers import SCENARIOS
+    from sliding_force.core.law import Sample
+    from sliding_force.core.scenario import load_scenario
+    from sliding_force.core.simulation import build_loop
+
+    sc = load_scenario(SCENARIOS / "example1.yaml", {"safety.blend_time": 0.05})
+    plant, ctrl = build_loop(sc)
+    x = plant.initial_state()
+    taus = []
+    for k in range(3000):
+        t = k * sc.period
+        if k == 2000:
+            from dataclasses import replace
+
+            ctrl.set_params(replace(sc.controller, lam=(6.0, 6.0)))
+        F = plant.contact_force(x)
+        out = ctrl.update(t, Sample((x[0], x[1]), (x[2], x[3]), F), sc.reference(t))
+        taus.append(out.tau)
+        x = plant.advance(x, out.tau, sc.period, sc.integration_step)
+    assert ctrl.inner.params.lam == (6.0, 6.0)  # reached after the blend
+    steps = [max(abs(a - b) for a, b in zip(p, q, strict=True))
+             for p, q in zip(taus[1990:2100], taus[1991:2101], strict=True)]
+    before = [max(abs(a - b) for a, b in zip(p, q, strict=True))
+              for p, q in zip(taus[1900:1999], taus[1901:2000], strict=True)]
+    assert max(steps) < 5 * max(before) + 1e-3

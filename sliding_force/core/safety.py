@@ -26,15 +26,15 @@ class SafetyParams:
     blend_time: s; max_force (N) and max_joint_speed (rad/s): beyond them an input is
     physically impossible."""
 
-    max_effort: Vec2 = (math.inf, math.inf)
-    max_effort_rate: Vec2 = (math.inf, math.inf)
+    max_effort: Vec2 = (1.0e6, 1.0e6)
+    max_effort_rate: Vec2 = (1.0e6, 1.0e6)
     timeout_periods: int = 5
     safe_mode: str = "hold_decay"
     hold_time: float = 0.005
     decay_time: float = 0.02
     blend_time: float = 0.05
     max_force: float = 1.0e4
-    max_joint_speed: float = 50.0
+    max_joint_speed: float = 100.0
 
     def __post_init__(self) -> None:
         if min(self.max_effort) <= 0 or min(self.max_effort_rate) <= 0:
@@ -152,3 +152,55 @@ class GainBlender:
     @property
     def active(self) -> bool:
         return self.left > 0.0
+
+
+class SafeController:
+    """A force law behind the safety pipeline: its live gain changes are blended over
+    ``blend_time`` and its effort passes the saturation and rate limit last. Everything
+    else (``law``, ``estimator``, ``force_rate``, ...) is the wrapped law's."""
+
+    def __init__(self, law: Any, params: SafetyParams, period: float) -> None:
+        self.inner = law
+        self.safety = params
+        self.period = period
+        self.limiter = EffortLimiter(params, period)
+        self.blender = GainBlender(law.params)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.inner, name)
+
+    def set_params(self, params: Any) -> None:
+        """New law parameters, reached gradually (``safety.blend_time``)."""
+        if type(params) is not type(self.inner.params):
+            self.inner.set_params(params)
+            self.blender = GainBlender(params)
+            return
+        self.blender.start(params, self.safety.blend_time)
+        self.inner.set_params(self.blender.value(0.0))
+
+    def set_safety(self, params: SafetyParams) -> None:
+        self.safety = params
+        self.limiter.params = params
+
+    def update(self, t: float, sample: Any, ref: Any) -> Any:
+        if self.blender.active:
+            self.inner.set_params(self.blender.value(self.period))
+        out = self.inner.update(t, sample, ref)
+        tau = self.limiter(out.tau)
+        return out if tau == out.tau else replace(out, tau=tau)
+
+    def hold(self, tau: Vec2) -> None:
+        """Tell the limiter what was sent outside ``update`` (a safe effort)."""
+        self.limiter.last = tau
+
+    def restart_filters(self) -> None:
+        """Forget the last sample of the derivative filters (after a gap in the input), so
+        the first Ḟ_s after it is not a difference across the gap."""
+        for name in ("force_rate", "env_accel"):
+            f = getattr(self.inner, name, None)
+            if f is not None:
+                f.reset()
+
+    def reset(self) -> None:
+        self.inner.reset()
+        self.limiter.last = (0.0, 0.0)

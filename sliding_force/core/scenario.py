@@ -20,6 +20,7 @@ from .environment import Environment, LinearStiffness, SaturatingStiffness
 from .estimator import EstimatorParams
 from .law import SlidingParams
 from .reference import ReferenceProfile
+from .safety import SafetyParams
 from .schema import BY_NAME, SECTIONS, defaults
 from .sensor import SensorParams
 
@@ -77,6 +78,7 @@ class Scenario:
     controller_type: str = "sliding"
     pi: PIParams = field(default_factory=PIParams)
     admittance: AdmittanceParams = field(default_factory=AdmittanceParams)
+    safety: SafetyParams = field(default_factory=SafetyParams)
 
     @property
     def period(self) -> float:
@@ -198,7 +200,12 @@ def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = 
         controller_type=values["controller.type"],
         pi=_section(where, "pi", lambda: build_pi(values)),
         admittance=_section(where, "admittance", lambda: build_admittance(values)),
+        safety=_section(where, "safety", lambda: build_safety(values)),
     )
+
+
+def build_safety(v: dict[str, Any]) -> SafetyParams:
+    return SafetyParams(**{s.key: v[s.name] for s in BY_NAME.values() if s.section == "safety"})
 
 
 def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> Scenario:

@@ -242,6 +242,56 @@ SPECS: tuple[ParamSpec, ...] = (
        nodes=(PLANT,), **POS),
     _p("limits.max_force", "float", 1.0e5, "N", "divergence bound on |F_s|", nodes=(PLANT,),
        **POS),
+    # safety (controller side, core/safety.py, docs/reliability.md)
+    _p("safety.max_effort", "vec2", (1.0e6, 1.0e6), "N·m", "per-joint effort saturation, "
+       "applied last (1e6: none)", nodes=(CONTROLLER,), **POS),
+    _p("safety.max_effort_rate", "vec2", (1.0e6, 1.0e6), "N·m/ms", "per-joint effort rate "
+       "limit, applied last (1e6: none)", nodes=(CONTROLLER,), **POS),
+    _p("safety.timeout_periods", "int", 5, "periods", "an input not refreshed for this many "
+       "periods is stale: the effort goes safe", nodes=(CONTROLLER,), min=1),
+    _p("safety.safe_mode", "str", "hold_decay", "", "effort while an input is stale: zero, or "
+       "the last effort held for hold_time then decayed", choices=("zero", "hold_decay"),
+       nodes=(CONTROLLER,)),
+    _p("safety.hold_time", "float", 0.005, "s", "hold of the last effort before the decay",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("safety.decay_time", "float", 0.02, "s", "time constant of the decay to zero",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("safety.blend_time", "float", 0.05, "s", "live gain changes and the return from safe "
+       "are blended over this time (0: at once)", nodes=(CONTROLLER,), **NONNEG),
+    _p("safety.max_force", "float", 1.0e4, "N", "a wrench beyond this is physically impossible: "
+       "the sample is dropped", nodes=(CONTROLLER,), **POS),
+    _p("safety.max_joint_speed", "float", 100.0, "rad/s", "a joint speed beyond this is "
+       "physically impossible: the sample is dropped", nodes=(CONTROLLER,), **POS),
+    # fault injection (plant side, core/faults.py, docs/reliability.md): a start time < 0
+    # turns that fault off (default -1); intervals are [start, start + duration) of model time
+    _p("fault.dropout_start", "float", -1.0, "s", "sensor dropout: no joint state or wrench "
+       "published from this model time (< 0: off)", nodes=(PLANT,), min=-1.0),
+    _p("fault.dropout_duration", "float", 0.1, "s", "length of the sensor dropout",
+       nodes=(PLANT,), **NONNEG),
+    _p("fault.noise_start", "float", -1.0, "s", "noise burst: extra Gaussian noise on the "
+       "wrench from this model time (< 0: off)", nodes=(PLANT,), min=-1.0),
+    _p("fault.noise_duration", "float", 0.1, "s", "length of the noise burst", nodes=(PLANT,),
+       **NONNEG),
+    _p("fault.noise_std", "float", 1.0, "N", "standard deviation of the burst noise, per axis",
+       nodes=(PLANT,), **NONNEG),
+    _p("fault.noise_seed", "int", 1, "", "seed of the burst noise generator", nodes=(PLANT,)),
+    _p("fault.delay_start", "float", -1.0, "s", "sensor delay: joint state and wrench "
+       "published delay_periods late from this model time (< 0: off)", nodes=(PLANT,),
+       min=-1.0),
+    _p("fault.delay_duration", "float", 1.0, "s", "length of the sensor delay", nodes=(PLANT,),
+       **NONNEG),
+    _p("fault.delay_periods", "int", 10, "periods", "sensor delay d: sample k is published at "
+       "sample k + d (FIFO)", nodes=(PLANT,), min=0, max=10000),
+    _p("fault.nan_time", "float", -1.0, "s", "NaN samples: the wrench of the sample at this "
+       "model time is (NaN, NaN) (< 0: off)", nodes=(PLANT,), min=-1.0),
+    _p("fault.nan_count", "int", 1, "", "number of NaN wrench samples", nodes=(PLANT,), min=1),
+    _p("fault.nan_spacing", "int", 1, "periods", "spacing of the NaN wrench samples",
+       nodes=(PLANT,), min=1),
+    _p("fault.stiffness_step_time", "float", -1.0, "s", "environment stiffness step: K_e "
+       "scaled by stiffness_step_factor from this model time (< 0: off)", nodes=(PLANT,),
+       min=-1.0),
+    _p("fault.stiffness_step_factor", "float", 10.0, "", "factor on K_e (linear: the matrix; "
+       "saturating: slope, plateau, coupling)", nodes=(PLANT,), min=1.0e-3, max=1.0e3),
 )
 
 BY_NAME: dict[str, ParamSpec] = {s.name: s for s in SPECS}

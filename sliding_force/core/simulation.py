@@ -16,6 +16,7 @@ from .baselines import AdmittanceController, PIForceController
 from .law import Sample, SlidingForceController
 from .metrics import axis_metrics
 from .plant import Plant, State
+from .safety import SafeController
 from .scenario import Scenario
 from .sensor import Sensor
 
@@ -60,11 +61,13 @@ def build_controller_for(scenario: Scenario, K_s: tuple[float, float, float, flo
 
 
 def build_loop(scenario: Scenario) -> tuple[Plant, Controller]:
-    """The plant and the selected controller (``SlidingForceController`` by default)."""
+    """The plant and the selected controller (``SlidingForceController`` by default) behind
+    the safety pipeline (gain blending, effort saturation and rate limit: core/safety.py)."""
     arm = Arm(scenario.arm)
     sensor = Sensor(scenario.sensor)
     plant = Plant(arm, sensor, scenario.environment)
-    return plant, build_controller_for(scenario, sensor.K_s)
+    law = build_controller_for(scenario, sensor.K_s)
+    return plant, SafeController(law, scenario.safety, scenario.period)
 
 
 def check_bounds(x: State, F: tuple[float, float], scenario: Scenario, plant: Plant) -> str:

@@ -6,16 +6,25 @@ sample), runs ``controller.update`` once and publishes ``/effort_controller/comm
 The model time of a sample is its stamp; the period is ``simulation.control_rate``.
 ``~/reference`` (WrenchStamped, force.x/y in N) overrides the reference profile until
 ``reference_timeout_periods`` samples pass without a new message.
+
+Fail-safe (docs/reliability.md): a sample with a non-finite or impossible value is dropped
+and counted; a watchdog on a steady clock sends the safe effort (``safety.safe_mode``) when an
+input has not been refreshed for ``safety.timeout_periods`` periods, publishes
+``/diagnostics``, and hands back to the law, blended, when data returns. The effort always
+passes the saturation and rate limit last (core/safety.py).
 """
 
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from typing import Any
 
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
@@ -24,6 +33,7 @@ from std_msgs.msg import Float64MultiArray
 from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
 from sliding_force.core.law import Reference, Sample
+from sliding_force.core.safety import SafeEffort, Watchdog, input_problem
 from sliding_force.core.schema import CONTROLLER
 from sliding_force.nodes import params, runtime
 from sliding_force.nodes.stats import percentiles
@@ -60,6 +70,13 @@ class ControllerNode(Node):
         self._override_left = 0
         self.samples = 0
         self.skipped = 0  # samples that never arrived complete
+        self.dropped = 0  # samples refused by the input guard
+        self.safe_events = 0
+        self._safe_since: float | None = None  # steady time we went safe (s)
+        self._last_tau: tuple[float, float] = (0.0, 0.0)
+        self._resume_left = 0.0  # s of blend from the safe effort back to the law
+        self._resume_from: tuple[float, float] = (0.0, 0.0)
+        self._why_safe = ""
         self.compute: list[float] = []
         self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
                                                 runtime.PUB_QOS)
@@ -70,6 +87,15 @@ class ControllerNode(Node):
         self.pub_err = self.create_publisher(Vector3Stamped, st + "estimator_error", q)
         self.pub_khat = self.create_publisher(Float64MultiArray, st + "stiffness_estimate", q)
         self.pub_dk = self.create_publisher(Float64MultiArray, st + "uncertainty_bound", q)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self._install_safety(self.scenario)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        # In lockstep the samples come as fast as the machine allows, not every period of
+        # wall time: the watchdog then counts in 0.1 s steps so a slow machine is no fault.
+        tick = self.scenario.period if self.mode == "realtime" else 0.1
+        self.create_timer(tick, self._on_watchdog, clock=steady)
+        self.create_timer(1.0, self._publish_diagnostics, clock=steady)
+        self._tick = tick
         sq = runtime.QOS
         self.create_subscription(JointState, runtime.JOINT_STATES, self._on_joint_states, sq)
         self.create_subscription(WrenchStamped, runtime.WRENCH, self._on_wrench, sq)
@@ -91,7 +117,9 @@ class ControllerNode(Node):
         scen = self._scenario(new)
 
         def install() -> None:
-            self.ctrl.set_params(scen.law_params)  # the selected law's parameters
+            self.ctrl.set_params(scen.law_params)  # the selected law's parameters, blended
+            self.ctrl.set_safety(scen.safety)
+            self._install_safety(scen)
             self.reference = scen.reference
             self.scenario = scen
 
@@ -107,11 +135,23 @@ class ControllerNode(Node):
             self.get_logger().warning("joint_states without the arm's joints; ignored",
                                       throttle_duration_sec=1.0)
             return
+        sf = self.scenario.safety
+        why = (input_problem(q, 1e3, "joint position")
+               or input_problem(dq, sf.max_joint_speed, "joint speed"))
+        if why:
+            self._drop(why)
+            return
+        self.wd_js.fresh()
         self._js[runtime.sample_index(msg.header.stamp, self.scenario.control_rate)] = (q, dq)
         self._maybe_step()
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         f = msg.wrench.force
+        why = input_problem((f.x, f.y), self.scenario.safety.max_force, "force")
+        if why:
+            self._drop(why)
+            return
+        self.wd_wrench.fresh()
         self._wrench[runtime.sample_index(msg.header.stamp, self.scenario.control_rate)] = (
             f.x, f.y)
         self._maybe_step()
@@ -152,9 +192,15 @@ class ControllerNode(Node):
         self._last_k = k
         t = k * self.scenario.period
         c0 = time.perf_counter()
+        if self._safe_since is not None:
+            self._leave_safe()
         ref = self._reference(t)
         out = self.ctrl.update(t, Sample(q, dq, F), ref)
-        self.pub_effort.publish(Float64MultiArray(data=[out.tau[0], out.tau[1]]))
+        tau = self._blend_resume(out.tau)
+        if not all(map(math.isfinite, tau)):  # never reaches the actuators
+            self._drop("non-finite effort from the law")
+            tau = (0.0, 0.0)
+        self._send(tau)
         self.compute.append(time.perf_counter() - c0)
         self.samples += 1
         stamp = runtime.stamp_of(k, self.scenario.control_rate)
@@ -166,6 +212,80 @@ class ControllerNode(Node):
         self.pub_khat.publish(runtime.matrix2(out.K_hat))
         self.pub_dk.publish(runtime.matrix2(out.D_k))
 
+    # -- fail-safe ------------------------------------------------------------------------
+    def _install_safety(self, scen: sc_mod.Scenario) -> None:
+        sf = scen.safety
+        if not hasattr(self, "wd_js"):
+            self.wd_js, self.wd_wrench = Watchdog(sf.timeout_periods), Watchdog(sf.timeout_periods)
+        self.wd_js.timeout = self.wd_wrench.timeout = sf.timeout_periods
+        self.safe_effort = SafeEffort(sf)
+
+    def _send(self, tau: tuple[float, float]) -> None:
+        self._last_tau = tau
+        self.pub_effort.publish(Float64MultiArray(data=[tau[0], tau[1]]))
+
+    def _drop(self, why: str) -> None:
+        self.dropped += 1
+        self.get_logger().warning(f"sample dropped: {why} ({self.dropped} so far)",
+                                  throttle_duration_sec=1.0)
+
+    def _on_watchdog(self) -> None:
+        """Steady-clock tick: an input not refreshed for timeout_periods ticks → safe."""
+        self.wd_js.tick()
+        self.wd_wrench.tick()
+        stale = [n for n, w in (("joint_states", self.wd_js), ("wrench", self.wd_wrench))
+                 if w.stale]
+        if not stale:
+            return
+        now = time.monotonic()
+        if self._safe_since is None:
+            self._safe_since = now
+            self._safe_from = self._last_tau
+            self.safe_events += 1
+            self._why_safe = f"no fresh {' and '.join(stale)} for {self.wd_js.timeout} periods"
+            self.get_logger().error(f"going safe ({self.scenario.safety.safe_mode}): "
+                                    f"{self._why_safe}")
+            self._publish_diagnostics()
+        tau = self.safe_effort(self._safe_from, now - self._safe_since)
+        self.ctrl.hold(tau)
+        self._send(tau)
+
+    def _leave_safe(self) -> None:
+        self.get_logger().info(f"inputs fresh again after {self._why_safe}: resuming")
+        self._safe_since = None
+        self._why_safe = ""
+        self.ctrl.restart_filters()
+        self._resume_from = self._last_tau
+        self._resume_left = self.scenario.safety.blend_time
+        self._publish_diagnostics()
+
+    def _blend_resume(self, tau: tuple[float, float]) -> tuple[float, float]:
+        """From the safe effort back to the law's over blend_time, without a jump."""
+        if self._resume_left <= 0.0:
+            return tau
+        T, B = self.scenario.period, self.scenario.safety.blend_time
+        self._resume_left = max(0.0, self._resume_left - T)
+        w = 1.0 - self._resume_left / B if B > 0 else 1.0
+        a = self._resume_from
+        return (a[0] + w * (tau[0] - a[0]), a[1] + w * (tau[1] - a[1]))
+
+    def _publish_diagnostics(self) -> None:
+        st = DiagnosticStatus(name=f"{CONTROLLER}: safety", hardware_id=CONTROLLER)
+        if self._safe_since is not None:
+            st.level, st.message = DiagnosticStatus.ERROR, f"safe effort: {self._why_safe}"
+        elif self.dropped:
+            st.level, st.message = DiagnosticStatus.WARN, "running; samples were dropped"
+        else:
+            st.level, st.message = DiagnosticStatus.OK, "running"
+        st.values = [KeyValue(key=k, value=str(v)) for k, v in (
+            ("state", "safe" if self._safe_since is not None else "running"),
+            ("dropped_samples", self.dropped), ("safe_events", self.safe_events),
+            ("skipped_samples", self.skipped), ("samples", self.samples),
+            ("safe_mode", self.scenario.safety.safe_mode))]
+        arr = DiagnosticArray(status=[st])
+        arr.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(arr)
+
     def _reference(self, t: float) -> Reference:
         if self._override is not None:
             if self._override_left > 0:
@@ -176,7 +296,8 @@ class ControllerNode(Node):
         return self.reference(t)
 
     def on_shutdown(self) -> None:
-        s = {"samples": self.samples, "skipped": self.skipped,
+        s = {"samples": self.samples, "skipped": self.skipped, "dropped": self.dropped,
+             "safe_events": self.safe_events,
              "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time()}
         print("sliding_force_controller summary: " + json.dumps(s), file=sys.stderr,
               flush=True)

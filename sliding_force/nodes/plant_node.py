@@ -5,7 +5,9 @@ Publishes, once per control period and stamped with the model time of the sample
 ``/ft_sensor/wrench`` (WrenchStamped, frame ``ft_sensor``, measured force N) and the ground
 truth ``~/ground_truth/{wrench,deformation,deformation_rate,stiffness}``; in lockstep mode
 also ``/clock``. Subscribes ``/effort_controller/commands`` (Float64MultiArray, N·m per
-joint) and holds the last valid effort. See docs/nodes.md.
+joint) and holds the last valid effort. ``fault.*`` parameters inject sensor faults
+(dropout, noise burst, delay, NaN wrench samples) and an environment stiffness step
+(core/faults.py, docs/reliability.md). See docs/nodes.md.
 """
 
 from __future__ import annotations
@@ -26,11 +28,12 @@ from std_msgs.msg import Float64MultiArray, UInt64
 
 from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
+from sliding_force.core.faults import FaultInjector, FaultParams, SensorOutput, scale_environment
 from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
 from sliding_force.nodes import params, runtime
-from sliding_force.nodes.stats import percentiles
+from sliding_force.nodes.stats import Histogram, percentiles
 
 EXIT_DIVERGED = 2
 
@@ -45,6 +48,9 @@ class PlantNode(Node):
         self.scenario = sc_mod.build_scenario(sc_mod.validate_values(
             {k: v for k, v in self.values.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
         self.plant, _ = simulation.build_loop(self.scenario)
+        self.faults = FaultInjector(FaultParams.from_values(self.values),
+                                    self.scenario.control_rate)
+        self.plant_stepped = self._stepped(self.plant, self.faults.params)
         self.mode: str = self.values["mode"]
         self.executor_kind: str = self.values["executor"]
         self.add_on_set_parameters_callback(
@@ -58,13 +64,14 @@ class PlantNode(Node):
         self.started = False
         self.efforts = 0  # valid effort messages received
         self.answered_at = 0  # value of self.efforts when the current sample was published
+        self.expect_answer = False  # the last sample reached the sensor topics
         self.misses = 0
         self.rejected = 0
         self._last_warn = -math.inf
         self._t_sample = 0.0
         self._t_effort: float | None = None
-        self.latency: list[float] = []  # s, sample publish -> first effort after it
-        self.effort_period: list[float] = []  # s, between effort arrivals
+        self.latency = Histogram()  # s, sample publish -> first effort after it
+        self.jitter = Histogram()  # s, |time between effort arrivals - period|
         self._wall0 = 0.0
         names = self.values["arm.joint_names"]
         self.joint_names = list(names)
@@ -97,11 +104,22 @@ class PlantNode(Node):
         sensor = (Sensor(scen.sensor) if any(n.startswith("sensor.") for n in changed)
                   else self.plant.sensor)
         plant = Plant(self.plant.arm, sensor, scen.environment)
+        fp = FaultParams.from_values(new)
+        stepped = self._stepped(plant, fp)  # raises if the stepped environment is not passive
 
         def install() -> None:
-            self.scenario, self.plant = scen, plant
+            self.scenario, self.plant, self.plant_stepped = scen, plant, stepped
+            self.faults.set_params(fp)
 
         return install
+
+    @staticmethod
+    def _stepped(plant: Plant, fp: FaultParams) -> Plant | None:
+        """The plant with the stiffness step's environment, None while that fault is off."""
+        if fp.stiffness_step_time < 0.0:
+            return None
+        env = scale_environment(plant.env, fp.stiffness_step_factor)
+        return Plant(plant.arm, plant.sensor, env)
 
     @property
     def n_samples(self) -> int:
@@ -120,16 +138,17 @@ class PlantNode(Node):
                     f"{self.rejected} rejected so far")
             return
         now = time.perf_counter()
-        if self.started and self.efforts == self.answered_at:
-            self.latency.append(now - self._t_sample)
+        if self.started and self.expect_answer and self.efforts == self.answered_at:
+            self.latency.add(now - self._t_sample)
         if self._t_effort is not None:
-            self.effort_period.append(now - self._t_effort)
+            self.jitter.add(abs(now - self._t_effort - self.scenario.period))
         self._t_effort = now
         self.tau = (float(data[0]), float(data[1]))
         self.efforts += 1
         if self.mode == "realtime" and self.started and self.tick_timer is None:
             self._start_ticks()  # the first answer arrived: periods start (no cold-start miss)
-        elif self.mode == "lockstep" and self.started and not self.values["paused"]:
+        elif (self.mode == "lockstep" and self.started and not self.values["paused"]
+              and self.expect_answer):
             self._step()
 
     def _start_ticks(self) -> None:
@@ -139,7 +158,7 @@ class PlantNode(Node):
         """Realtime: one wall-clock period has passed."""
         if self.values["paused"] or self.finished is not None:
             return
-        if self.efforts == self.answered_at:
+        if self.expect_answer and self.efforts == self.answered_at:
             self.misses += 1
             self.pub_misses.publish(UInt64(data=self.misses))
         self._step()
@@ -154,9 +173,10 @@ class PlantNode(Node):
             self.started = True
             self._wall0 = time.perf_counter()
             self.get_logger().info("controller connected: loop closed")
-            self._publish_sample()
+            if not self._publish_sample() and self.mode == "lockstep":
+                self._step()
         elif (self.mode == "lockstep" and not self.values["paused"]
-              and self.efforts > self.answered_at):
+              and (self.efforts > self.answered_at or not self.expect_answer)):
             self._step()
         elif (self.mode == "realtime" and self.tick_timer is None
               and time.perf_counter() - self._wall0 > 1.0):
@@ -171,19 +191,28 @@ class PlantNode(Node):
 
     # -- one sample -----------------------------------------------------------------------
     def _step(self) -> None:
-        """The effort answering sample k is held over [t_k, t_k+1]; then publish k+1."""
-        if self.finished is not None:
-            return
-        if self.k >= self.n_samples:
-            self.finished = 0
-            return
-        sc = self.scenario
-        self.x = self.plant.advance(self.x, self.tau, sc.period,
-                                    min(sc.integration_step, sc.period))
-        self.k += 1
-        self._publish_sample()
+        """The effort answering sample k is held over [t_k, t_k+1]; then publish k+1.
 
-    def _publish_sample(self) -> None:
+        Lockstep: a sample that did not reach the sensor topics (dropout, delay filling)
+        expects no answer, so the plant goes on at once with the held effort."""
+        while self.finished is None:
+            if self.k >= self.n_samples:
+                self.finished = 0
+                return
+            sc = self.scenario
+            plant = self.plant
+            if self.plant_stepped is not None and self.faults.stiffness_factor(self.k) != 1.0:
+                plant = self.plant_stepped
+            self.x = plant.advance(self.x, self.tau, sc.period,
+                                   min(sc.integration_step, sc.period))
+            self.k += 1
+            if (self._publish_sample() or self.mode != "lockstep"
+                    or self.values["paused"]):
+                return
+
+    def _publish_sample(self) -> bool:
+        """Publish sample k (clock, sensor output through the fault injector, ground truth);
+        True if the sensor topics got a sample (an answer is expected)."""
         sc, x = self.scenario, self.x
         F = self.plant.contact_force(x)
         reason = simulation.check_bounds(x, F, sc, self.plant)
@@ -194,40 +223,55 @@ class PlantNode(Node):
                 f"dq=({x[2]:.6g}, {x[3]:.6g}) rad/s x_e=({x[4]:.6g}, {x[5]:.6g}) m "
                 f"dx_e=({x[6]:.6g}, {x[7]:.6g}) m/s F=({F[0]:.6g}, {F[1]:.6g}) N")
             self.finished = EXIT_DIVERGED
-            return
+            return False
         Fm = self.plant.sensor.measure(F)
         stamp = runtime.stamp_of(self.k, sc.control_rate)
         if self.pub_clock is not None:
             self.pub_clock.publish(ClockMsg(clock=stamp))
-        js = JointState()
-        js.header.stamp = stamp
-        js.name = self.joint_names
-        js.position = [x[0], x[1]]
-        js.velocity = [x[2], x[3]]
-        js.effort = [self.tau[0], self.tau[1]]
-        w = WrenchStamped()
-        w.header.stamp = stamp
-        w.header.frame_id = runtime.SENSOR_FRAME
-        w.wrench.force.x, w.wrench.force.y = Fm[0], Fm[1]
-        self.answered_at = self.efforts
-        self._t_sample = time.perf_counter()
-        self.pub_js.publish(js)
-        self.pub_wrench.publish(w)
+        out, events = self.faults.apply(self.k, (x[0], x[1], x[2], x[3], *self.tau), Fm)
+        for line in events:
+            self.get_logger().warning(line)
+        self.expect_answer = out is not None
+        if out is not None:
+            self.answered_at = self.efforts
+            self._t_sample = time.perf_counter()
+            self._publish_sensor(out)
         # the controller has its sample: the ground truth follows
         gt = WrenchStamped()
-        gt.header = w.header
+        gt.header.stamp = stamp
+        gt.header.frame_id = runtime.SENSOR_FRAME
         gt.wrench.force.x, gt.wrench.force.y = F[0], F[1]
         self.pub_gt_wrench.publish(gt)
         self.pub_gt_xe.publish(runtime.vector3(stamp, "environment", (x[4], x[5])))
         self.pub_gt_dxe.publish(runtime.vector3(stamp, "environment", (x[6], x[7])))
-        self.pub_gt_k.publish(runtime.matrix2(sc.environment.stiffness.matrix_at((x[4], x[5]))))
+        env = (self.plant_stepped.env
+               if self.plant_stepped is not None and self.faults.stiffness_factor(self.k) != 1.0
+               else self.plant.env)
+        self.pub_gt_k.publish(runtime.matrix2(env.stiffness.matrix_at((x[4], x[5]))))
+        return out is not None
+
+    def _publish_sensor(self, out: SensorOutput) -> None:
+        """Joint state and wrench of sample ``out.k`` (stamped with its own model time)."""
+        j = out.joint
+        stamp = runtime.stamp_of(out.k, self.scenario.control_rate)
+        js = JointState()
+        js.header.stamp = stamp
+        js.name = self.joint_names
+        js.position = [j[0], j[1]]
+        js.velocity = [j[2], j[3]]
+        js.effort = [j[4], j[5]]
+        w = WrenchStamped()
+        w.header.stamp = stamp
+        w.header.frame_id = runtime.SENSOR_FRAME
+        w.wrench.force.x, w.wrench.force.y = out.wrench[0], out.wrench[1]
+        self.pub_js.publish(js)
+        self.pub_wrench.publish(w)
 
     # -- end ------------------------------------------------------------------------------
     def summary(self) -> dict[str, Any]:
         T = self.scenario.period
         wall = time.perf_counter() - self._wall0 if self.started else 0.0
         model = self.k * T
-        jitter = [abs(p - T) for p in self.effort_period]
         return {
             "mode": self.mode, "executor": self.executor_kind, "samples": self.k + 1,
             "model_time_s": model, "wall_time_s": wall,
@@ -237,7 +281,8 @@ class PlantNode(Node):
                                  if self.mode == "realtime" and self.k else None),
             "rejected_commands": self.rejected, "cpu_s": time.process_time(),
             "latency_us": percentiles(self.latency, 1e6),
-            "effort_period_jitter_us": percentiles(jitter, 1e6),
+            "effort_period_jitter_us": percentiles(self.jitter, 1e6),
+            "faults": dict(self.faults.counts),
         }
 
     def on_shutdown(self) -> None:

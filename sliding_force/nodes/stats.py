@@ -1,12 +1,85 @@
-"""Small timing statistics for the nodes' shutdown summaries (no numpy import needed)."""
+"""Bounded timing statistics for the nodes' shutdown summaries (no numpy import needed).
+
+:class:`Histogram` keeps a fixed log-spaced histogram (bins 1 % wide from 1 ns to 10⁴ s,
+values in s), the exact count and maximum: memory is constant however long the run, and
+p50 / p99 are within 0.5 % of the exact nearest-rank value (the bin's geometric centre,
+clamped to the exact max). :func:`percentiles` gives the summary dict from a histogram or,
+as before, from a list of samples.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Iterable, Sequence
+
+LO = 1.0e-9  # s: smaller values (including 0) go to the first bin, reported as 0
+HI = 1.0e4  # s: larger values go to the last bin (the max stays exact)
+RATIO = 1.01  # bin width: a relative resolution of 1 %
+_LOG_RATIO = math.log(RATIO)
+NBINS = int(math.ceil(math.log(HI / LO) / _LOG_RATIO)) + 1  # 2778
 
 
-def percentiles(samples: Sequence[float], scale: float = 1.0) -> dict[str, float] | None:
-    """p50 / p99 / max of ``samples`` times ``scale`` (nearest-rank), or None if empty."""
+class Histogram:
+    """Count, max and a log-spaced histogram of non-negative durations (s)."""
+
+    __slots__ = ("bins", "n", "max", "total")
+
+    def __init__(self, values: Iterable[float] = ()) -> None:
+        self.bins = [0] * NBINS
+        self.n = 0
+        self.max = -math.inf
+        self.total = 0.0
+        for v in values:
+            self.add(v)
+
+    def add(self, v: float) -> None:
+        """Record one value (s); negative values count as 0, non-finite ones are ignored."""
+        if not math.isfinite(v):
+            return
+        self.n += 1
+        self.total += v
+        if v > self.max:
+            self.max = v
+        if v <= LO:
+            self.bins[0] += 1
+        else:
+            self.bins[min(NBINS - 1, 1 + int(math.log(v / LO) / _LOG_RATIO))] += 1
+
+    def quantile(self, p: float) -> float:
+        """Nearest-rank p-th percentile (s), p in [0, 100]; NaN if empty."""
+        if not self.n:
+            return math.nan
+        rank = min(self.n, max(1, int(round(p / 100.0 * self.n + 0.5))))
+        seen = 0
+        for i, c in enumerate(self.bins):
+            seen += c
+            if seen >= rank:
+                if i == 0:
+                    return 0.0
+                centre = LO * RATIO ** (i - 0.5)  # bin i covers LO·RATIO^(i-1) .. LO·RATIO^i
+                return min(centre, self.max)
+        return self.max
+
+    def percentiles(self, scale: float = 1.0) -> dict[str, float] | None:
+        """``{"p50", "p99", "max", "n"}`` times ``scale`` (n unscaled), or None if empty."""
+        if not self.n:
+            return None
+        return {"p50": self.quantile(50.0) * scale, "p99": self.quantile(99.0) * scale,
+                "max": self.max * scale, "n": self.n}
+
+    def __len__(self) -> int:
+        return self.n
+
+
+def percentiles(samples: Histogram | Sequence[float], scale: float = 1.0
+                ) -> dict[str, float] | None:
+    """p50 / p99 / max times ``scale`` and the count ``n``, or None if empty.
+
+    From a :class:`Histogram` (bounded, p50/p99 within 0.5 %) or from a sequence of samples
+    (exact nearest-rank, kept for existing callers).
+    """
+    if isinstance(samples, Histogram):
+        return samples.percentiles(scale)
     if not samples:
         return None
     s = sorted(samples)
