@@ -38,3 +38,34 @@ def test_killed_controller_stops_the_run():
         if run.poll() is None:
             run.kill()
         kill_all(kids)
+
+
+def test_killed_plant_sends_the_controller_safe_and_leaves_a_readable_bag(tmp_path: Path):
+    from sliding_force.bag import read_messages
+
+    d = next_domain()
+    bag = tmp_path / "plant_killed"
+    run = start_cli(d, "run", "--scenario", str(EXAMPLE1), "--duration", "60",
+                    "--mode", "realtime", "--record", str(bag))
+    kids: list[int] = []
+    try:
+        wait_for_line(run.stderr, "loop closed", 30)
+        kids = children(run.pid)
+        plant = [p for p in kids if "plant_node" in _cmdline(p)]
+        assert len(plant) == 1
+        time.sleep(1.0)
+        os.kill(plant[0], signal.SIGKILL)
+        out, err = run.communicate(timeout=30)
+        assert run.returncode == 1
+        assert "run: plant_sim died (killed by SIGKILL)" in err, err
+        assert "going safe" in err  # the controller's watchdog, echoed by run
+        assert "Traceback" not in err
+        time.sleep(0.5)
+        assert not [p for p in kids if alive(p)], "orphan node processes"
+        efforts = [m.message.data for m in read_messages(bag, ["/effort_controller/commands"])]
+        assert len(efforts) > 500
+        assert max(abs(v) for v in efforts[-1]) < 1e-6  # the safe effort decayed to zero
+    finally:
+        if run.poll() is None:
+            run.kill()
+        kill_all(kids)

@@ -296,6 +296,11 @@ class ControllerNode(Node):
         return self.reference(t)
 
     def on_shutdown(self) -> None:
+        # Leave the actuators with no force command rather than the last one (an effort
+        # forward controller would hold it forever).
+        if self.samples:
+            self._send((0.0, 0.0))
+            runtime.flush_publishers(self, 0.2)
         s = {"samples": self.samples, "skipped": self.skipped, "dropped": self.dropped,
              "safe_events": self.safe_events,
              "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time()}
