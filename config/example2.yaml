@@ -32,6 +32,21 @@ plant_sim:
       max_joint_speed: 50.0
       max_displacement: 0.5
       max_force: 100000.0
+    fault:
+      dropout_start: -1.0
+      dropout_duration: 0.1
+      noise_start: -1.0
+      noise_duration: 0.1
+      noise_std: 1.0
+      noise_seed: 1
+      delay_start: -1.0
+      delay_duration: 1.0
+      delay_periods: 10
+      nan_time: -1.0
+      nan_count: 1
+      nan_spacing: 1
+      stiffness_step_time: -1.0
+      stiffness_step_factor: 10.0
     mode: realtime
     executor: events
     paused: false
@@ -97,9 +112,9 @@ sliding_force_controller:
     safety:
       max_effort: [1000000.0, 1000000.0]
       max_effort_rate: [1000000.0, 1000000.0]
-      timeout_periods: 5
+      timeout_periods: 20
       safe_mode: hold_decay
-      hold_time: 0.005
+      hold_time: 0.01
       decay_time: 0.02
       blend_time: 0.05
       max_force: 10000.0

@@ -1,5 +1,5 @@
 """The controller under faults, with a real node and a scripted sensor over DDS:
-sensor dropout → safe effort within the watchdog time and a smooth return; NaN and
+sensor dropout (150 ms) → safe effort within the watchdog time and a smooth return; NaN and
 impossible wrenches never reach the actuators; /diagnostics says what happened."""
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ def _run_feed(*feed_args: str) -> dict:
 
 @pytest.fixture(scope="module")
 def dropout() -> dict:
-    return _run_feed("--samples", "600", "--gap-at", "300", "--gap-ms", "100")
+    return _run_feed("--samples", "600", "--gap-at", "300", "--gap-ms", "150")
 
 
 def test_dropout_sends_the_safe_effort_within_the_watchdog_time(dropout: dict) -> None:
@@ -47,9 +47,9 @@ def test_dropout_sends_the_safe_effort_within_the_watchdog_time(dropout: dict) -
     g0, g1 = marks["gap_start"], marks["gap_end"]
     during = [e for e in eff if g0 < e[0] < g1]
     assert during, "nothing was sent while the sensor was silent"
-    # timeout 5 periods + hold 5 ms, then a 20 ms decay: well inside 100 ms it is ~0
+    # timeout 20 periods + hold 10 ms, then a 20 ms decay: at 130 ms it is below 1 %
     last_real = [e for e in eff if e[0] <= g0][-1]
-    late = [e for e in during if e[0] > g0 + 0.08]
+    late = [e for e in during if e[0] > g0 + 0.13]
     assert late and max(abs(late[-1][1]), abs(late[-1][2])) < 0.05 * max(
         abs(last_real[1]), abs(last_real[2]), 1e-9)
     levels = [(d[0], d[1]) for d in dropout["diagnostics"]]

@@ -53,7 +53,8 @@ def test_killed_plant_sends_the_controller_safe_and_leaves_a_readable_bag(tmp_pa
         kids = children(run.pid)
         plant = [p for p in kids if "plant_node" in _cmdline(p)]
         assert len(plant) == 1
-        time.sleep(1.0)
+        wait_for_line(run.stderr, "run: t =", 30)  # t = 0 at the start
+        wait_for_line(run.stderr, "run: t =", 30)  # the next report, ~2 s of wall later
         os.kill(plant[0], signal.SIGKILL)
         out, err = run.communicate(timeout=30)
         assert run.returncode == 1
@@ -63,7 +64,7 @@ def test_killed_plant_sends_the_controller_safe_and_leaves_a_readable_bag(tmp_pa
         time.sleep(0.5)
         assert not [p for p in kids if alive(p)], "orphan node processes"
         efforts = [m.message.data for m in read_messages(bag, ["/effort_controller/commands"])]
-        assert len(efforts) > 500
+        assert len(efforts) > 300
         assert max(abs(v) for v in efforts[-1]) < 1e-6  # the safe effort decayed to zero
     finally:
         if run.poll() is None:

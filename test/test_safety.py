@@ -118,3 +118,14 @@ def test_live_gain_change_is_blended_without_a_jump() -> None:
     before = [max(abs(a - b) for a, b in zip(p, q, strict=True))
               for p, q in zip(taus[1900:1999], taus[1901:2000], strict=True)]
     assert max(steps) < 5 * max(before) + 1e-3
+
+
+def test_derivative_uses_the_stamps_across_a_lost_sample() -> None:
+    from sliding_force.core.derivative import Differentiator
+
+    d = Differentiator(1e-3)
+    d.update((0.0, 0.0), 0.0)
+    assert d.update((1e-3, 2e-3), 1e-3) == pytest.approx((1.0, 2.0))
+    # sample at 2 ms lost: the slope over 2 ms, not twice the slope
+    assert d.update((3e-3, 6e-3), 3e-3) == pytest.approx((1.0, 2.0))
+    assert Differentiator(1e-3).update((1.0, 1.0)) == (0.0, 0.0)  # first sample: no rate

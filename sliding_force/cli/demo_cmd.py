@@ -1,36 +1,43 @@
-"""`sliding-force demo`: example 1 headless, then through the two ROS nodes if available."""
+"""`sliding-force demo`: example 1 through plant_sim and sliding_force_controller in
+lockstep, recorded to bags/, plotted; prints the metrics and where the bag and figure are."""
 
 from __future__ import annotations
 
 import argparse
-import importlib.util
+import time
 from pathlib import Path
 
-from sliding_force.cli import simulate_cmd
+from sliding_force.cli import plot_cmd, simulate_cmd
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "config" / "scenarios" / "example1.yaml"
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "config" / "scenarios" / "example1.yaml"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    p = sub.add_parser("demo", help="run example 1 and print the metrics and the figure path")
+    p = sub.add_parser("demo", help="run example 1 through the ROS nodes, record and plot it")
     p.add_argument("--scenario", default=str(EXAMPLE), help="scenario file (default example 1)")
-    p.add_argument("--headless-only", action="store_true", help="skip the ROS nodes")
+    p.add_argument("--headless", action="store_true",
+                   help="no ROS: the same scenario with `simulate`")
+    p.add_argument("--bag", help="bag folder (default bags/demo_<scenario>_<time>)")
     return p
 
 
 def main(args: argparse.Namespace) -> int:
-    print(f"== headless simulation of {args.scenario}")
-    sim_args = argparse.Namespace(scenario=args.scenario, duration=None, control_rate=None,
-                                  control="sampled", json=False, out="out/demo_headless",
-                                  no_figure=False, no_bag=False)
-    rc = simulate_cmd.main(sim_args)
-    if rc or args.headless_only or importlib.util.find_spec("sliding_force.cli.run_cmd") is None:
-        return rc
+    if args.headless:
+        return simulate_cmd.main(argparse.Namespace(
+            scenario=args.scenario, duration=None, control_rate=None, control="sampled",
+            json=False, out="out/demo_headless", no_figure=False, no_bag=False))
     from sliding_force.cli import run_cmd
 
-    print("\n== the same scenario through plant_sim and sliding_force_controller (lockstep)")
+    stamp = time.strftime("%Y%m%d_%H%M%S")
+    bag = Path(args.bag) if args.bag else Path("bags") / f"demo_{Path(args.scenario).stem}_{stamp}"
+    print(f"== {args.scenario} through plant_sim and sliding_force_controller (lockstep), "
+          f"recorded to {bag}")
     parser = argparse.ArgumentParser()
-    sub = parser.add_subparsers()
-    run_cmd.add_parser(sub)
-    run_args = parser.parse_args(["run", "--scenario", args.scenario, "--mode", "lockstep"])
-    return run_cmd.main(run_args)
+    run_cmd.add_parser(parser.add_subparsers())
+    rc = run_cmd.main(parser.parse_args(["run", "--scenario", args.scenario, "--mode",
+                                         "lockstep", "--record", str(bag)]))
+    if rc:
+        return rc
+    print(f"\n== plot of the recorded bag\nbag: {bag}")
+    return plot_cmd.main(argparse.Namespace(bag=str(bag), output=None))

@@ -8,6 +8,7 @@ The last lines of each child's output are kept to say why it died.
 from __future__ import annotations
 
 import collections
+import ctypes
 import json
 import os
 import re
@@ -32,6 +33,16 @@ def ros_env(base: dict[str, str] | None = None) -> dict[str, str]:
     return env
 
 
+def _die_with_parent() -> None:
+    """In the child, before exec: SIGTERM when `run` dies, even by SIGKILL (Linux
+    prctl PR_SET_PDEATHSIG), so a killed `run` leaves no node behind."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):
+        pass
+
+
 class NodeProcess:
     """One node in a child process; output lines are collected by a reader thread."""
 
@@ -41,7 +52,8 @@ class NodeProcess:
         cmd = [sys.executable, "-m", MODULES[name], "--ros-args", *ros_args]
         self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      stdin=subprocess.DEVNULL, env=ros_env(),
-                                     start_new_session=True, text=True, bufsize=1)
+                                     start_new_session=True, text=True, bufsize=1,
+                                     preexec_fn=_die_with_parent)
         self.pid = self.proc.pid
         self.tail: collections.deque[str] = collections.deque(maxlen=12)
         self.summary: dict | None = None

@@ -58,6 +58,9 @@ class Session:
             for name in (CONTROLLER, PLANT):
                 self.nodes[name] = NodeProcess(name, args, echo=self._echo)
             code = self._loop(executor, monitor)
+            # Stop the nodes before decoding what was received (seconds for a long run):
+            # an idle controller would otherwise see its inputs go stale and go safe.
+            self._stop_all()
             data, _ = monitor.result_rows()
             missing = max(0, getattr(self, "expected", 0) - len(data))
             from sliding_force.cli.run_cmd import build_result
@@ -157,7 +160,9 @@ class Session:
             executor.spin_once(timeout_sec=0.02)
             if all(len(v) > n_last for v in monitor.raw.values()):
                 break
-            total = sum(len(v) for v in monitor.raw.values())
+            # efforts keep coming once the controller's watchdog sends the safe effort:
+            # only the other topics say whether samples are still in flight
+            total = sum(len(v) for k, v in monitor.raw.items() if k != "tau")
             if total != last_total:
                 last_total, last_change = total, time.monotonic()
         if self.nodes[CONTROLLER].poll() is not None:

@@ -175,7 +175,7 @@ class PIForceController(_Baseline):
         cart = self.arm.cartesian(q, dq)
         x_r = self.arm.displacement(q)
         dx_r = mv(cart.J, dq)
-        dF = self.force_rate.update(F)
+        dF = self.force_rate.update(F, t)
         x_e, dx_e = environment_state(self.K_s_inv, x_r, dx_r, F, dF)
         e = (ref.F_d[0] - F[0], ref.F_d[1] - F[1])
         T = self.period
@@ -215,7 +215,7 @@ class AdmittanceController(_Baseline):
         cart = self.arm.cartesian(q, dq)
         x_r = self.arm.displacement(q)
         dx_r = mv(cart.J, dq)
-        dF = self.force_rate.update(F)
+        dF = self.force_rate.update(F, t)
         x_e, dx_e = environment_state(self.K_s_inv, x_r, dx_r, F, dF)
         T = self.period
         xc, vc = self.x_c, self.v_c

@@ -167,9 +167,9 @@ class SlidingForceController:
         cart = arm.cartesian(q, dq)
         x_r = arm.displacement(q)
         dx_r = mv(cart.J, dq)
-        dF = self.force_rate.update(F)
+        dF = self.force_rate.update(F, t)
         x_e, dx_e = environment_state(self.K_s_inv, x_r, dx_r, F, dF)
-        ddx_e = self.env_accel.update(dx_e)
+        ddx_e = self.env_accel.update(dx_e, t)
         est = self.estimator
         est.update(t, self.period, x_e, ddx_e, F)
         u, s = self.law(cart, dx_r, F, dF, x_e, dx_e, ref, est.K_hat, est.D_k)

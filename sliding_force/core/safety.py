@@ -28,9 +28,9 @@ class SafetyParams:
 
     max_effort: Vec2 = (1.0e6, 1.0e6)
     max_effort_rate: Vec2 = (1.0e6, 1.0e6)
-    timeout_periods: int = 5
+    timeout_periods: int = 20
     safe_mode: str = "hold_decay"
-    hold_time: float = 0.005
+    hold_time: float = 0.01
     decay_time: float = 0.02
     blend_time: float = 0.05
     max_force: float = 1.0e4
@@ -193,13 +193,6 @@ class SafeController:
         """Tell the limiter what was sent outside ``update`` (a safe effort)."""
         self.limiter.last = tau
 
-    def restart_filters(self) -> None:
-        """Forget the last sample of the derivative filters (after a gap in the input), so
-        the first Ḟ_s after it is not a difference across the gap."""
-        for name in ("force_rate", "env_accel"):
-            f = getattr(self.inner, name, None)
-            if f is not None:
-                f.reset()
 
     def reset(self) -> None:
         self.inner.reset()

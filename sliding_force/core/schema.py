@@ -247,12 +247,12 @@ SPECS: tuple[ParamSpec, ...] = (
        "applied last (1e6: none)", nodes=(CONTROLLER,), **POS),
     _p("safety.max_effort_rate", "vec2", (1.0e6, 1.0e6), "N·m/ms", "per-joint effort rate "
        "limit, applied last (1e6: none)", nodes=(CONTROLLER,), **POS),
-    _p("safety.timeout_periods", "int", 5, "periods", "an input not refreshed for this many "
+    _p("safety.timeout_periods", "int", 20, "periods", "an input not refreshed for this many "
        "periods is stale: the effort goes safe", nodes=(CONTROLLER,), min=1),
     _p("safety.safe_mode", "str", "hold_decay", "", "effort while an input is stale: zero, or "
        "the last effort held for hold_time then decayed", choices=("zero", "hold_decay"),
        nodes=(CONTROLLER,)),
-    _p("safety.hold_time", "float", 0.005, "s", "hold of the last effort before the decay",
+    _p("safety.hold_time", "float", 0.01, "s", "hold of the last effort before the decay",
        nodes=(CONTROLLER,), **NONNEG),
     _p("safety.decay_time", "float", 0.02, "s", "time constant of the decay to zero",
        nodes=(CONTROLLER,), **NONNEG),

@@ -40,6 +40,7 @@ from sliding_force.nodes.stats import percentiles
 
 # Initial values of the estimator state and the derivative filter: fixed at start
 # (SlidingForceController.set_params keeps the running state), so a live set is refused.
+LOCKSTEP_WATCHDOG_S = 3.0  # s of wall time without samples before a lockstep controller goes safe
 RESTART_ONLY = ("controller.K_e_hat", "controller.D_k", "controller.force_rate_cutoff_hz")
 
 
@@ -91,7 +92,9 @@ class ControllerNode(Node):
         self._install_safety(self.scenario)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         # In lockstep the samples come as fast as the machine allows, not every period of
-        # wall time: the watchdog then counts in 0.1 s steps so a slow machine is no fault.
+        # wall time, and model time stops when the plant does: the watchdog then counts
+        # 0.1 s ticks and waits at least LOCKSTEP_WATCHDOG_S, so a slow machine or the
+        # plant's normal exit at the end of a run is no fault.
         tick = self.scenario.period if self.mode == "realtime" else 0.1
         self.create_timer(tick, self._on_watchdog, clock=steady)
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
@@ -186,6 +189,8 @@ class ControllerNode(Node):
               F: tuple[float, float]) -> None:
         """One sample: read -> core -> write."""
         if k != self._last_k + 1 and self._last_k >= 0:
+            # samples lost: the law's derivatives use the stamps, so the next Ḟ_s is the
+            # slope over the gap (core/derivative.py)
             self.skipped += k - self._last_k - 1
             self.get_logger().warning(f"samples {self._last_k + 1}..{k - 1} never arrived",
                                       throttle_duration_sec=1.0)
@@ -217,7 +222,10 @@ class ControllerNode(Node):
         sf = scen.safety
         if not hasattr(self, "wd_js"):
             self.wd_js, self.wd_wrench = Watchdog(sf.timeout_periods), Watchdog(sf.timeout_periods)
-        self.wd_js.timeout = self.wd_wrench.timeout = sf.timeout_periods
+        ticks = sf.timeout_periods
+        if self.mode != "realtime":
+            ticks = max(ticks, round(LOCKSTEP_WATCHDOG_S / 0.1))
+        self.wd_js.timeout = self.wd_wrench.timeout = ticks
         self.safe_effort = SafeEffort(sf)
 
     def _send(self, tau: tuple[float, float]) -> None:
@@ -242,7 +250,8 @@ class ControllerNode(Node):
             self._safe_since = now
             self._safe_from = self._last_tau
             self.safe_events += 1
-            self._why_safe = f"no fresh {' and '.join(stale)} for {self.wd_js.timeout} periods"
+            self._why_safe = (f"no fresh {' and '.join(stale)} for {self.wd_js.timeout} "
+                              f"watchdog ticks of {self._tick * 1e3:g} ms")
             self.get_logger().error(f"going safe ({self.scenario.safety.safe_mode}): "
                                     f"{self._why_safe}")
             self._publish_diagnostics()
@@ -254,7 +263,6 @@ class ControllerNode(Node):
         self.get_logger().info(f"inputs fresh again after {self._why_safe}: resuming")
         self._safe_since = None
         self._why_safe = ""
-        self.ctrl.restart_filters()
         self._resume_from = self._last_tau
         self._resume_left = self.scenario.safety.blend_time
         self._publish_diagnostics()

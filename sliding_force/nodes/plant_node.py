@@ -36,6 +36,9 @@ from sliding_force.nodes import params, runtime
 from sliding_force.nodes.stats import Histogram, percentiles
 
 EXIT_DIVERGED = 2
+# lockstep: a published sample not answered within this wall time (s), once the loop has
+# closed, is given up: the plant goes on with the held effort (a warning, counted)
+LOCKSTEP_STALL_S = 5.0
 
 
 class PlantNode(Node):
@@ -65,6 +68,9 @@ class PlantNode(Node):
         self.efforts = 0  # valid effort messages received
         self.answered_at = 0  # value of self.efforts when the current sample was published
         self.expect_answer = False  # the last sample reached the sensor topics
+        self.replies = 0  # effort messages received, valid or rejected (lockstep matching)
+        self.replied_at = 0  # value of self.replies when the current sample was published
+        self.stalls = 0  # lockstep samples given up after LOCKSTEP_STALL_S
         self.misses = 0
         self.rejected = 0
         self._last_warn = -math.inf
@@ -128,6 +134,7 @@ class PlantNode(Node):
     # -- callbacks ----------------------------------------------------------------------
     def _on_effort(self, msg: Float64MultiArray) -> None:
         data = msg.data
+        self.replies += 1
         if len(data) != 2 or not all(math.isfinite(v) for v in data):
             self.rejected += 1
             now = time.monotonic()
@@ -136,6 +143,8 @@ class PlantNode(Node):
                 self.get_logger().warning(
                     f"rejected effort command {list(data)!r}: expected 2 finite values (N·m); "
                     f"{self.rejected} rejected so far")
+            if self._lockstep_answered():  # answers the sample; the held effort is kept
+                self._step()
             return
         now = time.perf_counter()
         if self.started and self.expect_answer and self.efforts == self.answered_at:
@@ -147,9 +156,12 @@ class PlantNode(Node):
         self.efforts += 1
         if self.mode == "realtime" and self.started and self.tick_timer is None:
             self._start_ticks()  # the first answer arrived: periods start (no cold-start miss)
-        elif (self.mode == "lockstep" and self.started and not self.values["paused"]
-              and self.expect_answer):
+        elif self._lockstep_answered():
             self._step()
+
+    def _lockstep_answered(self) -> bool:
+        return (self.mode == "lockstep" and self.started and not self.values["paused"]
+                and self.expect_answer and self.replies > self.replied_at)
 
     def _start_ticks(self) -> None:
         self.tick_timer = self.create_timer(self.scenario.period, self._tick, clock=self.steady)
@@ -175,9 +187,15 @@ class PlantNode(Node):
             self.get_logger().info("controller connected: loop closed")
             if not self._publish_sample() and self.mode == "lockstep":
                 self._step()
-        elif (self.mode == "lockstep" and not self.values["paused"]
-              and (self.efforts > self.answered_at or not self.expect_answer)):
-            self._step()
+        elif self.mode == "lockstep" and not self.values["paused"]:
+            if not self.expect_answer or self.replies > self.replied_at:
+                self._step()
+            elif self.efforts and time.perf_counter() - self._t_sample > LOCKSTEP_STALL_S:
+                self.stalls += 1
+                self.get_logger().warning(
+                    f"no effort answered sample {self.k} within {LOCKSTEP_STALL_S:g} s; "
+                    f"going on with the held effort ({self.stalls} so far)")
+                self._step()
         elif (self.mode == "realtime" and self.tick_timer is None
               and time.perf_counter() - self._wall0 > 1.0):
             self.get_logger().warning("no effort within 1 s of the first sample; starting "
@@ -233,7 +251,7 @@ class PlantNode(Node):
             self.get_logger().warning(line)
         self.expect_answer = out is not None
         if out is not None:
-            self.answered_at = self.efforts
+            self.answered_at, self.replied_at = self.efforts, self.replies
             self._t_sample = time.perf_counter()
             self._publish_sensor(out)
         # the controller has its sample: the ground truth follows
@@ -282,7 +300,7 @@ class PlantNode(Node):
             "rejected_commands": self.rejected, "cpu_s": time.process_time(),
             "latency_us": percentiles(self.latency, 1e6),
             "effort_period_jitter_us": percentiles(self.jitter, 1e6),
-            "faults": dict(self.faults.counts),
+            "faults": dict(self.faults.counts), "lockstep_stalls": self.stalls,
         }
 
     def on_shutdown(self) -> None:

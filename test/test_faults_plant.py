@@ -1,0 +1,301 @@
+"""Plant-side fault injection with real node processes (issue 5, docs/reliability.md).
+
+(a) a 100 ms sensor dropout: no sensor message stamped inside the window, data resumes;
+(b) a NaN wrench sample is published and the plant keeps running to the end;
+    fault parameters are settable live and validated;
+(c) environment stiffness ×10 mid-run through `sliding-force run --mode lockstep`;
+(d) a lockstep soak (SLIDING_FORCE_SOAK_S of model time, default 600): node memory and
+    per-sample cost do not grow.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from ros_helpers import (
+    EXAMPLE1,
+    ROOT,
+    alive,
+    children,
+    cli,
+    kill_all,
+    next_domain,
+    ros_env,
+    start_cli,
+    wait_for_line,
+)
+from sliding_force.core.scenario import build_scenario, load_scenario, read_yaml
+from sliding_force.nodes.export import params_yaml
+
+MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
+           "sliding_force_controller": "sliding_force.nodes.controller_node"}
+SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "600"))
+
+
+def _scenario(duration: float, **values):
+    sc = load_scenario(EXAMPLE1)
+    return build_scenario(dict(sc.values, **{"simulation.duration": duration}, **values),
+                          sc.name)
+
+
+def _node(name: str, pfile: Path, domain: int) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", MODULES[name], "--ros-args",
+                             "--params-file", str(pfile)], env=ros_env(domain),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            cwd=ROOT, start_new_session=True)
+
+
+def _stop(procs: list[subprocess.Popen]) -> None:
+    for p in procs:
+        if p.poll() is None:
+            p.send_signal(2)
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+
+
+def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **values):
+    """Plant + controller (lockstep) and a listener process; returns (listener JSON, plant
+    exit code, plant output). With ``before(domain)`` the plant starts paused, ``before``
+    runs (live parameter sets), then the plant is un-paused."""
+    d = next_domain()
+    pfile = tmp_path / "p.yaml"
+    pfile.write_text(params_yaml(_scenario(duration, **values), node_values={
+        "mode": "lockstep", "paused": before is not None}))
+    last_k = int(round(duration * 1000))
+    listener = subprocess.Popen([sys.executable, str(ROOT / "test" / "stamp_listener.py"),
+                                 str(last_k), "60"], env=ros_env(d), stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    procs = [listener]
+    try:
+        wait_for_line(listener.stderr, "listening", 30)
+        ctrl = _node("sliding_force_controller", pfile, d)
+        procs.append(ctrl)
+        plant = _node("plant_sim", pfile, d)
+        procs.append(plant)
+        if before is not None:
+            head = wait_for_line(plant.stdout, "waiting for the controller", 30)
+            before(d)
+            r = cli(d, "param", "set", "plant_sim", "paused", "false")
+            assert r.returncode == 0, r.stderr
+        else:
+            head = []
+        plant_out, _ = plant.communicate(timeout=60)
+        plant_out = "".join(head) + plant_out
+        got = json.loads(listener.communicate(timeout=70)[0])
+        return got, plant.returncode, plant_out
+    finally:
+        _stop(procs)
+
+
+def test_dropout_100ms_publishes_nothing_in_the_window(tmp_path):
+    got, code, out = _lockstep_with_listener(
+        tmp_path, 1.5, **{"fault.dropout_start": 1.0, "fault.dropout_duration": 0.1})
+    assert code == 0, out
+    window = set(range(1000, 1100))
+    want = [k for k in range(1501) if k not in window]
+    assert sorted(got["js"]) == want, "joint states inside the dropout or missing outside"
+    assert sorted(k for k, _, _ in got["wrench"]) == want
+    assert got["gt"][-1] == 1500  # the model ran through the dropout
+    assert "fault dropout started at t=1.0000 s" in out and "until t=1.1000 s" in out
+    assert "fault dropout ended at t=1.1000 s" in out
+    summary = json.loads(out.split("plant_sim summary: ", 1)[1].splitlines()[0])
+    assert summary["faults"]["dropped"] == 100
+
+
+def test_nan_wrench_is_published_and_the_plant_keeps_running(tmp_path):
+    got, code, out = _lockstep_with_listener(tmp_path, 1.0, **{"fault.nan_time": 0.5})
+    assert code == 0, out  # ran to the end: no divergence, no crash
+    w = {k: (fx, fy) for k, fx, fy in got["wrench"]}
+    assert sorted(w) == list(range(1001))
+    assert all(math.isnan(v) for v in w[500])
+    assert all(math.isfinite(v) for k, f in w.items() if k != 500 for v in f)
+    assert "fault nan started at t=0.5000 s" in out
+    summary = json.loads(out.split("plant_sim summary: ", 1)[1].splitlines()[0])
+    assert summary["faults"]["nan"] == 1 and summary["samples"] == 1001
+
+
+def test_fault_parameters_are_live_and_validated(tmp_path):
+    """Fault parameters set through the parameter service (invalid ones refused, nothing
+    changed); a dropout set live takes effect."""
+
+    def tune(d: int) -> None:
+        for name, value in (("fault.dropout_start", "0.25"), ("fault.dropout_duration", "0.05")):
+            ok = cli(d, "param", "set", "plant_sim", name, value)
+            assert (ok.returncode, ok.stdout.strip()) == (0, "Set parameter successful"), (
+                ok.stderr)
+        for name, value in (("fault.nan_count", "0"), ("fault.stiffness_step_factor", "0"),
+                            ("fault.dropout_duration", "-1")):
+            bad = cli(d, "param", "set", "plant_sim", name, value)
+            assert bad.returncode == 1 and "out of range" in bad.stderr, bad.stderr
+        got = cli(d, "param", "get", "plant_sim", "fault.dropout_duration").stdout.strip()
+        assert got == "Double value is: 0.05"
+
+    got, code, out = _lockstep_with_listener(tmp_path, 0.5, before=tune)
+    assert code == 0, out
+    assert sorted(got["js"]) == [k for k in range(501) if not 250 <= k < 300]
+    assert "parameters changed: fault.dropout_start" in out
+
+
+# -- (c) stiffness step ---------------------------------------------------------------------
+def _step_scenario(tmp_path: Path, damping: float) -> Path:
+    doc = read_yaml(EXAMPLE1.read_text())
+    doc.pop("claims")
+    doc["environment"]["damping"] = [[damping, 0.0], [0.0, damping]]
+    doc["fault"] = {"stiffness_step_time": 2.0, "stiffness_step_factor": 10.0}
+    path = tmp_path / f"step_c{damping:g}.yaml"
+    path.write_text(json.dumps(doc))  # JSON is YAML
+    return path
+
+
+def _headless_step(path: Path, duration: float) -> list[float]:
+    """The same loop without ROS (lockstep equals it): final K̂_e diagonal."""
+    from sliding_force.core.faults import FaultInjector, FaultParams, scale_environment
+    from sliding_force.core.law import Sample
+    from sliding_force.core.plant import Plant
+    from sliding_force.core.simulation import build_loop
+
+    sc = load_scenario(path, {"simulation.duration": duration})
+    plant, ctrl = build_loop(sc)
+    inj = FaultInjector(FaultParams.from_values(sc.values), sc.control_rate)
+    stepped = Plant(plant.arm, plant.sensor, scale_environment(plant.env, 10.0))
+    x, T = plant.initial_state(), sc.period
+    for k in range(int(round(duration / T)) + 1):
+        p = stepped if inj.stiffness_factor(k) != 1.0 else plant
+        out = ctrl.update(k * T, Sample(x[:2], x[2:4], plant.sensor.measure(
+            p.contact_force(x))), sc.reference(k * T))
+        x = p.advance(x, out.tau, T, min(sc.integration_step, T))
+    return [out.K_hat[0], out.K_hat[3]]
+
+
+@pytest.mark.parametrize("damping", [0.0, 2.0])
+def test_stiffness_step_x10_mid_run(tmp_path, damping):
+    """Example 1, K_e 1000 → 10⁴ N/m at t = 2 s, 12 s of model time. The loop stays stable
+    in both cases. With the published undamped environment (C_e = 0) the step puts 0.45 J
+    into the environment's own mass-spring mode, which force control leaves undamped: K̂_e
+    keeps oscillating about 10⁴ (measured ±10 %). With C_e = 2 N·s/m (1 % of critical) it
+    re-converges within 1 % (measured 0.01 %)."""
+    path = _step_scenario(tmp_path, damping)
+    r = cli(next_domain(), "run", "--scenario", str(path), "--mode", "lockstep",
+            "--duration", "12", "--json", timeout=120)
+    assert r.returncode == 0, r.stderr
+    got = json.loads(r.stdout)
+    assert not got["diverged"]
+    assert "fault stiffness started at t=2.0000 s" in r.stderr
+    k_hat = [got["stiffness_estimate"][0][0], got["stiffness_estimate"][1][1]]
+    if damping == 0.0:
+        assert all(abs(k / 1.0e4 - 1.0) < 0.15 for k in k_hat), k_hat
+    else:
+        assert all(abs(k / 1.0e4 - 1.0) < 0.01 for k in k_hat), k_hat
+    # lockstep equals the headless loop with the same step (stated tolerance 1e-9)
+    assert k_hat == pytest.approx(_headless_step(path, 12.0), rel=1e-9)
+
+
+# -- (d) soak -------------------------------------------------------------------------------
+def _rss_mb(pid: int) -> float:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024.0
+    raise AssertionError(f"no VmRSS for {pid}")
+
+
+def _cpu_s(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _slope(points: list[tuple[float, float]]) -> float:
+    n = len(points)
+    mx = sum(p[0] for p in points) / n
+    my = sum(p[1] for p in points) / n
+    sxx = sum((p[0] - mx) ** 2 for p in points)
+    return sum((p[0] - mx) * (p[1] - my) for p in points) / sxx
+
+
+def _cmdline(pid: int) -> str:
+    return Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+
+
+@pytest.mark.skipif(SOAK_S <= 0, reason="SLIDING_FORCE_SOAK_S=0")
+def test_lockstep_soak_no_growth_in_memory_or_cost():
+    """RSS of each node sampled every 10 s: slope after the first minute < 1 MB/min and
+    growth first→last sample < 5 MB; node CPU time per model second and the model-time
+    rate in the last fifth within 25 % of the second fifth (the first holds start-up)."""
+    d = next_domain()
+    run = start_cli(d, "run", "--scenario", str(EXAMPLE1), "--mode", "lockstep",
+                    "--duration", f"{SOAK_S:g}", "--json")
+    progress: list[tuple[float, float]] = []  # (wall s, model s) from `run: t = …`
+    err_lines: list[str] = []
+
+    def read_err() -> None:
+        for line in run.stderr:
+            err_lines.append(line)
+            if line.startswith("run: t ="):
+                progress.append((time.monotonic(), float(line.split()[3])))
+
+    kids: list[int] = []
+    try:
+        wait_for_line(run.stderr, "loop closed", 60)
+        threading.Thread(target=read_err, daemon=True).start()
+        kids = children(run.pid)
+        names = {p: ("plant" if "plant_node" in _cmdline(p) else "controller") for p in kids}
+        t0 = time.monotonic()
+        rss: dict[str, list[tuple[float, float]]] = {n: [] for n in names.values()}
+        cpu: dict[str, list[tuple[float, float, float]]] = {n: [] for n in names.values()}
+        while run.poll() is None:
+            now = (time.monotonic() - t0) / 60.0
+            model = progress[-1][1] if progress else 0.0
+            for pid, name in names.items():
+                if alive(pid):
+                    try:
+                        rss[name].append((now, _rss_mb(pid)))
+                        cpu[name].append((now, model, _cpu_s(pid)))
+                    except (OSError, AssertionError):
+                        pass
+            time.sleep(10.0)
+        out = run.stdout.read()
+        assert run.returncode == 0, "".join(err_lines[-20:])
+        report = {"wall_min": (time.monotonic() - t0) / 60.0}
+        for name in rss:
+            pts = [p for p in rss[name] if p[0] >= 1.0] or rss[name]
+            slope = _slope(pts) if len(pts) > 2 else 0.0
+            grow = pts[-1][1] - pts[0][1]
+            report[name] = {"rss_first_mb": rss[name][0][1], "rss_last_mb": rss[name][-1][1],
+                            "slope_mb_per_min": slope, "growth_after_1min_mb": grow}
+            c = cpu[name]
+            fifth = max(1, len(c) // 5)
+            a, b = c[fifth], c[2 * fifth]
+            y, z = c[-fifth - 1], c[-1]
+            early = (b[2] - a[2]) / max(1e-9, b[1] - a[1])
+            late = (z[2] - y[2]) / max(1e-9, z[1] - y[1])
+            report[name]["cpu_per_model_s_early"] = early
+            report[name]["cpu_per_model_s_late"] = late
+        fifth = max(1, len(progress) // 5)
+        pa, pb = progress[fifth], progress[2 * fifth]
+        py, pz = progress[-fifth - 1], progress[-1]
+        report["rate_early"] = (pb[1] - pa[1]) / (pb[0] - pa[0])
+        report["rate_late"] = (pz[1] - py[1]) / (pz[0] - py[0])
+        got = json.loads(out)
+        report["plant_latency_us"] = got["ros"]["latency_us"]
+        print("soak:", json.dumps(report))
+        for name in ("plant", "controller"):
+            r = report[name]
+            assert r["slope_mb_per_min"] < 1.0, report
+            assert r["growth_after_1min_mb"] < 5.0, report
+            assert r["cpu_per_model_s_late"] < 1.25 * r["cpu_per_model_s_early"], report
+        assert report["rate_late"] > 0.75 * report["rate_early"], report
+    finally:
+        if run.poll() is None:
+            run.kill()
+        kill_all(kids)
