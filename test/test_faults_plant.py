@@ -183,9 +183,10 @@ def _headless_step(path: Path, duration: float) -> list[float]:
 def test_stiffness_step_x10_mid_run(tmp_path, damping):
     """Example 1, K_e 1000 → 10⁴ N/m at t = 2 s, 12 s of model time. The loop stays stable
     in both cases. With the published undamped environment (C_e = 0) the step puts 0.45 J
-    into the environment's own mass-spring mode, which force control leaves undamped: K̂_e
-    keeps oscillating about 10⁴ (measured ±10 %). With C_e = 2 N·s/m (1 % of critical) it
-    re-converges within 1 % (measured 0.01 %)."""
+    into the environment's own mass-spring mode (1 kg, 16 Hz), which force control leaves
+    nearly undamped: K̂_e keeps wandering about 10⁴ (headless, t = 4..30 s: 0.76..1.36·10⁴,
+    F_s 2.2..11.0 N; 1.6 % / 1.3 % off at t = 12 s). With C_e = 2 N·s/m (1 % of critical)
+    it re-converges within 1 % (measured 0.0004 % at t = 12 s)."""
     path = _step_scenario(tmp_path, damping)
     r = cli(next_domain(), "run", "--scenario", str(path), "--mode", "lockstep",
             "--duration", "12", "--json", timeout=120)
@@ -195,7 +196,7 @@ def test_stiffness_step_x10_mid_run(tmp_path, damping):
     assert "fault stiffness started at t=2.0000 s" in r.stderr
     k_hat = [got["stiffness_estimate"][0][0], got["stiffness_estimate"][1][1]]
     if damping == 0.0:
-        assert all(abs(k / 1.0e4 - 1.0) < 0.15 for k in k_hat), k_hat
+        assert all(abs(k / 1.0e4 - 1.0) < 0.4 for k in k_hat), k_hat  # bounded, not 1 %
     else:
         assert all(abs(k / 1.0e4 - 1.0) < 0.01 for k in k_hat), k_hat
     # lockstep equals the headless loop with the same step (stated tolerance 1e-9)

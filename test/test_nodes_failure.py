@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import signal
 import time
@@ -45,7 +46,12 @@ def test_killed_plant_sends_the_controller_safe_and_leaves_a_readable_bag(tmp_pa
 
     d = next_domain()
     bag = tmp_path / "plant_killed"
-    run = start_cli(d, "run", "--scenario", str(EXAMPLE1), "--duration", "60",
+    # The PI baseline tolerates the deadline misses of a loaded machine; the point here is
+    # the controller's watchdog, not the law.
+    scenario = tmp_path / "pi.yaml"
+    scenario.write_text(EXAMPLE1.read_text().replace("controller:\n",
+                                                     "controller:\n  type: pi\n", 1))
+    run = start_cli(d, "run", "--scenario", str(scenario), "--duration", "60",
                     "--mode", "realtime", "--record", str(bag))
     kids: list[int] = []
     try:
@@ -65,7 +71,10 @@ def test_killed_plant_sends_the_controller_safe_and_leaves_a_readable_bag(tmp_pa
         assert not [p for p in kids if alive(p)], "orphan node processes"
         efforts = [m.message.data for m in read_messages(bag, ["/effort_controller/commands"])]
         assert len(efforts) > 300
-        assert max(abs(v) for v in efforts[-1]) < 1e-6  # the safe effort decayed to zero
+        assert all(math.isfinite(v) for e in efforts for v in e)
+        # run waits 0.3 s before stopping the controller: its watchdog (20 ms), hold (10 ms)
+        # and decay (20 ms time constant) bring the effort to ~0 by then
+        assert max(abs(v) for v in efforts[-1]) < 1e-3 * max(abs(v) for e in efforts for v in e)
     finally:
         if run.poll() is None:
             run.kill()

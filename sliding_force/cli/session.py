@@ -21,6 +21,7 @@ from sliding_force.core.simulation import SimResult
 
 STARTUP_TIMEOUT = 30.0  # s of wall time for the processes to start and the loop to close
 DRAIN_TIMEOUT = 2.0  # s to receive the last samples after the plant finished
+GRACE_S = 0.3  # s between a node's death and stopping the others (their watchdogs act)
 
 
 def _err(msg: str) -> None:
@@ -117,6 +118,10 @@ class Session:
             now = time.monotonic()
             dead = self._dead()
             if dead is not None and not (dead is plant and dead.poll() in (0, 2)):
+                # Let the survivor's fail-safe act (and be recorded) before stopping it.
+                grace_end = time.monotonic() + GRACE_S
+                while time.monotonic() < grace_end:
+                    executor.spin_once(timeout_sec=0.01)
                 return self._fail(dead, "died")
             if dead is plant:
                 break
