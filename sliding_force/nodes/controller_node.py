@@ -36,7 +36,7 @@ from sliding_force.core.law import Reference, Sample
 from sliding_force.core.safety import SafeEffort, Watchdog, input_problem
 from sliding_force.core.schema import CONTROLLER
 from sliding_force.nodes import params, runtime
-from sliding_force.nodes.stats import percentiles
+from sliding_force.nodes.stats import Histogram, percentiles
 
 # Initial values of the estimator state and the derivative filter: fixed at start
 # (SlidingForceController.set_params keeps the running state), so a live set is refused.
@@ -78,7 +78,7 @@ class ControllerNode(Node):
         self._resume_left = 0.0  # s of blend from the safe effort back to the law
         self._resume_from: tuple[float, float] = (0.0, 0.0)
         self._why_safe = ""
-        self.compute: list[float] = []
+        self.compute = Histogram()  # bounded: constant memory over any run length
         self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
                                                 runtime.PUB_QOS)
         st, q = "~/state/", runtime.PUB_QOS
@@ -206,7 +206,7 @@ class ControllerNode(Node):
             self._drop("non-finite effort from the law")
             tau = (0.0, 0.0)
         self._send(tau)
-        self.compute.append(time.perf_counter() - c0)
+        self.compute.add(time.perf_counter() - c0)
         self.samples += 1
         stamp = runtime.stamp_of(k, self.scenario.control_rate)
         frame = runtime.SENSOR_FRAME
