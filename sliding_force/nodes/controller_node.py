@@ -88,6 +88,8 @@ class ControllerNode(Node):
         self.pub_err = self.create_publisher(Vector3Stamped, st + "estimator_error", q)
         self.pub_khat = self.create_publisher(Float64MultiArray, st + "stiffness_estimate", q)
         self.pub_dk = self.create_publisher(Float64MultiArray, st + "uncertainty_bound", q)
+        self._state_listeners = runtime.Listeners([self.pub_s, self.pub_fd, self.pub_dfs,
+                                                   self.pub_err, self.pub_khat, self.pub_dk])
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._install_safety(self.scenario)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -208,6 +210,8 @@ class ControllerNode(Node):
         self._send(tau)
         self.compute.add(time.perf_counter() - c0)
         self.samples += 1
+        if not self._state_listeners:
+            return
         stamp = runtime.stamp_of(k, self.scenario.control_rate)
         frame = runtime.SENSOR_FRAME
         self.pub_s.publish(runtime.vector3(stamp, frame, out.s))

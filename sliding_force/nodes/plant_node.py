@@ -90,6 +90,8 @@ class PlantNode(Node):
         self.pub_gt_dxe = self.create_publisher(Vector3Stamped, gt + "deformation_rate",
                                                 q)
         self.pub_gt_k = self.create_publisher(Float64MultiArray, gt + "stiffness", q)
+        self._gt_listeners = runtime.Listeners([self.pub_gt_wrench, self.pub_gt_xe,
+                                                self.pub_gt_dxe, self.pub_gt_k])
         self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", q)
         self.pub_clock = (self.create_publisher(ClockMsg, runtime.CLOCK, q)
                           if self.mode == "lockstep" else None)
@@ -254,7 +256,9 @@ class PlantNode(Node):
             self.answered_at, self.replied_at = self.efforts, self.replies
             self._t_sample = time.perf_counter()
             self._publish_sensor(out)
-        # the controller has its sample: the ground truth follows
+        # the controller has its sample: the ground truth follows, if anyone listens
+        if not self._gt_listeners:
+            return out is not None
         gt = WrenchStamped()
         gt.header.stamp = stamp
         gt.header.frame_id = runtime.SENSOR_FRAME

@@ -45,6 +45,25 @@ QOS_LOCKSTEP_EFFORT = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                                  durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
+class Listeners:
+    """Whether anyone subscribes to a group of publishers, re-checked every ``every`` calls:
+    the nodes skip building and publishing diagnostic topics (state, ground truth) nobody
+    reads, which keeps the realtime loop light on 2 cores. A subscriber that joins later
+    gets the messages from the next re-check on (0.2 s at 1 kHz)."""
+
+    def __init__(self, publishers: list, every: int = 200) -> None:
+        self.publishers = publishers
+        self.every = every
+        self._n = 0
+        self._any = True
+
+    def __bool__(self) -> bool:
+        if self._n % self.every == 0:
+            self._any = any(p.get_subscription_count() for p in self.publishers)
+        self._n += 1
+        return self._any
+
+
 def effort_qos(mode: str) -> QoSProfile:
     """QoS of the plant's /effort_controller/commands subscription."""
     return QOS_LOCKSTEP_EFFORT if mode == "lockstep" else QOS
