@@ -86,9 +86,10 @@ def format_table(summary: dict[str, Any], claims: dict[str, Any] | None = None) 
     if summary["diverged"]:
         why = summary["divergence_reason"]
         status = f"DIVERGED at t = {summary['diverged_at_s']:.4g} s ({why})"
+    wall = summary.get("wall_time_s") or 0.0  # 0: unknown (a run read back from a bag)
     lines.append(f"{summary['scenario']}: {summary['duration_s']:.4g} s of model time at "
-                 f"{summary['control_rate_hz']:g} Hz, {status}, "
-                 f"wall {summary['wall_time_s']:.3g} s")
+                 f"{summary['control_rate_hz']:g} Hz, {status}"
+                 + (f", wall {wall:.3g} s" if wall > 0 else ""))
     if claims.get("source"):
         lines.append(f"claims: {claims['source']}")
     for r in [head, *rows]:

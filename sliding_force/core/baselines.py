@@ -48,7 +48,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Protocol
 
-from .arm import Arm
+from .arm import Arm, CartesianModel
 from .derivative import Differentiator
 from .law import ControlOutput, Reference, Sample, environment_state
 from .mat2 import Mat2, Vec2, inv, mv
@@ -136,6 +136,17 @@ class _Baseline:
         self.period = period
         self.force_rate = Differentiator(period)
 
+    def _signals(self, t: float, sample: Sample) -> tuple[CartesianModel, Vec2, Vec2, Vec2,
+                                                          Vec2, Vec2]:
+        """What both baselines read per sample: the Cartesian model, ẋ_r (m/s), F_s (N), the
+        causal Ḟ_s (N/s) and x_e, ẋ_e from eq. 6 — the same signals the sliding law uses."""
+        q, dq, F = sample.q, sample.dq, sample.F_s
+        cart = self.arm.cartesian(q, dq)
+        dx_r = mv(cart.J, dq)
+        dF = self.force_rate.update(F, t)
+        x_e, dx_e = environment_state(self.K_s_inv, self.arm.displacement(q), dx_r, F, dF)
+        return cart, dx_r, F, dF, x_e, dx_e
+
     def _output(self, tau: Vec2, u: Vec2, ref: Reference, dF: Vec2, x_e: Vec2,
                 dx_e: Vec2) -> ControlOutput:
         return ControlOutput(tau=tau, u=u, s=ZERO_V, F_d=ref.F_d, dF_s=dF, x_e=x_e, dx_e=dx_e,
@@ -171,12 +182,7 @@ class PIForceController(_Baseline):
 
     def update(self, t: float, sample: Sample, ref: Reference) -> ControlOutput:
         p = self.params
-        q, dq, F = sample.q, sample.dq, sample.F_s
-        cart = self.arm.cartesian(q, dq)
-        x_r = self.arm.displacement(q)
-        dx_r = mv(cart.J, dq)
-        dF = self.force_rate.update(F, t)
-        x_e, dx_e = environment_state(self.K_s_inv, x_r, dx_r, F, dF)
+        cart, dx_r, F, dF, x_e, dx_e = self._signals(t, sample)
         e = (ref.F_d[0] - F[0], ref.F_d[1] - F[1])
         T = self.period
         self.integral = (self._clamp(0, self.integral[0] + T * e[0]),
@@ -211,12 +217,7 @@ class AdmittanceController(_Baseline):
 
     def update(self, t: float, sample: Sample, ref: Reference) -> ControlOutput:
         p = self.params
-        q, dq, F = sample.q, sample.dq, sample.F_s
-        cart = self.arm.cartesian(q, dq)
-        x_r = self.arm.displacement(q)
-        dx_r = mv(cart.J, dq)
-        dF = self.force_rate.update(F, t)
-        x_e, dx_e = environment_state(self.K_s_inv, x_r, dx_r, F, dF)
+        cart, dx_r, F, dF, x_e, dx_e = self._signals(t, sample)
         T = self.period
         xc, vc = self.x_c, self.v_c
         # M a = (F_d − F_s) − D v − K x, semi-implicit Euler (ros2_controllers' rule)
@@ -226,6 +227,7 @@ class AdmittanceController(_Baseline):
         xc = (xc[0] + T * vc[0], xc[1] + T * vc[1])
         self.x_c, self.v_c = xc, vc
         # inner loop: H_r(ẍ_c + K_pd e + K_dd ė) + C_r ẋ_r + g_r + F_s
+        x_r = self.arm.displacement(sample.q)
         acc = tuple(a[i] + p.K_pd[i] * (xc[i] - x_r[i]) + p.K_dd[i] * (vc[i] - dx_r[i])
                     for i in (0, 1))
         Ha = mv(cart.H_r, (acc[0], acc[1]))
