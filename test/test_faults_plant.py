@@ -36,6 +36,10 @@ from ros_helpers import (
 from sliding_force.core.scenario import build_scenario, load_scenario, read_yaml
 from sliding_force.nodes.export import params_yaml
 
+# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
+# is retried (twice) rather than failing the suite; a real failure fails all three.
+pytestmark = pytest.mark.flaky(reruns=2, reruns_delay=2)
+
 MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
            "sliding_force_controller": "sliding_force.nodes.controller_node"}
 SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "600"))

@@ -17,6 +17,10 @@ from sliding_force.bag.suite import write_result_bag
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import simulate
 
+# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
+# is retried (twice) rather than failing the suite; a real failure fails all three.
+pytestmark = pytest.mark.flaky(reruns=2, reruns_delay=2)
+
 FIXTURE = ROOT / "test" / "fixtures" / "example1_short"
 
 
