@@ -13,10 +13,16 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE1 = ROOT / "config" / "scenarios" / "example1.yaml"
 CLI = [sys.executable, "-m", "sliding_force.cli.main"]
 _ids = itertools.count()
+
+# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
+# is retried (twice) rather than failing the suite; a real failure fails all three.
+DDS_TIMING = pytest.mark.flaky(reruns=2, reruns_delay=2)
 
 
 def ros_env(domain: int) -> dict[str, str]:

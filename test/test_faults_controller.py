@@ -12,11 +12,9 @@ import sys
 
 import pytest
 
-from ros_helpers import ROOT, next_domain, ros_env
+from ros_helpers import DDS_TIMING, ROOT, next_domain, ros_env
 
-# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
-# is retried (twice) rather than failing the suite; a real failure fails all three.
-pytestmark = pytest.mark.flaky(reruns=2, reruns_delay=2)
+pytestmark = DDS_TIMING
 
 FEED = ROOT / "test" / "tools" / "sensor_feed.py"
 PARAMS = ROOT / "config" / "example1.yaml"

@@ -22,6 +22,7 @@ from pathlib import Path
 import pytest
 
 from ros_helpers import (
+    DDS_TIMING,
     EXAMPLE1,
     ROOT,
     alive,
@@ -36,9 +37,7 @@ from ros_helpers import (
 from sliding_force.core.scenario import build_scenario, load_scenario, read_yaml
 from sliding_force.nodes.export import params_yaml
 
-# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
-# is retried (twice) rather than failing the suite; a real failure fails all three.
-pytestmark = pytest.mark.flaky(reruns=2, reruns_delay=2)
+pytestmark = DDS_TIMING
 
 MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
            "sliding_force_controller": "sliding_force.nodes.controller_node"}

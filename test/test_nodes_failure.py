@@ -8,13 +8,18 @@ import signal
 import time
 from pathlib import Path
 
-import pytest
+from ros_helpers import (
+    DDS_TIMING,
+    EXAMPLE1,
+    alive,
+    children,
+    kill_all,
+    next_domain,
+    start_cli,
+    wait_for_line,
+)
 
-from ros_helpers import EXAMPLE1, alive, children, kill_all, next_domain, start_cli, wait_for_line
-
-# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
-# is retried (twice) rather than failing the suite; a real failure fails all three.
-pytestmark = pytest.mark.flaky(reruns=2, reruns_delay=2)
+pytestmark = DDS_TIMING
 
 
 def _cmdline(pid: int) -> str:

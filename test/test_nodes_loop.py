@@ -8,13 +8,11 @@ import json
 import numpy as np
 import pytest
 
-from ros_helpers import EXAMPLE1, cli, next_domain
+from ros_helpers import DDS_TIMING, EXAMPLE1, cli, next_domain
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import simulate, summary
 
-# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
-# is retried (twice) rather than failing the suite; a real failure fails all three.
-pytestmark = pytest.mark.flaky(reruns=2, reruns_delay=2)
+pytestmark = DDS_TIMING
 
 # Lockstep equals `simulate` bit for bit (see nodes_inproc_checks.py); stated tolerance 1e-12.
 RTOL = 1e-12

@@ -6,9 +6,8 @@ from __future__ import annotations
 import signal
 import time
 
-import pytest
-
 from ros_helpers import (
+    DDS_TIMING,
     EXAMPLE1,
     alive,
     children,
@@ -19,9 +18,7 @@ from ros_helpers import (
     wait_for_line,
 )
 
-# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
-# is retried (twice) rather than failing the suite; a real failure fails all three.
-pytestmark = pytest.mark.flaky(reruns=2, reruns_delay=2)
+pytestmark = DDS_TIMING
 
 
 def test_live_sets_through_the_param_command():

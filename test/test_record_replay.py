@@ -11,15 +11,13 @@ from pathlib import Path
 
 import pytest
 
-from ros_helpers import ROOT, cli, next_domain, start_cli
+from ros_helpers import DDS_TIMING, ROOT, cli, next_domain, start_cli
 from sliding_force.bag import BagTruncatedWarning, bag_info, read_messages
 from sliding_force.bag.suite import write_result_bag
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import simulate
 
-# Real processes timed over DDS on a shared 2-core machine: a scheduling hiccup
-# is retried (twice) rather than failing the suite; a real failure fails all three.
-pytestmark = pytest.mark.flaky(reruns=2, reruns_delay=2)
+pytestmark = DDS_TIMING
 
 FIXTURE = ROOT / "test" / "fixtures" / "example1_short"
 
