@@ -26,7 +26,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
@@ -54,12 +53,8 @@ class ControllerNode(Node):
         self.scenario = self._scenario(self.values)
         _, self.ctrl = simulation.build_loop(self.scenario)
         self.reference = self.scenario.reference
-        self.mode: str = self.values["mode"]
-        self.executor_kind: str = self.values["executor"]
-        self.add_on_set_parameters_callback(
-            params.on_set_callback(self, self.specs, self.values, self._rebuild))
-        if self.mode == "lockstep" and not self.get_parameter("use_sim_time").value:
-            self.set_parameters([Parameter("use_sim_time", value=True)])
+        self.mode, self.executor_kind = params.start_validation(
+            self, self.specs, self.values, self._rebuild)
         names = self.values["arm.joint_names"]
         self.joint_names = tuple(names)
         # pending halves of samples by index: a joint state k+1 arriving before wrench k

@@ -150,3 +150,14 @@ def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
         return SetParametersResult(successful=True)
 
     return callback
+
+
+def start_validation(node: Node, specs: list[ParamSpec], values: dict[str, Any],
+                     rebuild: Callable) -> tuple[str, str]:
+    """What both nodes do once their parameters are declared: validate live sets through
+    ``rebuild``, and in lockstep run on /clock. Returns (mode, executor kind)."""
+    node.add_on_set_parameters_callback(on_set_callback(node, specs, values, rebuild))
+    mode = values["mode"]
+    if mode == "lockstep" and not node.get_parameter("use_sim_time").value:
+        node.set_parameters([Parameter("use_sim_time", value=True)])
+    return mode, values["executor"]

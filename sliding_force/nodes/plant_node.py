@@ -21,7 +21,6 @@ from typing import Any
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
@@ -54,12 +53,8 @@ class PlantNode(Node):
         self.faults = FaultInjector(FaultParams.from_values(self.values),
                                     self.scenario.control_rate)
         self.plant_stepped = self._stepped(self.plant, self.faults.params)
-        self.mode: str = self.values["mode"]
-        self.executor_kind: str = self.values["executor"]
-        self.add_on_set_parameters_callback(
-            params.on_set_callback(self, self.specs, self.values, self._rebuild))
-        if self.mode == "lockstep" and not self.get_parameter("use_sim_time").value:
-            self.set_parameters([Parameter("use_sim_time", value=True)])
+        self.mode, self.executor_kind = params.start_validation(
+            self, self.specs, self.values, self._rebuild)
         self.finished: int | None = None
         self.x = self.plant.initial_state()
         self.k = 0
