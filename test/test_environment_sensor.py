@@ -62,11 +62,13 @@ def test_sensor_compliance_is_symmetric_positive_definite(angle: float) -> None:
 
 def test_sensor_imperfections_are_seeded_and_off_by_default() -> None:
     ideal = Sensor(SensorParams())
-    assert ideal.measure((1.25, -3.5)) == (1.25, -3.5)
+    assert ideal.measure((1.25, -3.5), 0) == (1.25, -3.5)
     a = Sensor(SensorParams(noise_std=0.1, bias=(0.5, 0.0), quantum=0.01, seed=7))
     b = Sensor(SensorParams(noise_std=0.1, bias=(0.5, 0.0), quantum=0.01, seed=7))
-    ra = [a.measure((1.0, 1.0)) for _ in range(100)]
-    assert ra == [b.measure((1.0, 1.0)) for _ in range(100)]
+    ra = [a.measure((1.0, 1.0), k) for k in range(100)]
+    assert ra == [b.measure((1.0, 1.0), k) for k in reversed(range(100))][::-1]  # any order
+    other = Sensor(SensorParams(noise_std=0.1, bias=(0.5, 0.0), quantum=0.01, seed=8))
+    assert ra != [other.measure((1.0, 1.0), k) for k in range(100)]
     mean_x = sum(r[0] for r in ra) / len(ra)
     assert mean_x == pytest.approx(1.5, abs=0.05)
     assert all(abs(r[0] / 0.01 - round(r[0] / 0.01)) < 1e-9 for r in ra)

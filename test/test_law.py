@@ -80,7 +80,7 @@ def test_paper_bound_is_not_a_bound_with_mixed_signs() -> None:
     law = build_loop(sc)[1].inner
     cx, kx = (0.4, -0.5), (30.0, -80.0)
     paper = law._uncertainty_bound(cx, kx, sc.controller.D_k)
-    law.params = scenario(**EXAMPLE2).controller
+    law.set_params(scenario(**EXAMPLE2).controller)
     true = law._uncertainty_bound(cx, kx, sc.controller.D_k)
     assert true[0] > paper[0] and true[1] > paper[1]
 

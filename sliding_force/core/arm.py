@@ -11,7 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .mat2 import Mat2, Vec2, inv, mm, mtv, mv, solve, sub, transpose
+from .kernel import arm as karm
+from .kernel import layout
+from .mat2 import Mat2, Vec2, mtv, mv, solve
 
 MASS_MODELS = ("point", "rod")
 
@@ -42,49 +44,29 @@ class ArmParams:
 
 
 class Arm:
-    """Rigid-body model of the arm; all methods are pure functions of (q, dq)."""
+    """Rigid-body model of the arm; all methods are pure functions of (q, dq) over the
+    compiled kernel (kernel/arm.py); ``a`` is its parameter block."""
 
     def __init__(self, params: ArmParams) -> None:
         self.params = params
-        l1, l2 = params.lengths
-        m1, m2 = params.masses
-        if params.mass_model == "point":
-            lc1, lc2, I1, I2 = l1, l2, 0.0, 0.0
-        else:
-            lc1, lc2 = 0.5 * l1, 0.5 * l2
-            I1, I2 = m1 * l1 * l1 / 12.0, m2 * l2 * l2 / 12.0
-        self.l1, self.l2, self.m1, self.m2 = l1, l2, m1, m2
-        self.lc1, self.lc2 = lc1, lc2
-        # Constant parts of H*(q): H11 = a + 2 b cos q2, H12 = c + b cos q2, H22 = c.
-        self._a = m1 * lc1 * lc1 + I1 + m2 * (l1 * l1 + lc2 * lc2) + I2
-        self._b = m2 * l1 * lc2
-        self._c = m2 * lc2 * lc2 + I2
-        self.x0 = self.fk(params.q0)
+        self.a = layout.pack_arm(params)
+        a = self.a
+        self.l1, self.l2, self.m1, self.m2 = a[layout.L1], a[layout.L2], a[layout.M1], a[layout.M2]
+        self.lc1, self.lc2 = a[layout.LC1], a[layout.LC2]
+        self.x0: Vec2 = (a[layout.X0], a[layout.X0 + 1])
 
     # --- joint space -------------------------------------------------------------------
     def mass_matrix(self, q: Vec2) -> Mat2:
         """H*(q), kg·m²."""
-        bc = self._b * math.cos(q[1])
-        return (self._a + 2.0 * bc, self._c + bc, self._c + bc, self._c)
+        return karm.mass_matrix(self.a, q[1])
 
     def coriolis_matrix(self, q: Vec2, dq: Vec2) -> Mat2:
         """C*(q, q̇) in the Christoffel form, so that Ḣ* − 2C* is skew-symmetric."""
-        h = self._b * math.sin(q[1])
-        return (-h * dq[1], -h * (dq[0] + dq[1]), h * dq[0], 0.0)
+        return karm.coriolis_matrix(self.a, q[1], dq[0], dq[1])
 
     def gravity_torque(self, q: Vec2) -> Vec2:
         """g(q) = ∂U/∂q, N·m, for gravity vector params.gravity."""
-        gx, gy = self.params.gravity
-        if gx == 0.0 and gy == 0.0:
-            return (0.0, 0.0)
-        s1, c1 = math.sin(q[0]), math.cos(q[0])
-        s12, c12 = math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
-        m1, m2, l1, lc1, lc2 = self.m1, self.m2, self.l1, self.lc1, self.lc2
-        # U = -sum m_i g·p_ci  ->  g(q) = -sum m_i J_ci^T g
-        d1x = -(m1 * lc1 + m2 * l1) * s1 - m2 * lc2 * s12
-        d1y = (m1 * lc1 + m2 * l1) * c1 + m2 * lc2 * c12
-        d2x, d2y = -m2 * lc2 * s12, m2 * lc2 * c12
-        return (-(d1x * gx + d1y * gy), -(d2x * gx + d2y * gy))
+        return karm.gravity_torque(self.a, q[0], q[1])
 
     def potential_energy(self, q: Vec2) -> float:
         """U(q), J, zero at the base."""
@@ -109,49 +91,24 @@ class Arm:
     # --- kinematics --------------------------------------------------------------------
     def fk(self, q: Vec2) -> Vec2:
         """End-point position in the base frame, m."""
-        return (
-            self.l1 * math.cos(q[0]) + self.l2 * math.cos(q[0] + q[1]),
-            self.l1 * math.sin(q[0]) + self.l2 * math.sin(q[0] + q[1]),
-        )
+        return karm.fk(self.a, q[0], q[1])
 
     def jacobian(self, q: Vec2) -> Mat2:
         """J(q) = ∂fk/∂q."""
-        s1, c1 = math.sin(q[0]), math.cos(q[0])
-        s12, c12 = math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
-        l1, l2 = self.l1, self.l2
-        return (-l1 * s1 - l2 * s12, -l2 * s12, l1 * c1 + l2 * c12, l2 * c12)
+        return karm.jacobian(self.a, q[0], q[1])
 
     def jacobian_dot(self, q: Vec2, dq: Vec2) -> Mat2:
         """J̇(q, q̇)."""
-        s1, c1 = math.sin(q[0]), math.cos(q[0])
-        s12, c12 = math.sin(q[0] + q[1]), math.cos(q[0] + q[1])
-        l1, l2 = self.l1, self.l2
-        w12 = dq[0] + dq[1]
-        return (
-            -l1 * c1 * dq[0] - l2 * c12 * w12,
-            -l2 * c12 * w12,
-            -l1 * s1 * dq[0] - l2 * s12 * w12,
-            -l2 * s12 * w12,
-        )
+        return karm.jacobian_dot(self.a, q[0], q[1], dq[0], dq[1])
 
     def displacement(self, q: Vec2) -> Vec2:
         """x_r: end-point displacement from the contact point fk(q0), m."""
-        return sub(self.fk(q), self.x0)
+        return karm.displacement(self.a, q[0], q[1])
 
     # --- Cartesian model (eq. 3) -------------------------------------------------------
     def cartesian(self, q: Vec2, dq: Vec2) -> CartesianModel:
         """H_r, C_r, g_r and the Jacobian at (q, q̇) (eq. 3)."""
-        J = self.jacobian(q)
-        Ji = inv(J)
-        JiT = transpose(Ji)
-        H = self.mass_matrix(q)
-        HJi = mm(H, Ji)
-        H_r = mm(JiT, HJi)
-        # C_r = J⁻ᵀ C* J⁻¹ − J⁻ᵀ H* J⁻¹ J̇ J⁻¹
-        C_r_a = mm(JiT, mm(self.coriolis_matrix(q, dq), Ji))
-        C_r_b = mm(H_r, mm(self.jacobian_dot(q, dq), Ji))
-        C_r = (C_r_a[0] - C_r_b[0], C_r_a[1] - C_r_b[1], C_r_a[2] - C_r_b[2], C_r_a[3] - C_r_b[3])
-        g_r = mtv(Ji, self.gravity_torque(q))
+        H_r, C_r, g_r, J, Ji = karm.cartesian(self.a, q[0], q[1], dq[0], dq[1])
         return CartesianModel(H_r=H_r, C_r=C_r, g_r=g_r, J=J, J_inv=Ji)
 
 

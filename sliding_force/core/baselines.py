@@ -1,7 +1,8 @@
 """Baseline force controllers with the sliding law's interface (``update``, ``set_params``,
 ``reset``), for comparison across environments (issue 6).
 
-Both read the same sample as the sliding law (joint state and measured wrist force), run
+The maths is compiled in kernel/law.py (``pi_law``, ``admittance_law``). Both read the same
+sample as the sliding law (joint state and measured wrist force), run
 once per control period T and return τ = Jᵀu (eq. 3). Signals of ``ControlOutput`` that
 belong to the sliding law are zeros here: s, K̂_e, D_k and the estimator error. x_e and ẋ_e
 are eq. 6's reconstruction from the measurements, and Ḟ_s is the same backward difference
@@ -45,17 +46,15 @@ the inner loop then holds x_r = x_c, F_s = k_c x_c, i.e. F_s = F_d k_c / (K + k_
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from typing import Protocol
+from dataclasses import dataclass
+from typing import Any, Protocol
 
-from .arm import Arm, CartesianModel
-from .derivative import Differentiator
-from .law import ControlOutput, Reference, Sample, environment_state
-from .mat2 import Mat2, Vec2, inv, mv
+from .controller import SampledController
+from .kernel import layout
+from .mat2 import Vec2
+from .signals import ControlOutput, Reference, Sample
 
-ZERO_M: Mat2 = (0.0, 0.0, 0.0, 0.0)
-ZERO_V: Vec2 = (0.0, 0.0)
-TYPES = ("sliding", "pi", "admittance")
+TYPES = layout.TYPE_CODES
 
 
 class ForceController(Protocol):
@@ -94,9 +93,6 @@ class PIParams:
         if self.integral_limit < 0.0:
             raise ValueError(f"pi.integral_limit must be >= 0, got {self.integral_limit}")
 
-    def with_gains(self, **changes: object) -> PIParams:
-        return replace(self, **changes)  # type: ignore[arg-type]
-
 
 @dataclass(frozen=True)
 class AdmittanceParams:
@@ -121,117 +117,53 @@ class AdmittanceParams:
         _check_nonneg("admittance.K_pd", self.K_pd)
         _check_nonneg("admittance.K_dd", self.K_dd)
 
-    def with_gains(self, **changes: object) -> AdmittanceParams:
-        return replace(self, **changes)  # type: ignore[arg-type]
 
-
-class _Baseline:
-    """Shared plumbing: Cartesian model, Ḟ_s backward difference, eq. 6's x_e."""
-
-    def __init__(self, arm: Arm, K_s: Mat2, period: float) -> None:
-        if period <= 0.0:
-            raise ValueError(f"control period must be positive, got {period}")
-        self.arm = arm
-        self.K_s_inv = inv(K_s)
-        self.period = period
-        self.force_rate = Differentiator(period)
-
-    def _signals(self, t: float, sample: Sample) -> tuple[CartesianModel, Vec2, Vec2, Vec2,
-                                                          Vec2, Vec2]:
-        """What both baselines read per sample: the Cartesian model, ẋ_r (m/s), F_s (N), the
-        causal Ḟ_s (N/s) and x_e, ẋ_e from eq. 6 — the same signals the sliding law uses."""
-        q, dq, F = sample.q, sample.dq, sample.F_s
-        cart = self.arm.cartesian(q, dq)
-        dx_r = mv(cart.J, dq)
-        dF = self.force_rate.update(F, t)
-        x_e, dx_e = environment_state(self.K_s_inv, self.arm.displacement(q), dx_r, F, dF)
-        return cart, dx_r, F, dF, x_e, dx_e
-
-    def _output(self, tau: Vec2, u: Vec2, ref: Reference, dF: Vec2, x_e: Vec2,
-                dx_e: Vec2) -> ControlOutput:
-        return ControlOutput(tau=tau, u=u, s=ZERO_V, F_d=ref.F_d, dF_s=dF, x_e=x_e, dx_e=dx_e,
-                             K_hat=ZERO_M, D_k=ZERO_M, estimator_error=ZERO_V)
-
-
-class PIForceController(_Baseline):
+class PIForceController(SampledController):
     """Explicit PI force control (module docstring); ``update`` once per period T (s)."""
 
-    def __init__(self, arm: Arm, K_s: Mat2, params: PIParams, period: float) -> None:
-        super().__init__(arm, K_s, period)
-        self.params = params
-        self.integral: Vec2 = ZERO_V  # ∫(F_d − F_s) dt, N·s
+    kind = "pi"
 
-    def reset(self) -> None:
-        self.force_rate.reset()
-        self.integral = ZERO_V
+    def pack(self, C: Any, p: PIParams) -> None:
+        C[layout.C_KP:layout.C_KP + 2] = p.K_p
+        C[layout.C_KI:layout.C_KI + 2] = p.K_i
+        C[layout.C_KV:layout.C_KV + 2] = p.K_v
+        C[layout.C_ILIM] = p.integral_limit
+        C[layout.C_ALPHA] = 1.0
 
     def set_params(self, params: PIParams) -> None:
         """New gains from the next sample; the integral is kept (clamped to the new limit)."""
-        if not isinstance(params, PIParams):
-            raise TypeError(f"PIForceController.set_params needs PIParams, got "
-                            f"{type(params).__name__} (use Scenario.law_params)")
-        self.params = params
-        self.integral = (self._clamp(0, self.integral[0]), self._clamp(1, self.integral[1]))
+        super().set_params(params)
+        for i in range(2):
+            ki = params.K_i[i]
+            lim = params.integral_limit / ki if ki else 0.0
+            j = layout.S_INT + i
+            self.S[j] = max(-lim, min(lim, self.S[j]))
 
-    def _clamp(self, i: int, v: float) -> float:
-        ki = self.params.K_i[i]
-        if ki == 0.0:
-            return 0.0
-        lim = self.params.integral_limit / ki
-        return max(-lim, min(lim, v))
-
-    def update(self, t: float, sample: Sample, ref: Reference) -> ControlOutput:
-        p = self.params
-        cart, dx_r, F, dF, x_e, dx_e = self._signals(t, sample)
-        e = (ref.F_d[0] - F[0], ref.F_d[1] - F[1])
-        T = self.period
-        self.integral = (self._clamp(0, self.integral[0] + T * e[0]),
-                         self._clamp(1, self.integral[1] + T * e[1]))
-        g = cart.g_r
-        u = tuple(ref.F_d[i] + p.K_p[i] * e[i] + p.K_i[i] * self.integral[i]
-                  - p.K_v[i] * dx_r[i] + g[i] for i in (0, 1))
-        u2: Vec2 = (u[0], u[1])
-        return self._output(cart.joint_torque(u2), u2, ref, dF, x_e, dx_e)
+    @property
+    def integral(self) -> Vec2:
+        """∫(F_d − F_s) dt, N·s."""
+        return (float(self.S[layout.S_INT]), float(self.S[layout.S_INT + 1]))
 
 
-class AdmittanceController(_Baseline):
+class AdmittanceController(SampledController):
     """Admittance control (module docstring); ``update`` once per period T (s)."""
 
-    def __init__(self, arm: Arm, K_s: Mat2, params: AdmittanceParams, period: float) -> None:
-        super().__init__(arm, K_s, period)
-        self.params = params
-        self.x_c: Vec2 = ZERO_V   # commanded displacement, m
-        self.v_c: Vec2 = ZERO_V   # its rate, m/s
+    kind = "admittance"
 
-    def reset(self) -> None:
-        self.force_rate.reset()
-        self.x_c = ZERO_V
-        self.v_c = ZERO_V
+    def pack(self, C: Any, p: AdmittanceParams) -> None:
+        C[layout.C_AM:layout.C_AM + 2] = p.mass
+        C[layout.C_AD:layout.C_AD + 2] = p.damping
+        C[layout.C_AK:layout.C_AK + 2] = p.stiffness
+        C[layout.C_KPD:layout.C_KPD + 2] = p.K_pd
+        C[layout.C_KDD:layout.C_KDD + 2] = p.K_dd
+        C[layout.C_ALPHA] = 1.0
 
-    def set_params(self, params: AdmittanceParams) -> None:
-        """New gains from the next sample; x_c and ẋ_c are kept."""
-        if not isinstance(params, AdmittanceParams):
-            raise TypeError(f"AdmittanceController.set_params needs AdmittanceParams, got "
-                            f"{type(params).__name__} (use Scenario.law_params)")
-        self.params = params
+    @property
+    def x_c(self) -> Vec2:
+        """Commanded end-point displacement, m."""
+        return (float(self.S[layout.S_XC]), float(self.S[layout.S_XC + 1]))
 
-    def update(self, t: float, sample: Sample, ref: Reference) -> ControlOutput:
-        p = self.params
-        cart, dx_r, F, dF, x_e, dx_e = self._signals(t, sample)
-        T = self.period
-        xc, vc = self.x_c, self.v_c
-        # M a = (F_d − F_s) − D v − K x, semi-implicit Euler (ros2_controllers' rule)
-        a = tuple((ref.F_d[i] - F[i] - p.damping[i] * vc[i] - p.stiffness[i] * xc[i])
-                  / p.mass[i] for i in (0, 1))
-        vc = (vc[0] + T * a[0], vc[1] + T * a[1])
-        xc = (xc[0] + T * vc[0], xc[1] + T * vc[1])
-        self.x_c, self.v_c = xc, vc
-        # inner loop: H_r(ẍ_c + K_pd e + K_dd ė) + C_r ẋ_r + g_r + F_s
-        x_r = self.arm.displacement(sample.q)
-        acc = tuple(a[i] + p.K_pd[i] * (xc[i] - x_r[i]) + p.K_dd[i] * (vc[i] - dx_r[i])
-                    for i in (0, 1))
-        Ha = mv(cart.H_r, (acc[0], acc[1]))
-        Cx = mv(cart.C_r, dx_r)
-        g = cart.g_r
-        u: Vec2 = (Ha[0] + Cx[0] + g[0] + F[0], Ha[1] + Cx[1] + g[1] + F[1])
-        return self._output(cart.joint_torque(u), u, ref, dF, x_e, dx_e)
+    @property
+    def v_c(self) -> Vec2:
+        """Its rate, m/s."""
+        return (float(self.S[layout.S_VC]), float(self.S[layout.S_VC + 1]))

@@ -38,7 +38,8 @@ from scipy.integrate import BDF, Radau
 from scipy.integrate._ivp import bdf as _bdf_mod
 from scipy.integrate._ivp import radau as _radau_mod
 
-from .estimator import EstimatorParams
+from .estimator import EstimatorParams, StiffnessEstimator
+from .kernel import law as klaw
 from .law import Reference, SlidingForceController, environment_state
 from .mat2 import Mat2, Vec2, inv, mv, solve
 from .plant import Plant, State
@@ -71,60 +72,11 @@ def estimator_rates(
     p: EstimatorParams, H_e: Mat2, t: float, x_e: Vec2, ddx_e: Vec2, F_s: Vec2,
     K_hat: Mat2, D_k: Mat2,
 ) -> tuple[Mat2, Mat2, Vec2]:
-    """(K̂̇_e in N/(m·s), Ḋ_k in 1/s, e in N): the right-hand side of eqs. 24–34.
-
-    Same maths as ``StiffnessEstimator.update`` without the Euler step: e = H_e ẍ_e +
-    K̂_e x_e − F_s (eqs. 24–25), K̂̇_e = −γ Yᵀ e (eq. 26), Δ_k from eq. 34, Δ̇_k from
-    eq. 30, ḋ = sign(δ) δ̇ (eq. 32), with d_k kept ≥ 0 by projection (Ḋ = 0 at D = 0
-    when Ḋ < 0).
-    """
-    a = mv(H_e, ddx_e)
-    kx = mv(K_hat, x_e)
-    e = (a[0] + kx[0] - F_s[0], a[1] + kx[1] - F_s[1])
-    zero: Mat2 = (0.0, 0.0, 0.0, 0.0)
-    if not p.enabled or t < p.start_time:
-        return zero, zero, e
-    x1, x2 = x_e
-    g = p.gamma / (p.mu + x1 * x1 + x2 * x2) if p.normalised else p.gamma
-    # eq. 26
-    if p.structure == "diagonal":
-        dK: Mat2 = (-g * x1 * e[0], 0.0, 0.0, -g * x2 * e[1])
-    else:
-        dk12 = -g * (x2 * e[0] + x1 * e[1])
-        dK = (-g * x1 * e[0], dk12, dk12, -g * x2 * e[1])
-    if not p.bound_update:
-        return dK, zero, e
-    dD = [0.0, 0.0, 0.0, 0.0]
-    xmin = p.min_deflection
-    if p.structure == "diagonal":
-        for i, j in ((0, 0), (1, 3)):
-            if abs(x_e[i]) < xmin or K_hat[j] == 0.0:
-                continue
-            dl = -e[i] / (K_hat[j] * x_e[i])               # eq. 34, diagonal solution
-            ddl = -(1.0 + dl) * dK[j] / K_hat[j]            # eq. 30
-            dD[j] = math.copysign(1.0, dl) * ddl            # eq. 32
-    else:
-        n2 = x1 * x1 + x2 * x2
-        if n2 >= xmin * xmin:
-            Ki = inv(K_hat)
-            # eq. 34: Δ = −(e x_eᵀ / ‖x_e‖²) K̂⁻¹
-            exT = (e[0] * x1 / n2, e[0] * x2 / n2, e[1] * x1 / n2, e[1] * x2 / n2)
-            P = _mm(exT, Ki)
-            Delta = (-P[0], -P[1], -P[2], -P[3])
-            # eq. 30: Δ̇ = −(I + Δ) K̂̇ K̂⁻¹
-            M = _mm((1.0 + Delta[0], Delta[1], Delta[2], 1.0 + Delta[3]), _mm(dK, Ki))
-            for j in range(4):
-                if Delta[j] != 0.0:
-                    dD[j] = -math.copysign(1.0, Delta[j]) * M[j]   # eq. 32
-    for j in range(4):
-        if D_k[j] <= 0.0 and dD[j] < 0.0:
-            dD[j] = 0.0
-    return dK, (dD[0], dD[1], dD[2], dD[3]), e
-
-
-def _mm(A: Mat2, B: Mat2) -> Mat2:
-    return (A[0] * B[0] + A[1] * B[2], A[0] * B[1] + A[1] * B[3],
-            A[2] * B[0] + A[3] * B[2], A[2] * B[1] + A[3] * B[3])
+    """(K̂̇_e in N/(m·s), Ḋ_k in 1/s, e in N): the right-hand side of eqs. 24–34, the same
+    compiled function (kernel/law.py) whose Euler step is the sampled estimator."""
+    C = StiffnessEstimator(p, K_hat, D_k, H_e).C
+    dK, dD, e, _, _ = klaw.estimator_rates(C, t, x_e, ddx_e, F_s, K_hat, D_k)
+    return dK, dD, e
 
 
 # --------------------------------------------------------------------------------------
@@ -154,7 +106,7 @@ class ClosedLoop:
         self.K_s = plant.sensor.K_s
         self.K_s_inv = inv(self.K_s)
         self.H_e = scenario.controller.H_e
-        self.est = scenario.controller.estimator
+        self.C = ctrl.inner.C if hasattr(ctrl, "inner") else ctrl.C  # the law's packed params
         self.nfev = 0
 
     def initial(self) -> np.ndarray:
@@ -185,7 +137,7 @@ class ClosedLoop:
         u, s = self.ctrl.law(cart, dx_r, F, dF, x_e, dx_e, ref, K_hat, D_k)   # eqs. 4–18
         tau = cart.joint_torque(u)                      # eq. 3
         dx = self.plant.derivative(x, tau)              # eq. 1
-        dK, dD, e = estimator_rates(self.est, self.H_e, t, x_e, (dx[6], dx[7]), F, K_hat, D_k)
+        dK, dD, e, _, _ = klaw.estimator_rates(self.C, t, x_e, (dx[6], dx[7]), F, K_hat, D_k)
         Hs = solve(cart.H_r, s)
         w = (Hs[0] + dx_r[0], Hs[1] + dx_r[1])           # eq. 18's w
         sig = Signals(x, F, ref, s, tau, w[0] * w[0] + w[1] * w[1], K_hat, D_k, e)

@@ -12,20 +12,26 @@ Per sample, from the measured joint state and wrist force:
     K_d ẋ_r = w ẋ_rᵀ[(û − Qσ − F_s − g_r) + G ẋ_r] / (‖w‖² + ε)          (eq. 18, ERRATA 2)
     u   = û − Qσ − K_d ẋ_r,  τ = Jᵀ u                                   (eqs. 9, 3)
 
-Ḟ_s is a causal derivative of the measured force (``derivative.Differentiator``), never the
-plant's. Every departure from the printed law is an option here and is explained in
-docs/paper_notes.md; ``paper()`` builds the literal settings.
+Ḟ_s is a causal derivative of the measured force, never the plant's. The maths is compiled
+in kernel/law.py; this module holds the parameters and the object layer. Every departure
+from the printed law is an option here and is explained in docs/paper_notes.md.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
+from typing import Any
 
-from .arm import Arm, CartesianModel
-from .derivative import Differentiator
-from .estimator import EstimatorParams, StiffnessEstimator
-from .mat2 import Mat2, Vec2, inv, mabs, mv, solve
+from .arm import CartesianModel
+from .controller import SampledController
+from .estimator import EstimatorParams
+from .kernel import law as klaw
+from .kernel import layout
+from .mat2 import Mat2, Vec2
+from .signals import ControlOutput, Reference, Sample
+
+__all__ = ["ControlOutput", "Reference", "Sample", "SlidingForceController", "SlidingParams",
+           "environment_state"]
 
 SWITCHING = ("sign", "saturation")
 BOUNDS = ("elementwise", "paper")
@@ -82,101 +88,47 @@ class SlidingParams:
         if self.force_rate_cutoff_hz < 0.0:
             raise ValueError("force_rate_cutoff_hz must be >= 0")
 
-    def with_gains(self, **changes: object) -> SlidingParams:
-        return replace(self, **changes)
-
-
-@dataclass(frozen=True)
-class Sample:
-    """What the controller reads in one period: joint state (rad, rad/s) and force (N)."""
-
-    q: Vec2
-    dq: Vec2
-    F_s: Vec2
-
-
-@dataclass(frozen=True)
-class Reference:
-    """Desired force and its first two derivatives at one instant (N, N/s, N/s²)."""
-
-    F_d: Vec2
-    dF_d: Vec2 = (0.0, 0.0)
-    ddF_d: Vec2 = (0.0, 0.0)
-
-
-@dataclass(frozen=True)
-class ControlOutput:
-    """The effort (N·m) and the internal signals users plot."""
-
-    tau: Vec2
-    u: Vec2
-    s: Vec2
-    F_d: Vec2
-    dF_s: Vec2
-    x_e: Vec2
-    dx_e: Vec2
-    K_hat: Mat2
-    D_k: Mat2
-    estimator_error: Vec2
-
 
 def environment_state(K_s_inv: Mat2, x_r: Vec2, dx_r: Vec2, F: Vec2, dF: Vec2) -> tuple[Vec2, Vec2]:
     """x_e and ẋ_e from the robot's motion and the sensor (eq. 6)."""
-    kf, kdf = mv(K_s_inv, F), mv(K_s_inv, dF)
-    return (x_r[0] - kf[0], x_r[1] - kf[1]), (dx_r[0] - kdf[0], dx_r[1] - kdf[1])
+    return klaw.environment_state(K_s_inv, x_r[0], x_r[1], dx_r[0], dx_r[1], F[0], F[1],
+                                  dF[0], dF[1])
 
 
-def _sgn(v: float) -> float:
-    return 0.0 if v == 0.0 else math.copysign(1.0, v)
+class EstimatorView:
+    """Read-only view of the estimator's state inside a controller's state array."""
+
+    def __init__(self, ctrl: SampledController) -> None:
+        self._ctrl = ctrl
+
+    @property
+    def params(self) -> EstimatorParams:
+        return self._ctrl.params.estimator
+
+    @property
+    def K_hat(self) -> Mat2:
+        return tuple(float(v) for v in self._ctrl.S[layout.S_KHAT:layout.S_KHAT + 4])
+
+    @property
+    def D_k(self) -> Mat2:
+        return tuple(float(v) for v in self._ctrl.S[layout.S_DK:layout.S_DK + 4])
+
+    @property
+    def error(self) -> Vec2:
+        return tuple(float(v) for v in self._ctrl.S[layout.S_ERR:layout.S_ERR + 2])
 
 
-class SlidingForceController:
+class SlidingForceController(SampledController):
     """The sampled law; ``update`` is called once per period T (s) with the newest sample."""
 
-    def __init__(self, arm: Arm, K_s: Mat2, params: SlidingParams, period: float) -> None:
-        if period <= 0.0:
-            raise ValueError(f"control period must be positive, got {period}")
-        self.arm = arm
-        self.K_s_inv = inv(K_s)
-        self.period = period
-        self.params = params
-        self._H_e_inv = inv(params.H_e)
-        self._abs_H_e_inv = mabs(self._H_e_inv)
-        self.force_rate = Differentiator(period, params.force_rate_cutoff_hz)
-        self.env_accel = Differentiator(period, params.force_rate_cutoff_hz)
-        self.estimator = StiffnessEstimator(
-            params.estimator, params.K_e_hat, params.D_k, params.H_e
-        )
+    kind = "sliding"
 
-    def reset(self) -> None:
-        self.force_rate.reset()
-        self.env_accel.reset()
-        self.estimator.reset()
+    def pack(self, C: Any, params: SlidingParams) -> None:
+        layout.pack_sliding(C, params, C[layout.PERIOD])
 
-    def set_params(self, params: SlidingParams) -> None:
-        """Take new gains at the next sample; the estimator keeps its state."""
-        self.params = params
-        self._H_e_inv = inv(params.H_e)
-        self._abs_H_e_inv = mabs(self._H_e_inv)
-        self.estimator.params = params.estimator
-
-    def update(self, t: float, sample: Sample, ref: Reference) -> ControlOutput:
-        """One period: read the sample, update Ḟ_s, the estimator and the law; return τ."""
-        arm = self.arm
-        q, dq, F = sample.q, sample.dq, sample.F_s
-        cart = arm.cartesian(q, dq)
-        x_r = arm.displacement(q)
-        dx_r = mv(cart.J, dq)
-        dF = self.force_rate.update(F, t)
-        x_e, dx_e = environment_state(self.K_s_inv, x_r, dx_r, F, dF)
-        ddx_e = self.env_accel.update(dx_e, t)
-        est = self.estimator
-        est.update(t, self.period, x_e, ddx_e, F)
-        u, s = self.law(cart, dx_r, F, dF, x_e, dx_e, ref, est.K_hat, est.D_k)
-        return ControlOutput(
-            tau=cart.joint_torque(u), u=u, s=s, F_d=ref.F_d, dF_s=dF, x_e=x_e, dx_e=dx_e,
-            K_hat=est.K_hat, D_k=est.D_k, estimator_error=est.error,
-        )
+    @property
+    def estimator(self) -> EstimatorView:
+        return EstimatorView(self)
 
     def law(
         self, cart: CartesianModel, dx_r: Vec2, F: Vec2, dF: Vec2, x_e: Vec2, dx_e: Vec2,
@@ -184,61 +136,9 @@ class SlidingForceController:
     ) -> tuple[Vec2, Vec2]:
         """The Cartesian force u (N) of eq. 9 and the sliding variable s (N/s), as a pure
         function of the signals (continuous-time callers pass the exact Ḟ_s)."""
-        p = self.params
-        H_r, g_r = cart.H_r, cart.g_r
-        Ksi = self.K_s_inv
-        # eq. 4
-        eF = (F[0] - ref.F_d[0], F[1] - ref.F_d[1])
-        edF = (dF[0] - ref.dF_d[0], dF[1] - ref.dF_d[1])
-        lam = p.lam
-        s = (edF[0] + lam[0] * eF[0], edF[1] + lam[1] * eF[1])
-        # eq. 5 (with F̈_d, ERRATA 1)
-        Crdx = mv(cart.C_r, dx_r)
-        acc = mv(Ksi, (ref.ddF_d[0] - lam[0] * edF[0], ref.ddF_d[1] - lam[1] * edF[1]))
-        cx = mv(p.C_e_hat, dx_e)
-        kx = mv(K_hat, x_e)
-        env = mv(self._H_e_inv, (F[0] - cx[0] - kx[0], F[1] - cx[1] - kx[1]))
-        Ha = mv(H_r, (acc[0] + env[0], acc[1] + env[1]))
-        u_hat = (F[0] + Crdx[0] + g_r[0] + Ha[0], F[1] + Crdx[1] + g_r[1] + Ha[1])
-        # eqs. 14-17: Qσ = H_r (N σ + m)
-        ns = math.hypot(s[0], s[1])
-        sig = (s[0] / (ns + p.delta), s[1] / (ns + p.delta))
-        pb = self._uncertainty_bound(cx, kx, D_k)
-        if p.switching == "sign":
-            m = (pb[0] * _sgn(s[0]), pb[1] * _sgn(s[1]))
-        else:
-            m = (pb[0] * max(-1.0, min(1.0, s[0] / p.phi[0])),
-                 pb[1] * max(-1.0, min(1.0, s[1] / p.phi[1])))
-        Qs = mv(H_r, (p.N[0] * sig[0] + m[0], p.N[1] * sig[1] + m[1]))
-        # eq. 18
-        kd = self._absorption(H_r, s, dx_r, u_hat, Qs, F, g_r)
-        return (u_hat[0] - Qs[0] - kd[0], u_hat[1] - Qs[1] - kd[1]), s
+        return klaw.sliding_law(self.C, cart.H_r, cart.C_r, cart.g_r, dx_r, F, dF, x_e, dx_e,
+                                ref.F_d, ref.dF_d, ref.ddF_d, K_hat, D_k)
 
     def _uncertainty_bound(self, cx: Vec2, kx: Vec2, D_k: Mat2) -> Vec2:
         """p of eq. 16 (m/s²)."""
-        p = self.params
-        if p.bound == "elementwise":
-            dc = mv(p.D_c, (abs(cx[0]), abs(cx[1])))
-            dk = mv(D_k, (abs(kx[0]), abs(kx[1])))
-            return mv(self._abs_H_e_inv, (dc[0] + dk[0], dc[1] + dk[1]))
-        a1 = mv(self._H_e_inv, mv(p.D_c, cx))
-        a2 = mv(self._H_e_inv, mv(D_k, kx))
-        return (abs(a1[0]) + abs(a2[0]), abs(a1[1]) + abs(a2[1]))
-
-    def _absorption(
-        self, H_r: Mat2, s: Vec2, dx_r: Vec2, u_hat: Vec2, Qs: Vec2, F: Vec2, g_r: Vec2
-    ) -> Vec2:
-        """K_d ẋ_r of eq. 18 (N)."""
-        p = self.params
-        if p.absorption == "off":
-            return (0.0, 0.0)
-        Hs = solve(H_r, s)
-        w = (Hs[0] + dx_r[0], Hs[1] + dx_r[1])
-        Gx = mv(p.G, dx_r)
-        b = (u_hat[0] - Qs[0] - F[0] - g_r[0] + Gx[0], u_hat[1] - Qs[1] - F[1] - g_r[1] + Gx[1])
-        phi = dx_r[0] * b[0] + dx_r[1] * b[1]
-        w2 = w[0] * w[0] + w[1] * w[1]
-        den = w2 + p.epsilon if p.absorption == "squared" else math.sqrt(w2) + p.epsilon
-        if den == 0.0:
-            return (0.0, 0.0)
-        return (w[0] * phi / den, w[1] * phi / den)
+        return klaw.uncertainty_bound(self.C, cx, kx, D_k)

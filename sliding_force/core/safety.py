@@ -14,6 +14,10 @@ import math
 from dataclasses import dataclass, fields, replace
 from typing import Any
 
+import numpy as np
+
+from .kernel import law as klaw
+from .kernel import layout
 from .mat2 import Vec2
 
 SAFE_MODES = ("zero", "hold_decay")
@@ -96,23 +100,34 @@ class SafeEffort:
 
 
 class EffortLimiter:
-    """Saturation then rate limit, per joint; ``period`` in s."""
+    """Saturation then rate limit, per joint; ``period`` in s (kernel/law.py's
+    ``limit_effort``, the stage every controller ends with)."""
 
     def __init__(self, params: SafetyParams, period: float) -> None:
+        self._C = np.zeros(layout.C_SIZE)
+        self._S = np.zeros(layout.S_SIZE)
+        self._C[layout.PERIOD] = period
         self.params = params
-        self.period = period
-        self.last: Vec2 = (0.0, 0.0)
+
+    @property
+    def params(self) -> SafetyParams:
+        return self._params
+
+    @params.setter
+    def params(self, p: SafetyParams) -> None:
+        self._params = p
+        layout.pack_safety(self._C, p)
+
+    @property
+    def last(self) -> Vec2:
+        return (float(self._S[layout.S_LAST_TAU]), float(self._S[layout.S_LAST_TAU + 1]))
+
+    @last.setter
+    def last(self, tau: Vec2) -> None:
+        self._S[layout.S_LAST_TAU:layout.S_LAST_TAU + 2] = tau
 
     def __call__(self, tau: Vec2) -> Vec2:
-        p = self.params
-        out = []
-        for i in range(2):
-            v = max(-p.max_effort[i], min(p.max_effort[i], tau[i]))
-            step = p.max_effort_rate[i] * self.period / 1e-3
-            v = max(self.last[i] - step, min(self.last[i] + step, v))
-            out.append(v)
-        self.last = (out[0], out[1])
-        return self.last
+        return klaw.limit_effort(self._C, self._S, tau[0], tau[1])
 
 
 def _blend(a: Any, b: Any, w: float) -> Any:
@@ -156,15 +171,14 @@ class GainBlender:
 
 class SafeController:
     """A force law behind the safety pipeline: its live gain changes are blended over
-    ``blend_time`` and its effort passes the saturation and rate limit last. Everything
-    else (``law``, ``estimator``, ``force_rate``, ...) is the wrapped law's."""
+    ``blend_time``; its effort passes the saturation and rate limit last (inside the law's
+    compiled step). Everything else (``law``, ``estimator``, ...) is the wrapped law's."""
 
     def __init__(self, law: Any, params: SafetyParams, period: float) -> None:
         self.inner = law
-        self.safety = params
         self.period = period
-        self.limiter = EffortLimiter(params, period)
         self.blender = GainBlender(law.params)
+        self.set_safety(params)
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self.inner, name)
@@ -180,20 +194,13 @@ class SafeController:
 
     def set_safety(self, params: SafetyParams) -> None:
         self.safety = params
-        self.limiter.params = params
+        self.inner.set_safety(params)
 
     def update(self, t: float, sample: Any, ref: Any) -> Any:
         if self.blender.active:
             self.inner.set_params(self.blender.value(self.period))
-        out = self.inner.update(t, sample, ref)
-        tau = self.limiter(out.tau)
-        return out if tau == out.tau else replace(out, tau=tau)
+        return self.inner.update(t, sample, ref)
 
     def hold(self, tau: Vec2) -> None:
         """Tell the limiter what was sent outside ``update`` (a safe effort)."""
-        self.limiter.last = tau
-
-
-    def reset(self) -> None:
-        self.inner.reset()
-        self.limiter.last = (0.0, 0.0)
+        self.inner.hold(tau)

@@ -18,6 +18,7 @@ from .arm import Arm, ArmParams
 from .baselines import AdmittanceParams, PIParams
 from .environment import Environment, LinearStiffness, SaturatingStiffness
 from .estimator import EstimatorParams
+from .faults import FaultParams, scale_environment
 from .law import SlidingParams
 from .reference import ReferenceProfile
 from .safety import SafetyParams
@@ -79,6 +80,7 @@ class Scenario:
     pi: PIParams = field(default_factory=PIParams)
     admittance: AdmittanceParams = field(default_factory=AdmittanceParams)
     safety: SafetyParams = field(default_factory=SafetyParams)
+    faults: FaultParams = field(default_factory=FaultParams)
 
     @property
     def period(self) -> float:
@@ -148,7 +150,8 @@ def build_arm(v: dict[str, Any]) -> ArmParams:
 
 def build_sensor(v: dict[str, Any]) -> SensorParams:
     return SensorParams(v["sensor.stiffness"], v["sensor.angle"], v["sensor.noise_std"],
-                        v["sensor.bias"], v["sensor.quantum"], v["sensor.seed"])
+                        v["sensor.bias"], v["sensor.quantum"], v["sensor.seed"],
+                        v["sensor.delay_periods"])
 
 
 def build_estimator(v: dict[str, Any]) -> EstimatorParams:
@@ -182,11 +185,12 @@ def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = 
     """A Scenario from validated dotted values; model errors name their section."""
     arm = _section(where, "arm", lambda: build_arm(values))
     _section(where, "arm", lambda: Arm(arm))
+    environment = _section(where, "environment", lambda: build_environment(values))
     return Scenario(
         name=name,
         arm=arm,
         sensor=_section(where, "sensor", lambda: build_sensor(values)),
-        environment=_section(where, "environment", lambda: build_environment(values)),
+        environment=environment,
         controller=_section(where, "controller", lambda: build_controller(values)),
         reference=_section(where, "reference", lambda: build_reference(values)),
         control_rate=values["simulation.control_rate"],
@@ -201,7 +205,16 @@ def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = 
         pi=_section(where, "pi", lambda: build_pi(values)),
         admittance=_section(where, "admittance", lambda: build_admittance(values)),
         safety=_section(where, "safety", lambda: build_safety(values)),
+        faults=_section(where, "fault", lambda: build_faults(values, environment)),
     )
+
+
+def build_faults(v: dict[str, Any], env: Environment) -> FaultParams:
+    """The fault section; a stiffness step must leave the environment passive."""
+    fp = FaultParams.from_values(v)
+    if fp.stiffness_step_time >= 0.0:
+        scale_environment(env, fp.stiffness_step_factor)
+    return fp
 
 
 def build_safety(v: dict[str, Any]) -> SafetyParams:

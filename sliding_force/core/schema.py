@@ -131,6 +131,9 @@ SPECS: tuple[ParamSpec, ...] = (
        **NONNEG),
     _p("sensor.seed", "int", 0, "", "seed of the noise generator", nodes=(PLANT,),
        read_only=True),
+    _p("sensor.delay_periods", "int", 0, "periods", "transport delay of the sensor stream: "
+       "sample k is published at sample k + d (electronics and bus)", nodes=(PLANT,),
+       read_only=True, min=0, max=1000),
     # environment (unknown to the controller)
     _p("environment.inertia", "mat2", (1.0, 0.0, 0.0, 1.0), "kg", "H_e", nodes=(PLANT,),
        read_only=True),

@@ -1,5 +1,7 @@
 """Headless closed loop: the plant integrated between samples, the law sampled at the
-control rate with its effort held (zero-order hold), exactly as the ROS nodes run it.
+control rate with its effort held (zero-order hold), exactly as the ROS nodes run it in
+lockstep. The loop itself is kernel/loop.py (compiled); this module packs a scenario into its
+arrays, names the columns of its rows and computes the metrics.
 """
 
 from __future__ import annotations
@@ -13,7 +15,12 @@ import numpy as np
 
 from .arm import Arm
 from .baselines import AdmittanceController, PIForceController
-from .law import Sample, SlidingForceController
+from .faults import FaultParams
+from .kernel import arm as karm
+from .kernel import layout
+from .kernel import loop as kloop
+from .kernel import plant as kplant
+from .law import SlidingForceController
 from .metrics import axis_metrics
 from .plant import Plant, State
 from .safety import SafeController
@@ -46,81 +53,107 @@ class SimResult:
 
 
 Controller = SlidingForceController | PIForceController | AdmittanceController
+CONTROLLERS = {"sliding": SlidingForceController, "pi": PIForceController,
+               "admittance": AdmittanceController}
 
 
-def build_controller_for(scenario: Scenario, K_s: tuple[float, float, float, float]
-                         ) -> Controller:
+def build_controller_for(scenario: Scenario) -> Controller:
     """The controller ``controller.type`` selects: sliding (core/law.py), pi or admittance
-    (core/baselines.py), with its own Arm model."""
-    arm, T, kind = Arm(scenario.arm), scenario.period, scenario.controller_type
-    if kind == "pi":
-        return PIForceController(arm, K_s, scenario.pi, T)
-    if kind == "admittance":
-        return AdmittanceController(arm, K_s, scenario.admittance, T)
-    return SlidingForceController(arm, K_s, scenario.controller, T)
+    (core/baselines.py), over the same packed parameters as the headless loop."""
+    cls = CONTROLLERS[scenario.controller_type]
+    return cls(Arm(scenario.arm), None, scenario.law_params, scenario.period,
+               C=layout.pack_controller(scenario))
 
 
-def build_loop(scenario: Scenario) -> tuple[Plant, Controller]:
+def build_loop(scenario: Scenario) -> tuple[Plant, SafeController]:
     """The plant and the selected controller (``SlidingForceController`` by default) behind
     the safety pipeline (gain blending, effort saturation and rate limit: core/safety.py)."""
-    arm = Arm(scenario.arm)
-    sensor = Sensor(scenario.sensor)
-    plant = Plant(arm, sensor, scenario.environment)
-    law = build_controller_for(scenario, sensor.K_s)
-    return plant, SafeController(law, scenario.safety, scenario.period)
+    plant = Plant(Arm(scenario.arm), Sensor(scenario.sensor), scenario.environment,
+                  scenario.limits)
+    return plant, SafeController(build_controller_for(scenario), scenario.safety,
+                                 scenario.period)
+
+
+BOUND_TEXT = {
+    kplant.NON_FINITE: "non-finite state",
+    kplant.JOINT_SPEED: "joint speed",
+    kplant.DISPLACEMENT: "displacement",
+    kplant.FORCE: "force",
+}
+
+
+def bounds_reason(P: np.ndarray, x, F: tuple[float, float], scenario: Scenario) -> str:
+    """'' if the state is physical, else the reason it is not (kernel/plant.check_bounds)."""
+    xa = np.asarray(x, dtype=float)
+    code = kplant.check_bounds(P, xa, F[0], F[1])
+    lim = scenario.limits
+    if code == kplant.OK:
+        return ""
+    if code == kplant.JOINT_SPEED:
+        v = max(abs(xa[2]), abs(xa[3]))
+        return f"joint speed {v:.3g} rad/s > {lim.max_joint_speed:g}"
+    if code == kplant.DISPLACEMENT:
+        xr = karm.displacement(P, xa[0], xa[1])
+        d = max(math.hypot(*xr), math.hypot(xa[4], xa[5]))
+        return f"displacement {d:.3g} m > {lim.max_displacement:g}"
+    if code == kplant.FORCE:
+        return f"force {math.hypot(*F):.3g} N > {lim.max_force:g}"
+    return BOUND_TEXT[code]
 
 
 def check_bounds(x: State, F: tuple[float, float], scenario: Scenario, plant: Plant) -> str:
     """'' if the state is physical, else the reason it is not."""
-    lim = scenario.limits
-    if not all(math.isfinite(v) for v in x) or not all(math.isfinite(v) for v in F):
-        return "non-finite state"
-    if max(abs(x[2]), abs(x[3])) > lim.max_joint_speed:
-        return f"joint speed {max(abs(x[2]), abs(x[3])):.3g} rad/s > {lim.max_joint_speed:g}"
-    xr = plant.arm.displacement((x[0], x[1]))
-    d = max(math.hypot(*xr), math.hypot(x[4], x[5]))
-    if d > lim.max_displacement:
-        return f"displacement {d:.3g} m > {lim.max_displacement:g}"
-    if math.hypot(*F) > lim.max_force:
-        return f"force {math.hypot(*F):.3g} N > {lim.max_force:g}"
-    return ""
+    return bounds_reason(plant.P, x, F, scenario)
+
+
+@dataclass
+class LoopArrays:
+    """Everything the compiled loop reads and updates, packed from one scenario."""
+
+    P: np.ndarray
+    C: np.ndarray
+    S: np.ndarray
+    x: np.ndarray
+    FS: np.ndarray
+    fifo: np.ndarray
+
+    @classmethod
+    def of(cls, scenario: Scenario) -> LoopArrays:
+        P = layout.pack_plant(scenario)
+        C = layout.pack_controller(scenario)
+        q0 = scenario.arm.q0
+        return cls(P, C, layout.controller_state(C),
+                   np.array([q0[0], q0[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+                   np.zeros(layout.FS_SIZE),
+                   np.zeros((layout.fifo_capacity(P), layout.FIFO_COLS)))
 
 
 def simulate(scenario: Scenario, duration: float | None = None,
              control_rate: float | None = None) -> SimResult:
-    """Run the sampled closed loop for ``duration`` s (default: the scenario's)."""
+    """Run the sampled closed loop for ``duration`` s (default: the scenario's), faults and
+    sensor model included: the compiled loop of kernel/loop.py."""
     if control_rate is not None:
         scenario = replace(scenario, control_rate=float(control_rate))
     duration = scenario.duration if duration is None else float(duration)
-    plant, ctrl = build_loop(scenario)
     T = scenario.period
     n = int(round(duration / T))
-    step = min(scenario.integration_step, T)
-    ref = scenario.reference
-    env = scenario.environment
-    sensor = plant.sensor
-    x = plant.initial_state()
-    rows: list[tuple[float, ...]] = []
-    diverged_at, reason = None, ""
+    a = LoopArrays.of(scenario)
+    rows = np.empty((n + 1, len(COLUMNS)))
     t0 = time.perf_counter()
-    for k in range(n + 1):
-        t = k * T
-        F = plant.contact_force(x)
-        reason = check_bounds(x, F, scenario, plant)
-        if reason:
-            diverged_at = t
-            break
-        Fm = sensor.measure(F)
-        out = ctrl.update(t, Sample((x[0], x[1]), (x[2], x[3]), Fm), ref(t))
-        Kt = env.stiffness.matrix_at((x[4], x[5]))
-        rows.append((t, F[0], F[1], Fm[0], Fm[1], out.F_d[0], out.F_d[1], x[4], x[5], x[6], x[7],
-                     out.s[0], out.s[1], out.tau[0], out.tau[1], x[0], x[1], x[2], x[3],
-                     *out.K_hat, *out.D_k, *out.estimator_error, *Kt))
-        if k < n:
-            x = plant.advance(x, out.tau, T, step)
+    m, code = kloop.run_loop(a.P, a.C, a.S, a.x, a.FS, a.fifo, n, rows)
     wall = time.perf_counter() - t0
-    data = np.array(rows, dtype=float).reshape(-1, len(COLUMNS))
-    return SimResult(scenario, data, diverged_at is not None, diverged_at, reason, wall)
+    reason, diverged_at = "", None
+    if code:
+        diverged_at = m * T
+        F = kplant.contact_force(a.P, a.x[0], a.x[1], a.x[4], a.x[5])
+        reason = bounds_reason(a.P, a.x, F, scenario)
+    extra: dict[str, Any] = {}
+    if scenario.faults != FaultParams() or scenario.sensor.delay_periods:
+        extra["faults"] = {name: int(a.FS[i]) for i, name in
+                           enumerate(layout.FAULT_COUNTERS, start=layout.FS_SUPPRESSED)}
+    if a.S[layout.S_DROPPED]:
+        extra["dropped_samples"] = int(a.S[layout.S_DROPPED])
+    return SimResult(scenario, rows[:m], bool(code), diverged_at, reason, wall, extra)
 
 
 def summary(result: SimResult, window: float = 1.0) -> dict[str, Any]:

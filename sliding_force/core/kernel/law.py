@@ -1,0 +1,374 @@
+"""The controllers, compiled: the sampled sliding law (section 3.1), its estimator (section
+3.2), the two baselines and the safety stage. See core/law.py, core/estimator.py and
+core/baselines.py for the equations in words and docs/paper_notes.md for every reading.
+
+Per sample, from the measured joint state and wrist force (sliding law):
+
+    x_e = x_r − K_s⁻¹ F_s,  ẋ_e = ẋ_r − K_s⁻¹ Ḟ_s                        (eq. 6)
+    s   = (Ḟ_s − Ḟ_d) + Λ (F_s − F_d)                                  (eq. 4)
+    û   = F_s + C_r ẋ_r + g_r + H_r K_s⁻¹ [F̈_d − Λ(Ḟ_s − Ḟ_d)]
+          + H_r H_e⁻¹ (F_s − Ĉ_e ẋ_e − K̂_e x_e)                         (eq. 5, ERRATA 1)
+    Qσ  = H_r (N σ + m),  σ = s / (‖s‖ + δ),  m_i = p_i sgn(s_i)         (eqs. 7, 14, 15)
+    p   = |H_e⁻¹| (D_c |Ĉ_e ẋ_e| + D_k |K̂_e x_e|)                        (eqs. 16–17, ERRATA 3)
+    K_d ẋ_r = w ẋ_rᵀ[(û − Qσ − F_s − g_r) + G ẋ_r] / (‖w‖² + ε)          (eq. 18, ERRATA 2)
+    u   = û − Qσ − K_d ẋ_r,  τ = Jᵀ u                                   (eqs. 9, 3)
+
+Ḟ_s and ẍ_e are causal backward differences of the samples (optionally low-passed), over
+the time between their stamps (a lost sample gives the slope over the gap).
+"""
+
+from __future__ import annotations
+
+import math
+
+from .arm import cartesian, displacement, inv2, mm2
+from .jit import jit
+from .layout import (
+    C_ABSORB,
+    C_AD,
+    C_AHEI,
+    C_AK,
+    C_ALPHA,
+    C_AM,
+    C_BOUND,
+    C_CEHAT,
+    C_DC,
+    C_DELTA,
+    C_E_BOUND,
+    C_E_EN,
+    C_E_GAMMA,
+    C_E_MU,
+    C_E_NORM,
+    C_E_START,
+    C_E_STRUCT,
+    C_E_XMIN,
+    C_EPS,
+    C_G,
+    C_HE,
+    C_HEI,
+    C_ILIM,
+    C_KDD,
+    C_KI,
+    C_KP,
+    C_KPD,
+    C_KV,
+    C_LAM,
+    C_MAXE,
+    C_MAXR,
+    C_N,
+    C_PHI,
+    C_SMAXDQ,
+    C_SMAXF,
+    C_SWITCH,
+    C_TYPE,
+    KSI,
+    PERIOD,
+    S_DELTA,
+    S_DF,
+    S_DK,
+    S_DXE,
+    S_ERR,
+    S_F_LAST,
+    S_FD,
+    S_INT,
+    S_KHAT,
+    S_LAST_TAU,
+    S_S,
+    S_TAU,
+    S_U,
+    S_V_LAST,
+    S_VC,
+    S_XC,
+    S_XE,
+)
+
+SLIDING, PI, ADMITTANCE = range(3)
+
+
+# -- signals ---------------------------------------------------------------------------------
+@jit
+def differentiate(S, i: int, y0: float, y1: float, t: float, period: float, alpha: float
+                  ) -> tuple[float, float]:
+    """Backward difference of a sampled 2-vector, low-passed with ``alpha`` (1: none).
+    S[i:i+6] holds last (2), last t, has-last, rate (2)."""
+    if S[i + 3] != 0.0:
+        T = period
+        gap = t - S[i + 2]
+        if gap > 1.5 * T:  # samples were lost: the slope over the whole gap
+            T = gap
+        r0 = (y0 - S[i]) / T
+        r1 = (y1 - S[i + 1]) / T
+        S[i + 4] += alpha * (r0 - S[i + 4])
+        S[i + 5] += alpha * (r1 - S[i + 5])
+    S[i], S[i + 1], S[i + 2], S[i + 3] = y0, y1, t, 1.0
+    return (S[i + 4], S[i + 5])
+
+
+@jit
+def environment_state(k, xr0, xr1, dxr0, dxr1, F0, F1, dF0, dF1):
+    """x_e and ẋ_e from the robot's motion and the sensor (eq. 6); k = K_s⁻¹."""
+    return ((xr0 - (k[0] * F0 + k[1] * F1), xr1 - (k[2] * F0 + k[3] * F1)),
+            (dxr0 - (k[0] * dF0 + k[1] * dF1), dxr1 - (k[2] * dF0 + k[3] * dF1)))
+
+
+@jit
+def _mv(M, v0: float, v1: float) -> tuple[float, float]:
+    return (M[0] * v0 + M[1] * v1, M[2] * v0 + M[3] * v1)
+
+
+@jit
+def _sgn(v: float) -> float:
+    return 0.0 if v == 0.0 else math.copysign(1.0, v)
+
+
+# -- sliding law (eqs. 4-18) ---------------------------------------------------------------
+@jit
+def uncertainty_bound(C, cx, kx, D_k) -> tuple[float, float]:
+    """p of eq. 16 (m/s²) for Ĉ_e ẋ_e = cx and K̂_e x_e = kx (N)."""
+    if C[C_BOUND] == 0:  # elementwise: a true bound (ERRATA 3)
+        dc = _mv(C[C_DC:C_DC + 4], abs(cx[0]), abs(cx[1]))
+        dk = _mv(D_k, abs(kx[0]), abs(kx[1]))
+        return _mv(C[C_AHEI:C_AHEI + 4], dc[0] + dk[0], dc[1] + dk[1])
+    # |a_1| + |a_2| as printed (eq. 16)
+    Hei = C[C_HEI:C_HEI + 4]
+    dcx = _mv(C[C_DC:C_DC + 4], cx[0], cx[1])
+    dkx = _mv(D_k, kx[0], kx[1])
+    a1 = _mv(Hei, dcx[0], dcx[1])
+    a2 = _mv(Hei, dkx[0], dkx[1])
+    return (abs(a1[0]) + abs(a2[0]), abs(a1[1]) + abs(a2[1]))
+
+
+@jit
+def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, D_k):
+    """(u, s): the Cartesian force u (N) of eq. 9 and the sliding variable s (N/s), a pure
+    function of the signals (the continuous mode passes the exact Ḟ_s)."""
+    lam0, lam1 = C[C_LAM], C[C_LAM + 1]
+    Ksi = C[KSI:KSI + 4]
+    # eq. 4
+    eF0, eF1 = F[0] - Fd[0], F[1] - Fd[1]
+    edF0, edF1 = dF[0] - dFd[0], dF[1] - dFd[1]
+    s0, s1 = edF0 + lam0 * eF0, edF1 + lam1 * eF1
+    # eq. 5 (with F̈_d, ERRATA 1)
+    Crdx = _mv(C_r, dx_r[0], dx_r[1])
+    acc = _mv(Ksi, ddFd[0] - lam0 * edF0, ddFd[1] - lam1 * edF1)
+    cx = _mv(C[C_CEHAT:C_CEHAT + 4], dx_e[0], dx_e[1])
+    kx = _mv(K_hat, x_e[0], x_e[1])
+    env = _mv(C[C_HEI:C_HEI + 4], F[0] - cx[0] - kx[0], F[1] - cx[1] - kx[1])
+    Ha = _mv(H_r, acc[0] + env[0], acc[1] + env[1])
+    uh0 = F[0] + Crdx[0] + g_r[0] + Ha[0]
+    uh1 = F[1] + Crdx[1] + g_r[1] + Ha[1]
+    # eqs. 14-17: Qσ = H_r (N σ + m)
+    ns = math.hypot(s0, s1)
+    delta = C[C_DELTA]
+    sig0, sig1 = s0 / (ns + delta), s1 / (ns + delta)
+    pb = uncertainty_bound(C, cx, kx, D_k)
+    if C[C_SWITCH] == 0:
+        m0, m1 = pb[0] * _sgn(s0), pb[1] * _sgn(s1)
+    else:
+        m0 = pb[0] * max(-1.0, min(1.0, s0 / C[C_PHI]))
+        m1 = pb[1] * max(-1.0, min(1.0, s1 / C[C_PHI + 1]))
+    Qs = _mv(H_r, C[C_N] * sig0 + m0, C[C_N + 1] * sig1 + m1)
+    # eq. 18
+    kd0, kd1 = 0.0, 0.0
+    mode = C[C_ABSORB]
+    if mode != 2:
+        Hi = inv2(H_r[0], H_r[1], H_r[2], H_r[3])
+        Hs = _mv(Hi, s0, s1)
+        w0, w1 = Hs[0] + dx_r[0], Hs[1] + dx_r[1]
+        Gx = _mv(C[C_G:C_G + 4], dx_r[0], dx_r[1])
+        b0 = uh0 - Qs[0] - F[0] - g_r[0] + Gx[0]
+        b1 = uh1 - Qs[1] - F[1] - g_r[1] + Gx[1]
+        phi = dx_r[0] * b0 + dx_r[1] * b1
+        w2 = w0 * w0 + w1 * w1
+        den = w2 + C[C_EPS] if mode == 0 else math.sqrt(w2) + C[C_EPS]
+        if den != 0.0:
+            kd0, kd1 = w0 * phi / den, w1 * phi / den
+    return (uh0 - Qs[0] - kd0, uh1 - Qs[1] - kd1), (s0, s1)
+
+
+# -- estimator (eqs. 24-34) ------------------------------------------------------------------
+@jit
+def estimator_rates(C, t: float, x_e, ddx_e, F, K_hat, D_k):
+    """(K̂̇_e (N/(m·s)), Ḋ_k (1/s), e (N), Δ_k, active): the right-hand side of eqs. 24–34.
+
+    e = H_e ẍ_e + K̂_e x_e − F_s (eqs. 24–25), K̂̇_e = −γ Yᵀ e (eq. 26, γ divided by
+    μ + ‖x_e‖² when normalised), Δ_k from eq. 34 (for a diagonal K̂_e its diagonal solution
+    δ_ii = −e_i/(k̂_ii x_ei) on each axis with |x_ei| ≥ min_deflection), Δ̇_k from eq. 30,
+    ḋ = sign(δ) δ̇ (eq. 32), projected so that d_k stays ≥ 0.
+    """
+    a = _mv(C[C_HE:C_HE + 4], ddx_e[0], ddx_e[1])
+    kx = _mv(K_hat, x_e[0], x_e[1])
+    e = (a[0] + kx[0] - F[0], a[1] + kx[1] - F[1])
+    dK = (0.0, 0.0, 0.0, 0.0)
+    dD = [0.0, 0.0, 0.0, 0.0]
+    Delta = [0.0, 0.0, 0.0, 0.0]
+    if C[C_E_EN] == 0 or t < C[C_E_START]:
+        return dK, (0.0, 0.0, 0.0, 0.0), e, (0.0, 0.0, 0.0, 0.0), False
+    x1, x2 = x_e[0], x_e[1]
+    g = C[C_E_GAMMA]
+    if C[C_E_NORM] != 0:
+        g = g / (C[C_E_MU] + x1 * x1 + x2 * x2)
+    # eq. 26: ṗ = −γ Yᵀ e
+    if C[C_E_STRUCT] == 0:
+        dK = (-g * x1 * e[0], 0.0, 0.0, -g * x2 * e[1])
+    else:
+        dk12 = -g * (x2 * e[0] + x1 * e[1])
+        dK = (-g * x1 * e[0], dk12, dk12, -g * x2 * e[1])
+    if C[C_E_BOUND] != 0:
+        xmin = C[C_E_XMIN]
+        if C[C_E_STRUCT] == 0:
+            for i in range(2):
+                j = 3 * i
+                xi = x_e[i]
+                if abs(xi) < xmin or K_hat[j] == 0.0:
+                    continue
+                dl = -e[i] / (K_hat[j] * xi)                 # eq. 34, diagonal solution
+                ddl = -(1.0 + dl) * dK[j] / K_hat[j]          # eq. 30
+                dD[j] = math.copysign(1.0, dl) * ddl          # eq. 32
+                Delta[j] = dl
+        else:
+            n2 = x1 * x1 + x2 * x2
+            if n2 >= xmin * xmin:
+                Ki = inv2(K_hat[0], K_hat[1], K_hat[2], K_hat[3])
+                # eq. 34: Δ = −(e x_eᵀ / ‖x_e‖²) K̂⁻¹
+                Pm = mm2((e[0] * x1 / n2, e[0] * x2 / n2, e[1] * x1 / n2, e[1] * x2 / n2), Ki)
+                for j in range(4):
+                    Delta[j] = -Pm[j]
+                # eq. 30: Δ̇ = −(I + Δ) K̂̇ K̂⁻¹
+                M = mm2((1.0 + Delta[0], Delta[1], Delta[2], 1.0 + Delta[3]), mm2(dK, Ki))
+                for j in range(4):
+                    if Delta[j] != 0.0:
+                        dD[j] = -math.copysign(1.0, Delta[j]) * M[j]   # eq. 32
+        for j in range(4):
+            if D_k[j] <= 0.0 and dD[j] < 0.0:
+                dD[j] = 0.0
+    return (dK, (dD[0], dD[1], dD[2], dD[3]), e, (Delta[0], Delta[1], Delta[2], Delta[3]),
+            True)
+
+
+@jit
+def estimator_update(C, S, t: float, x_e, ddx_e, F) -> None:
+    """One sample of the estimator: an Euler step of :func:`estimator_rates` over T, with
+    d_k kept ≥ 0; K̂_e, D_k, Δ_k and e in S."""
+    K = S[S_KHAT:S_KHAT + 4]
+    D = S[S_DK:S_DK + 4]
+    dK, dD, e, Delta, active = estimator_rates(C, t, x_e, ddx_e, F, (K[0], K[1], K[2], K[3]),
+                                               (D[0], D[1], D[2], D[3]))
+    S[S_ERR], S[S_ERR + 1] = e[0], e[1]
+    if not active:
+        return
+    T = C[PERIOD]
+    for j in range(4):
+        if dD[j] != 0.0:
+            S[S_DK + j] = max(0.0, D[j] + T * dD[j])
+        if Delta[j] != 0.0:
+            S[S_DELTA + j] = Delta[j]
+        S[S_KHAT + j] = K[j] + T * dK[j]
+
+
+# -- baselines (core/baselines.py) ---------------------------------------------------------
+@jit
+def _pi_clamp(C, i: int, v: float) -> float:
+    ki = C[C_KI + i]
+    if ki == 0.0:
+        return 0.0
+    lim = C[C_ILIM] / ki
+    return max(-lim, min(lim, v))
+
+
+@jit
+def pi_law(C, S, g_r, dx_r, F, Fd) -> tuple[float, float]:
+    """Explicit PI force control: u = F_d + K_p e + K_i ∫e − K_v ẋ_r + g_r (N)."""
+    T = C[PERIOD]
+    e0, e1 = Fd[0] - F[0], Fd[1] - F[1]
+    S[S_INT] = _pi_clamp(C, 0, S[S_INT] + T * e0)
+    S[S_INT + 1] = _pi_clamp(C, 1, S[S_INT + 1] + T * e1)
+    return (Fd[0] + C[C_KP] * e0 + C[C_KI] * S[S_INT] - C[C_KV] * dx_r[0] + g_r[0],
+            Fd[1] + C[C_KP + 1] * e1 + C[C_KI + 1] * S[S_INT + 1] - C[C_KV + 1] * dx_r[1]
+            + g_r[1])
+
+
+@jit
+def admittance_law(C, S, H_r, C_r, g_r, x_r, dx_r, F, Fd) -> tuple[float, float]:
+    """M ẍ_c + D ẋ_c + K x_c = F_d − F_s (semi-implicit Euler), tracked by a Cartesian PD with
+    inverse dynamics: u = H_r(ẍ_c + K_pd(x_c − x_r) + K_dd(ẋ_c − ẋ_r)) + C_r ẋ_r + g_r + F_s."""
+    T = C[PERIOD]
+    acc = [0.0, 0.0]
+    for i in range(2):
+        a = (Fd[i] - F[i] - C[C_AD + i] * S[S_VC + i] - C[C_AK + i] * S[S_XC + i]) / C[C_AM + i]
+        S[S_VC + i] += T * a
+        S[S_XC + i] += T * S[S_VC + i]
+        acc[i] = (a + C[C_KPD + i] * (S[S_XC + i] - x_r[i])
+                  + C[C_KDD + i] * (S[S_VC + i] - dx_r[i]))
+    Ha = _mv(H_r, acc[0], acc[1])
+    Cx = _mv(C_r, dx_r[0], dx_r[1])
+    return (Ha[0] + Cx[0] + g_r[0] + F[0], Ha[1] + Cx[1] + g_r[1] + F[1])
+
+
+# -- safety stage (core/safety.py) ---------------------------------------------------------
+@jit
+def limit_effort(C, S, tau1: float, tau2: float) -> tuple[float, float]:
+    """Per-joint saturation (N·m), then rate limit (N·m per ms), applied last."""
+    out = [tau1, tau2]
+    step_scale = C[PERIOD] / 1e-3
+    for i in range(2):
+        m = C[C_MAXE + i]
+        v = max(-m, min(m, out[i]))
+        step = C[C_MAXR + i] * step_scale
+        last = S[S_LAST_TAU + i]
+        out[i] = max(last - step, min(last + step, v))
+        S[S_LAST_TAU + i] = out[i]
+    return (out[0], out[1])
+
+
+@jit
+def input_ok(C, q1: float, q2: float, dq1: float, dq2: float, F1: float, F2: float) -> bool:
+    """The input guard: every value finite, |q| ≤ 1000 rad, |q̇| and |F| within the safety
+    bounds (beyond them a sample is physically impossible and is dropped)."""
+    for v in (q1, q2):
+        if not (math.isfinite(v) and abs(v) <= 1e3):
+            return False
+    for v in (dq1, dq2):
+        if not (math.isfinite(v) and abs(v) <= C[C_SMAXDQ]):
+            return False
+    for v in (F1, F2):
+        if not (math.isfinite(v) and abs(v) <= C[C_SMAXF]):
+            return False
+    return True
+
+
+# -- one period ------------------------------------------------------------------------------
+@jit
+def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float,
+                    F1: float, F2: float, Fd, dFd, ddFd) -> None:
+    """One sample taken at model time t (s): derivatives, estimator, the selected law, the
+    safety stage. Outputs (τ, u, s, F_d, Ḟ_s, x_e, ẋ_e) land in S[S_TAU:]."""
+    T = C[PERIOD]
+    H_r, C_r, g_r, J, _ = cartesian(C, q1, q2, dq1, dq2)
+    x_r = displacement(C, q1, q2)
+    dx_r = (J[0] * dq1 + J[1] * dq2, J[2] * dq1 + J[3] * dq2)
+    F = (F1, F2)
+    kind = int(C[C_TYPE])
+    dF = differentiate(S, S_F_LAST, F1, F2, t, T, C[C_ALPHA])
+    x_e, dx_e = environment_state(C[KSI:KSI + 4], x_r[0], x_r[1], dx_r[0], dx_r[1], F1, F2,
+                                  dF[0], dF[1])
+    s = (0.0, 0.0)
+    if kind == SLIDING:
+        ddx_e = differentiate(S, S_V_LAST, dx_e[0], dx_e[1], t, T, C[C_ALPHA])
+        estimator_update(C, S, t, x_e, ddx_e, F)
+        K = S[S_KHAT:S_KHAT + 4]
+        D = S[S_DK:S_DK + 4]
+        u, s = sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd,
+                           (K[0], K[1], K[2], K[3]), (D[0], D[1], D[2], D[3]))
+    elif kind == PI:
+        u = pi_law(C, S, g_r, dx_r, F, Fd)
+    else:
+        u = admittance_law(C, S, H_r, C_r, g_r, x_r, dx_r, F, Fd)
+    tau = limit_effort(C, S, J[0] * u[0] + J[2] * u[1], J[1] * u[0] + J[3] * u[1])
+    S[S_TAU], S[S_TAU + 1] = tau
+    S[S_U], S[S_U + 1] = u
+    S[S_S], S[S_S + 1] = s
+    S[S_FD], S[S_FD + 1] = Fd
+    S[S_DF], S[S_DF + 1] = dF
+    S[S_XE], S[S_XE + 1] = x_e
+    S[S_DXE], S[S_DXE + 1] = dx_e

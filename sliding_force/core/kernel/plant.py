@@ -1,0 +1,154 @@
+"""The coupled model of eq. 1, compiled: robot in joint space, wrist sensor, environment.
+
+    H*(q) q̈ + C*(q, q̇) q̇ + g(q) = τ − Jᵀ F_s
+    H_e ẍ_e + C_e ẋ_e + K_e(x_e) x_e = F_s
+    F_s = K_s (x_r − x_e),  x_r = fk(q) − fk(q0)
+
+State x = (q1, q2, q̇1, q̇2, x_e1, x_e2, ẋ_e1, ẋ_e2) in rad, rad/s, m, m/s; the joint effort
+τ (N·m) is held over a period (zero-order hold) and integrated with P[P_NSUB] equal RK4 steps.
+``factor`` scales the environment's stiffness force (the stiffness-step fault; 1 otherwise).
+"""
+
+from __future__ import annotations
+
+import math
+
+from .arm import gravity_torque
+from .jit import jit
+from .layout import (
+    A_A,
+    A_B,
+    A_C,
+    GX,
+    GY,
+    KS,
+    L1,
+    L2,
+    P_CE,
+    P_COUPLING,
+    P_HEI,
+    P_KE,
+    P_KNEE,
+    P_LIM_DQ,
+    P_LIM_F,
+    P_LIM_X,
+    P_NSUB,
+    P_PLATEAU,
+    P_SLOPE,
+    P_SMODEL,
+    PERIOD,
+    X0,
+)
+
+# check_bounds codes
+OK, NON_FINITE, JOINT_SPEED, DISPLACEMENT, FORCE = range(5)
+
+
+@jit
+def stiffness_matrix(P, xe1: float, xe2: float, factor: float
+                     ) -> tuple[float, float, float, float]:
+    """K_e(x_e) (N/m): the constant matrix, or section 4.2's saturating f(x) on the diagonal
+    (f = slope·|x| up to the knee, plateau beyond) with a constant coupling."""
+    if P[P_SMODEL] == 0:
+        return (factor * P[P_KE], factor * P[P_KE + 1], factor * P[P_KE + 2],
+                factor * P[P_KE + 3])
+    knee = P[P_KNEE]
+    a1, a2 = abs(xe1), abs(xe2)
+    f1 = P[P_SLOPE] * a1 if a1 <= knee else P[P_PLATEAU]
+    f2 = P[P_SLOPE] * a2 if a2 <= knee else P[P_PLATEAU]
+    c = P[P_COUPLING]
+    return (factor * f1, factor * c, factor * c, factor * f2)
+
+
+@jit
+def contact_force(P, q1: float, q2: float, xe1: float, xe2: float) -> tuple[float, float]:
+    """True F_s = K_s (x_r − x_e), N."""
+    dx = P[L1] * math.cos(q1) + P[L2] * math.cos(q1 + q2) - P[X0] - xe1
+    dy = P[L1] * math.sin(q1) + P[L2] * math.sin(q1 + q2) - P[X0 + 1] - xe2
+    return (P[KS] * dx + P[KS + 1] * dy, P[KS + 2] * dx + P[KS + 3] * dy)
+
+
+@jit
+def derivative(P, x0, x1, x2, x3, x4, x5, x6, x7, tau1, tau2, factor):
+    """ẋ of eq. 1 for the held joint effort τ (N·m), as an 8-tuple."""
+    s1, c1 = math.sin(x0), math.cos(x0)
+    s12, c12 = math.sin(x0 + x1), math.cos(x0 + x1)
+    l1, l2 = P[L1], P[L2]
+    dx = l1 * c1 + l2 * c12 - P[X0] - x4
+    dy = l1 * s1 + l2 * s12 - P[X0 + 1] - x5
+    F0 = P[KS] * dx + P[KS + 1] * dy
+    F1 = P[KS + 2] * dx + P[KS + 3] * dy
+    # τ − Jᵀ F − C q̇ − g
+    j00, j01, j10, j11 = -l1 * s1 - l2 * s12, -l2 * s12, l1 * c1 + l2 * c12, l2 * c12
+    b = P[A_B]
+    cq2 = b * math.cos(x1)
+    h = b * math.sin(x1)
+    g0, g1 = 0.0, 0.0
+    if P[GX] != 0.0 or P[GY] != 0.0:
+        g0, g1 = gravity_torque(P, x0, x1)
+    r0 = tau1 - (j00 * F0 + j10 * F1) + h * x3 * x2 + h * (x2 + x3) * x3 - g0
+    r1 = tau2 - (j01 * F0 + j11 * F1) - h * x2 * x2 - g1
+    H00, H01, H11 = P[A_A] + 2.0 * cq2, P[A_C] + cq2, P[A_C]
+    det = H00 * H11 - H01 * H01
+    ddq1 = (H11 * r0 - H01 * r1) / det
+    ddq2 = (H00 * r1 - H01 * r0) / det
+    # environment: H_e ẍ_e = F_s − C_e ẋ_e − K_e(x_e) x_e
+    K = stiffness_matrix(P, x4, x5, factor)
+    e0 = F0 - (P[P_CE] * x6 + P[P_CE + 1] * x7) - (K[0] * x4 + K[1] * x5)
+    e1 = F1 - (P[P_CE + 2] * x6 + P[P_CE + 3] * x7) - (K[2] * x4 + K[3] * x5)
+    M = P[P_HEI:P_HEI + 4]
+    return (x2, x3, ddq1, ddq2, x6, x7, M[0] * e0 + M[1] * e1, M[2] * e0 + M[3] * e1)
+
+
+@jit
+def advance_by(P, x, tau1: float, tau2: float, factor: float, duration: float, n: int) -> None:
+    """Integrate x in place over ``duration`` s with ``n`` equal RK4 steps."""
+    h = duration / n
+    h2, h6 = 0.5 * h, h / 6.0
+    y0, y1, y2, y3, y4, y5, y6, y7 = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]
+    for _ in range(n):
+        a = derivative(P, y0, y1, y2, y3, y4, y5, y6, y7, tau1, tau2, factor)
+        b = derivative(P, y0 + h2 * a[0], y1 + h2 * a[1], y2 + h2 * a[2], y3 + h2 * a[3],
+                       y4 + h2 * a[4], y5 + h2 * a[5], y6 + h2 * a[6], y7 + h2 * a[7],
+                       tau1, tau2, factor)
+        c = derivative(P, y0 + h2 * b[0], y1 + h2 * b[1], y2 + h2 * b[2], y3 + h2 * b[3],
+                       y4 + h2 * b[4], y5 + h2 * b[5], y6 + h2 * b[6], y7 + h2 * b[7],
+                       tau1, tau2, factor)
+        d = derivative(P, y0 + h * c[0], y1 + h * c[1], y2 + h * c[2], y3 + h * c[3],
+                       y4 + h * c[4], y5 + h * c[5], y6 + h * c[6], y7 + h * c[7],
+                       tau1, tau2, factor)
+        y0 += h6 * (a[0] + 2.0 * (b[0] + c[0]) + d[0])
+        y1 += h6 * (a[1] + 2.0 * (b[1] + c[1]) + d[1])
+        y2 += h6 * (a[2] + 2.0 * (b[2] + c[2]) + d[2])
+        y3 += h6 * (a[3] + 2.0 * (b[3] + c[3]) + d[3])
+        y4 += h6 * (a[4] + 2.0 * (b[4] + c[4]) + d[4])
+        y5 += h6 * (a[5] + 2.0 * (b[5] + c[5]) + d[5])
+        y6 += h6 * (a[6] + 2.0 * (b[6] + c[6]) + d[6])
+        y7 += h6 * (a[7] + 2.0 * (b[7] + c[7]) + d[7])
+    x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7] = y0, y1, y2, y3, y4, y5, y6, y7
+
+
+@jit
+def advance(P, x, tau1: float, tau2: float, factor: float) -> None:
+    """One control period T of the plant, in place (P[P_NSUB] RK4 steps)."""
+    advance_by(P, x, tau1, tau2, factor, P[PERIOD], int(P[P_NSUB]))
+
+
+@jit
+def check_bounds(P, x, F1: float, F2: float) -> int:
+    """OK if the state is physical, else which bound it broke (NON_FINITE, JOINT_SPEED,
+    DISPLACEMENT, FORCE: the codes of this module)."""
+    for i in range(8):
+        if not math.isfinite(x[i]):
+            return NON_FINITE
+    if not (math.isfinite(F1) and math.isfinite(F2)):
+        return NON_FINITE
+    if max(abs(x[2]), abs(x[3])) > P[P_LIM_DQ]:
+        return JOINT_SPEED
+    xr0 = P[L1] * math.cos(x[0]) + P[L2] * math.cos(x[0] + x[1]) - P[X0]
+    xr1 = P[L1] * math.sin(x[0]) + P[L2] * math.sin(x[0] + x[1]) - P[X0 + 1]
+    if max(math.hypot(xr0, xr1), math.hypot(x[4], x[5])) > P[P_LIM_X]:
+        return DISPLACEMENT
+    if math.hypot(F1, F2) > P[P_LIM_F]:
+        return FORCE
+    return OK
