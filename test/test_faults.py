@@ -16,6 +16,7 @@ from sliding_force.core.environment import (
     SaturatingStiffness,
 )
 from sliding_force.core.faults import FaultInjector, FaultParams, scale_environment
+from sliding_force.core.kernel.sensor import gauss
 from sliding_force.nodes.stats import Histogram, percentiles
 
 RATE = 1000.0
@@ -26,7 +27,7 @@ def _run(params: FaultParams, n: int, wrench=(1.0, 2.0)):
     inj = FaultInjector(params, RATE)
     outs, events = [], []
     for k in range(n):
-        out, ev = inj.apply(k, ("joint", k), wrench)
+        out, ev = inj.apply(k, (float(k), 0.0, 0.0, 0.0, 0.0, 0.0), wrench)
         outs.append(out)
         events += [(k, e) for e in ev]
     return inj, outs, events
@@ -35,7 +36,7 @@ def _run(params: FaultParams, n: int, wrench=(1.0, 2.0)):
 def test_defaults_are_off_and_pass_everything_through():
     inj, outs, events = _run(FaultParams(), 50)
     assert [o.k for o in outs] == list(range(50))
-    assert all(o.wrench == (1.0, 2.0) and o.joint == ("joint", o.k) for o in outs)
+    assert all(o.wrench == (1.0, 2.0) and o.joint == (o.k, 0.0, 0.0, 0.0, 0.0, 0.0) for o in outs)
     assert events == [] and inj.counts["suppressed"] == 0
     assert inj.stiffness_factor(49) == 1.0
 
@@ -67,8 +68,8 @@ def test_dropout_of_100_ms_at_1_khz_is_100_samples():
 def test_noise_burst_is_seeded_and_only_in_the_window():
     p = FaultParams(noise_start=0.002, noise_duration=0.003, noise_std=0.5, noise_seed=7)
     _, outs, _ = _run(p, 8, wrench=(0.0, 0.0))
-    rng = random.Random(7)
-    want = [(rng.gauss(0, 0.5), rng.gauss(0, 0.5)) for _ in range(3)]
+    # the burst's draws are the counter-based generator's streams 2 and 3 (kernel/sensor.py)
+    want = [(0.5 * gauss(7, k, 2), 0.5 * gauss(7, k, 3)) for k in (2, 3, 4)]
     assert [o.wrench for o in outs[2:5]] == want
     assert all(o.wrench == (0.0, 0.0) for o in outs[:2] + outs[5:])
 
@@ -102,7 +103,7 @@ def test_single_and_spaced_nan_samples():
     _, outs, events = _run(FaultParams(nan_time=0.003), 6)
     assert [math.isnan(o.wrench[0]) and math.isnan(o.wrench[1]) for o in outs] == [
         False, False, False, True, False, False]
-    assert outs[3].joint == ("joint", 3)  # the joint state is untouched
+    assert outs[3].joint == (3.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # the joint state is untouched
     assert [k for k, _ in events] == [3, 4]
     inj, outs, _ = _run(FaultParams(nan_time=0.001, nan_count=3, nan_spacing=2), 10)
     assert [k for k, o in enumerate(outs) if math.isnan(o.wrench[0])] == [1, 3, 5]

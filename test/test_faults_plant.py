@@ -163,23 +163,11 @@ def _step_scenario(tmp_path: Path, damping: float) -> Path:
 
 
 def _headless_step(path: Path, duration: float) -> list[float]:
-    """The same loop without ROS (lockstep equals it): final K̂_e diagonal."""
-    from sliding_force.core.faults import FaultInjector, FaultParams, scale_environment
-    from sliding_force.core.law import Sample
-    from sliding_force.core.plant import Plant
-    from sliding_force.core.simulation import build_loop
+    """``simulate`` honours the fault section (lockstep equals it): final K̂_e diagonal."""
+    from sliding_force.core.simulation import simulate, summary
 
-    sc = load_scenario(path, {"simulation.duration": duration})
-    plant, ctrl = build_loop(sc)
-    inj = FaultInjector(FaultParams.from_values(sc.values), sc.control_rate)
-    stepped = Plant(plant.arm, plant.sensor, scale_environment(plant.env, 10.0))
-    x, T = plant.initial_state(), sc.period
-    for k in range(int(round(duration / T)) + 1):
-        p = stepped if inj.stiffness_factor(k) != 1.0 else plant
-        out = ctrl.update(k * T, Sample(x[:2], x[2:4], plant.sensor.measure(
-            p.contact_force(x))), sc.reference(k * T))
-        x = p.advance(x, out.tau, T, min(sc.integration_step, T))
-    return [out.K_hat[0], out.K_hat[3]]
+    est = summary(simulate(load_scenario(path, {"simulation.duration": duration})))
+    return [est["stiffness_estimate"][0][0], est["stiffness_estimate"][1][1]]
 
 
 @pytest.mark.parametrize("damping", [0.0, 2.0])

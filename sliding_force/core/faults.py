@@ -1,6 +1,7 @@
 """Fault injection on the plant's sensor output and environment (issue 5, docs/reliability.md).
 
-Pure: no rclpy. :class:`FaultInjector` decides, per sample k (model time t = k·T), what the
+Pure: no rclpy; the decisions are compiled (kernel/faults.py) and the headless loop makes
+the same ones. :class:`FaultInjector` decides, per sample k (model time t = k·T), what the
 plant publishes on its sensor topics (joint states and wrench together):
 
 - **dropout** over [start, start + duration): nothing is published (sensor silent);
@@ -22,16 +23,17 @@ what leaves the FIFO, so no sensor message is ever published inside a dropout wi
 
 from __future__ import annotations
 
-import math
-import random
-from collections import deque
 from dataclasses import dataclass, fields
 from typing import Any
 
+import numpy as np
+
 from .environment import Environment, LinearStiffness, SaturatingStiffness
+from .kernel import faults as kfaults
+from .kernel import layout
 from .mat2 import Vec2
 
-NAN2: Vec2 = (math.nan, math.nan)
+first_sample = layout.first_sample
 
 
 @dataclass(frozen=True)
@@ -87,23 +89,20 @@ def scale_environment(env: Environment, factor: float) -> Environment:
     return Environment(env.inertia, env.damping, new)
 
 
-def first_sample(t: float, rate: float) -> int:
-    """Index of the first sample k with k / rate ≥ t (up to 1e-6 period of rounding)."""
-    return math.ceil(t * rate - 1e-6)
-
-
 @dataclass(frozen=True)
 class SensorOutput:
-    """What the plant publishes at one sample: the data of sample ``k`` (joint payload as
-    given to :meth:`FaultInjector.apply`, wrench in N)."""
+    """What the plant publishes at one sample: the data of sample ``k`` (joint payload
+    (q1, q2, q̇1, q̇2, τ1, τ2) as given to :meth:`FaultInjector.apply`, wrench in N)."""
 
     k: int
-    joint: Any
+    joint: tuple[float, ...]
     wrench: Vec2
 
 
 class FaultInjector:
-    """Per-sample decisions; keeps the delay FIFO, the burst noise generator and counters.
+    """Per-sample decisions over the compiled fault stage (kernel/faults.py): keeps the
+    delay FIFO and the counters. ``sensor_delay`` (periods) is the sensor's own transport
+    delay (sensor.delay_periods), applied through the same FIFO.
 
     Call :meth:`apply` once per sample, in order. ``events`` of each call name the faults
     that started or ended at that sample (for the plant's log).
@@ -111,89 +110,71 @@ class FaultInjector:
 
     NAMES = ("dropout", "noise", "delay", "nan", "stiffness")
 
-    def __init__(self, params: FaultParams, rate: float) -> None:
+    def __init__(self, params: FaultParams, rate: float, sensor_delay: int = 0) -> None:
         self.rate = rate
-        self.params = params
-        self._rng = random.Random(params.noise_seed)
-        self._fifo: deque[SensorOutput] = deque()
+        self.P = np.zeros(layout.P_SIZE)
+        self.P[layout.P_SDELAY] = sensor_delay
+        self.FS = np.zeros(layout.FS_SIZE)
+        self.fifo = np.zeros((0, layout.FIFO_COLS))
+        self._payload = np.zeros(8)
+        self._out = np.zeros(layout.FIFO_COLS)
         self._active = dict.fromkeys(self.NAMES, False)
-        self.counts = {"suppressed": 0, "dropped": 0, "noisy": 0, "nan": 0, "delayed": 0,
-                       "discarded": 0}
+        self.set_params(params)
 
     def set_params(self, params: FaultParams) -> None:
-        """New settings from the next sample on; the FIFO is kept (trimmed at the next
-        sample if the delay shrank); the noise generator restarts only if its seed changed."""
-        if params.noise_seed != self.params.noise_seed:
-            self._rng = random.Random(params.noise_seed)
+        """New settings from the next sample on; the FIFO is kept (trimmed at the next sample
+        if the delay shrank, grown in order if it needs more room)."""
         self.params = params
+        layout.pack_faults(self.P, params, self.rate)
+        need = layout.fifo_capacity(self.P)
+        if need > len(self.fifo):
+            head, count = int(self.FS[layout.FS_HEAD]), int(self.FS[layout.FS_COUNT])
+            rows = [self.fifo[(head + i) % len(self.fifo)] for i in range(count)]
+            self.fifo = np.zeros((need, layout.FIFO_COLS))
+            for i, r in enumerate(rows):
+                self.fifo[i] = r
+            self.FS[layout.FS_HEAD] = 0
+
+    @property
+    def counts(self) -> dict[str, int]:
+        return {name: int(self.FS[i]) for i, name in
+                enumerate(layout.FAULT_COUNTERS, start=layout.FS_SUPPRESSED)}
 
     # -- schedule ----------------------------------------------------------------------
-    def _in(self, k: int, start: float, duration: float) -> bool:
-        if start < 0.0:
-            return False
-        return first_sample(start, self.rate) <= k < first_sample(start + duration, self.rate)
-
     def dropout(self, k: int) -> bool:
-        p = self.params
-        return self._in(k, p.dropout_start, p.dropout_duration)
+        return kfaults.dropout(self.P, k)
 
     def noise(self, k: int) -> bool:
-        p = self.params
-        return p.noise_std > 0.0 and self._in(k, p.noise_start, p.noise_duration)
+        return kfaults.noise_burst(self.P, k)
 
     def delay(self, k: int) -> int:
-        """Delay (periods) of the sensor output at sample k."""
-        p = self.params
-        return p.delay_periods if self._in(k, p.delay_start, p.delay_duration) else 0
+        """Delay (periods) of the sensor output at sample k (sensor's own included)."""
+        return kfaults.delay(self.P, k)
 
     def nan(self, k: int) -> bool:
-        p = self.params
-        if p.nan_time < 0.0:
-            return False
-        i = k - first_sample(p.nan_time, self.rate)
-        return 0 <= i < p.nan_count * p.nan_spacing and i % p.nan_spacing == 0
-
-    def _nan_window(self, k: int) -> bool:
-        p = self.params
-        if p.nan_time < 0.0:
-            return False
-        i = k - first_sample(p.nan_time, self.rate)
-        return 0 <= i <= (p.nan_count - 1) * p.nan_spacing
+        return kfaults.nan_sample(self.P, k)
 
     def stiffness_factor(self, k: int) -> float:
         """Factor on K_e over the period [t_k, t_k+1] (1.0 before the step or when off)."""
-        p = self.params
-        if p.stiffness_step_time < 0.0 or k < first_sample(p.stiffness_step_time, self.rate):
-            return 1.0
-        return p.stiffness_step_factor
+        return kfaults.stiffness_factor(self.P, k)
 
     # -- one sample --------------------------------------------------------------------
-    def apply(self, k: int, joint: Any, wrench: Vec2) -> tuple[SensorOutput | None, list[str]]:
+    def apply(self, k: int, joint: tuple[float, ...], wrench: Vec2
+              ) -> tuple[SensorOutput | None, list[str]]:
         """(what to publish at sample k or None, log lines of faults starting/ending)."""
-        noisy, nan_now = self.noise(k), self.nan(k)
-        if noisy:
-            s = self.params.noise_std
-            wrench = (wrench[0] + self._rng.gauss(0.0, s), wrench[1] + self._rng.gauss(0.0, s))
-            self.counts["noisy"] += 1
-        if nan_now:
-            wrench = NAN2
-            self.counts["nan"] += 1
-        d = self.delay(k)
-        self._fifo.append(SensorOutput(k, joint, wrench))
-        while len(self._fifo) > d + 1:
-            self._fifo.popleft()
-            self.counts["discarded"] += 1
-        out = self._fifo.popleft() if len(self._fifo) == d + 1 else None
-        if out is not None and out.k != k:
-            self.counts["delayed"] += 1
-        dropped = self.dropout(k)
-        if dropped:
-            out = None
-            self.counts["dropped"] += 1
-        if out is None:
-            self.counts["suppressed"] += 1
-        now = {"dropout": dropped, "noise": noisy, "delay": d > 0,
-               "nan": self._nan_window(k), "stiffness": self.stiffness_factor(k) != 1.0}
+        pl = self._payload
+        pl[:6] = joint
+        pl[6], pl[7] = wrench
+        got = kfaults.apply(self.P, self.FS, self.fifo, k, pl, self._out)
+        out = None
+        if got:
+            o = self._out.tolist()
+            out = SensorOutput(int(o[0]), tuple(o[1:7]), (o[7], o[8]))
+        P = self.P
+        now = {"dropout": self.dropout(k), "noise": self.noise(k),
+               "delay": kfaults.within(k, P[layout.P_DL_K0], P[layout.P_DL_K1])
+               and P[layout.P_DL_N] > 0,
+               "nan": kfaults.nan_window(P, k), "stiffness": self.stiffness_factor(k) != 1.0}
         events = [self._event(name, on, k) for name, on in now.items()
                   if on != self._active[name]]
         self._active = now
@@ -203,7 +184,7 @@ class FaultInjector:
         p, t = self.params, k / self.rate
         if not on:
             return f"fault {name} ended at t={t:.4f} s"
-        end = first_sample(p.dropout_start + p.dropout_duration, self.rate) / self.rate
+        end = layout.first_sample(p.dropout_start + p.dropout_duration, self.rate) / self.rate
         detail = {
             "dropout": f"no joint state / wrench published until t={end:.4f} s",
             "noise": f"extra wrench noise σ={p.noise_std:g} N",

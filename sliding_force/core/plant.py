@@ -58,6 +58,10 @@ class Plant:
         """True F_s = K_s (x_r − x_e), N."""
         return kplant.contact_force(self.P, x[0], x[1], x[4], x[5])
 
+    def stiffness_matrix(self, x: State, factor: float = 1.0) -> tuple[float, ...]:
+        """K_e(x_e) (N/m) at the state, times the stiffness-step ``factor``."""
+        return kplant.stiffness_matrix(self.P, x[4], x[5], factor)
+
     def derivative(self, x: State, tau: Vec2, factor: float = 1.0) -> State:
         """ẋ of eq. 1 for the held joint effort τ (N·m); ``factor`` scales K_e."""
         return kplant.derivative(self.P, *x, tau[0], tau[1], factor)

@@ -27,7 +27,7 @@ from std_msgs.msg import Float64MultiArray, UInt64
 
 from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
-from sliding_force.core.faults import FaultInjector, FaultParams, SensorOutput, scale_environment
+from sliding_force.core.faults import FaultInjector, SensorOutput
 from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
@@ -50,9 +50,8 @@ class PlantNode(Node):
         self.scenario = sc_mod.build_scenario(sc_mod.validate_values(
             {k: v for k, v in self.values.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
         self.plant, _ = simulation.build_loop(self.scenario)
-        self.faults = FaultInjector(FaultParams.from_values(self.values),
-                                    self.scenario.control_rate)
-        self.plant_stepped = self._stepped(self.plant, self.faults.params)
+        self.faults = FaultInjector(self.scenario.faults, self.scenario.control_rate,
+                                    self.scenario.sensor.delay_periods)
         self.mode, self.executor_kind = params.start_validation(
             self, self.specs, self.values, self._rebuild)
         self.finished: int | None = None
@@ -104,25 +103,14 @@ class PlantNode(Node):
     def _rebuild(self, new: dict[str, Any], changed: set[str]):
         scen = sc_mod.build_scenario(sc_mod.validate_values(
             {k: v for k, v in new.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
-        sensor = (Sensor(scen.sensor) if any(n.startswith("sensor.") for n in changed)
-                  else self.plant.sensor)
-        plant = Plant(self.plant.arm, sensor, scen.environment)
-        fp = FaultParams.from_values(new)
-        stepped = self._stepped(plant, fp)  # raises if the stepped environment is not passive
+        # build_scenario refuses a stiffness step whose environment would not be passive
+        plant = Plant(self.plant.arm, Sensor(scen.sensor), scen.environment, scen.limits)
 
         def install() -> None:
-            self.scenario, self.plant, self.plant_stepped = scen, plant, stepped
-            self.faults.set_params(fp)
+            self.scenario, self.plant = scen, plant
+            self.faults.set_params(scen.faults)
 
         return install
-
-    @staticmethod
-    def _stepped(plant: Plant, fp: FaultParams) -> Plant | None:
-        """The plant with the stiffness step's environment, None while that fault is off."""
-        if fp.stiffness_step_time < 0.0:
-            return None
-        env = scale_environment(plant.env, fp.stiffness_step_factor)
-        return Plant(plant.arm, plant.sensor, env)
 
     @property
     def n_samples(self) -> int:
@@ -215,11 +203,9 @@ class PlantNode(Node):
                 self.finished = 0
                 return
             sc = self.scenario
-            plant = self.plant
-            if self.plant_stepped is not None and self.faults.stiffness_factor(self.k) != 1.0:
-                plant = self.plant_stepped
-            self.x = plant.advance(self.x, self.tau, sc.period,
-                                   min(sc.integration_step, sc.period))
+            self.x = self.plant.advance(self.x, self.tau, sc.period,
+                                        min(sc.integration_step, sc.period),
+                                        self.faults.stiffness_factor(self.k))
             self.k += 1
             if (self._publish_sample() or self.mode != "lockstep"
                     or self.values["paused"]):
@@ -239,7 +225,7 @@ class PlantNode(Node):
                 f"dx_e=({x[6]:.6g}, {x[7]:.6g}) m/s F=({F[0]:.6g}, {F[1]:.6g}) N")
             self.finished = EXIT_DIVERGED
             return False
-        Fm = self.plant.sensor.measure(F)
+        Fm = self.plant.sensor.measure(F, self.k)
         stamp = runtime.stamp_of(self.k, sc.control_rate)
         if self.pub_clock is not None:
             self.pub_clock.publish(ClockMsg(clock=stamp))
@@ -261,10 +247,8 @@ class PlantNode(Node):
         self.pub_gt_wrench.publish(gt)
         self.pub_gt_xe.publish(runtime.vector3(stamp, "environment", (x[4], x[5])))
         self.pub_gt_dxe.publish(runtime.vector3(stamp, "environment", (x[6], x[7])))
-        env = (self.plant_stepped.env
-               if self.plant_stepped is not None and self.faults.stiffness_factor(self.k) != 1.0
-               else self.plant.env)
-        self.pub_gt_k.publish(runtime.matrix2(env.stiffness.matrix_at((x[4], x[5]))))
+        self.pub_gt_k.publish(runtime.matrix2(self.plant.stiffness_matrix(
+            x, self.faults.stiffness_factor(self.k))))
         return out is not None
 
     def _publish_sensor(self, out: SensorOutput) -> None:

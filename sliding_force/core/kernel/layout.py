@@ -191,15 +191,8 @@ def pack_limits(P: np.ndarray, limits) -> None:
                                            limits.max_force)
 
 
-def pack_plant(sc: Scenario, faults=None) -> np.ndarray:
-    """P for ``sc`` (faults: a FaultParams, default the scenario's)."""
-    fp = sc.faults if faults is None else faults
-    P = np.zeros(P_SIZE)
-    T = sc.period
-    pack_physics(P, sc.arm, sc.sensor, sc.environment, T)
-    P[P_NSUB] = substeps(T, sc.integration_step)
-    pack_limits(P, sc.limits)
-    r = sc.control_rate
+def pack_faults(P: np.ndarray, fp, r: float) -> None:
+    """The fault slots of P from a FaultParams, as sample indices at rate ``r`` (Hz)."""
     P[P_DROP_K0], P[P_DROP_K1] = _window(fp.dropout_start, fp.dropout_duration, r)
     P[P_NB_K0], P[P_NB_K1] = _window(fp.noise_start, fp.noise_duration, r)
     P[P_NB_STD], P[P_NB_SEED] = fp.noise_std, fp.noise_seed
@@ -210,6 +203,17 @@ def pack_plant(sc: Scenario, faults=None) -> np.ndarray:
     P[P_STEP_K] = (-1 if fp.stiffness_step_time < 0.0
                    else first_sample(fp.stiffness_step_time, r))
     P[P_STEP_FACTOR] = fp.stiffness_step_factor
+
+
+def pack_plant(sc: Scenario, faults=None) -> np.ndarray:
+    """P for ``sc`` (faults: a FaultParams, default the scenario's)."""
+    fp = sc.faults if faults is None else faults
+    P = np.zeros(P_SIZE)
+    T = sc.period
+    pack_physics(P, sc.arm, sc.sensor, sc.environment, T)
+    P[P_NSUB] = substeps(T, sc.integration_step)
+    pack_limits(P, sc.limits)
+    pack_faults(P, fp, sc.control_rate)
     return P
 
 
