@@ -1,12 +1,13 @@
-"""Sweep throughput: simulated seconds per wall second, scalar core against the numpy batch
-integrator, on 1 .. all cores (issue 6; results in docs/benchmarks.md, "Sweeps").
+"""Sweep throughput: simulated seconds per wall second of the compiled loop on 1 .. all cores
+(issues 6 and 10; results in docs/benchmarks.md, "Sweeps").
 
-    .venv/bin/python bench/sweep_speed.py [--points 384] [--duration 2] [--workers 1 2]
+    .venv/bin/python bench/sweep_speed.py [--points 1536] [--duration 2] [--workers 1 2]
 
 The sweep: example1.yaml's loop with the three controllers (sliding with its estimator, PI,
 admittance) over environment stiffness 1e2–1e5 N/m (log) × damping 0–100 N·s/m, each point
 ``--duration`` s at 1 kHz. Every configuration runs the same points into a fresh folder
-(no resume), maps off; the progress bar is off.
+(no resume), maps off; the progress bar is off. The last line is
+``sim_seconds_per_wall_second=<number>`` for the largest worker count.
 """
 
 from __future__ import annotations
@@ -44,11 +45,10 @@ def make_spec(folder: Path, points: int, duration: float) -> Path:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--points", type=int, default=384, help="about this many points")
+    ap.add_argument("--points", type=int, default=1536, help="about this many points")
     ap.add_argument("--duration", type=float, default=2.0, help="model time per point (s)")
     ap.add_argument("--workers", type=int, nargs="*", default=None,
                     help="worker counts to try (default 1 .. os.cpu_count())")
-    ap.add_argument("--engines", nargs="*", default=["scalar", "batch"])
     args = ap.parse_args()
     workers = args.workers or list(range(1, (os.cpu_count() or 1) + 1))
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
@@ -57,22 +57,19 @@ def main() -> None:
         spec = load_spec(make_spec(Path(tmp), args.points, args.duration))
         n = len(spec.points)
         print(f"sweep: {n} points x {spec.duration:g} s = {n * spec.duration:g} simulated s\n")
-        print("| engine | workers | points per task | wall s | simulated s per wall s | "
+        print("| workers | points per task | wall s | simulated s per wall s | "
               "speed-up over 1 worker |")
-        print("|---|---|---|---|---|---|")
-        for engine in args.engines:
-            base = None
-            for w in workers:
-                bs = math.ceil(n / w) if engine == "batch" else None
-                out = Path(tmp) / f"{engine}_{w}"
-                t0 = time.perf_counter()
-                res = run_sweep(spec, out, workers=w, progress=False, batch_size=bs,
-                                maps=False, engine=engine)
-                wall = time.perf_counter() - t0
-                tp = res.simulated_s / wall
-                base = base or tp
-                print(f"| {engine} | {w} | {bs or 'auto'} | {wall:.1f} | {tp:.0f} | "
-                      f"{tp / base:.2f} |", flush=True)
+        print("|---|---|---|---|---|")
+        base = tp = None
+        for w in workers:
+            out = Path(tmp) / f"w{w}"
+            t0 = time.perf_counter()
+            res = run_sweep(spec, out, workers=w, progress=False, maps=False)
+            wall = time.perf_counter() - t0
+            tp = res.simulated_s / wall
+            base = base or tp
+            print(f"| {w} | auto | {wall:.1f} | {tp:.0f} | {tp / base:.2f} |", flush=True)
+        print(f"sim_seconds_per_wall_second={tp:.0f}")
 
 
 if __name__ == "__main__":

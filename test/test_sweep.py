@@ -1,5 +1,5 @@
 """Sweeps: points agree with single simulate runs, resume redoes nothing, bad specs are
-refused naming the file and the key, and the numpy batch integrator agrees with the core."""
+refused naming the file and the key, and the worker count never changes a result."""
 
 from __future__ import annotations
 
@@ -13,8 +13,7 @@ from sliding_force.cli.main import main as cli_main
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import simulate, summary
 from sliding_force.sweep import SweepSpecError, load_spec, run_sweep
-from sliding_force.sweep.batch import simulate_batch
-from sliding_force.sweep.runner import POINTS_FILE, evaluate
+from sliding_force.sweep.runner import POINTS_FILE
 
 SPEC = f"""\
 base: {SCENARIOS / 'example1.yaml'}
@@ -136,31 +135,11 @@ def test_random_sample_is_seeded(tmp_path: Path):
     assert all(1e2 <= pt.swept["environment.stiffness"] <= 1e5 for pt in a.points)
 
 
-def test_batch_integrator_agrees_with_the_scalar_core():
-    scs = []
-    for kind in ("sliding", "pi", "admittance"):
-        for k, c in ((1.0e3, 0.0), (1.0e4, 20.0)):
-            scs.append(load_scenario(SCENARIOS / "example1.yaml", {
-                "controller.type": kind, "environment.stiffness": k,
-                "environment.damping": c, "sensor.noise_std": 0.05 if c else 0.0}))
-    got = simulate_batch(scs, 1.0, 0.5)
-    for sc, g in zip(scs, got, strict=True):
-        want = evaluate(sc.values, 1.0, 0.5)
-        assert g["diverged"] == want["diverged"] and g["stability"] == want["stability"]
-        for key in ("sse_x_pct", "sse_y_pct", "settling_x_s", "settling_y_s",
-                    "chattering_x_N", "chattering_y_N", "overshoot_x_pct",
-                    "stiffness_error_pct"):
-            if want[key] is None:
-                assert g[key] is None
-            else:
-                assert g[key] == pytest.approx(want[key], rel=1e-6, abs=1e-9), (key, sc.name)
-
-
-def test_batch_engine_sweep_matches_scalar_sweep(spec_file: Path, tmp_path: Path):
+def test_one_and_two_workers_give_the_same_rows(spec_file: Path, tmp_path: Path):
+    """Workers change only where and when a point runs, never its result."""
     spec = load_spec(spec_file)
     a = run_sweep(spec, tmp_path / "a", workers=1, progress=False, maps=False)
-    b = run_sweep(spec, tmp_path / "b", workers=2, progress=False, maps=False,
-                  engine="batch")
+    b = run_sweep(spec, tmp_path / "b", workers=2, progress=False, maps=False, batch_size=1)
     for ra, rb in zip(a.rows, b.rows, strict=True):
-        assert ra["key"] == rb["key"] and ra["stability"] == rb["stability"]
-        assert rb["sse_x_pct"] == pytest.approx(ra["sse_x_pct"], rel=1e-6, abs=1e-9)
+        assert {k: v for k, v in ra.items() if k != "wall_time_s"} == \
+            {k: v for k, v in rb.items() if k != "wall_time_s"}

@@ -23,11 +23,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--out", help="output folder (default out/sweep_<spec name>); reuse it "
                    "to resume")
     p.add_argument("--batch", type=int, default=None, help="points per worker task "
-                   "(default: about a quarter of a worker's share, at most 16)")
-    p.add_argument("--engine", choices=("scalar", "batch"), default="scalar",
-                   help="scalar: one simulate() per point (default, the reference); batch: "
-                   "numpy over many points per task (faster on large sweeps, agrees to "
-                   "rounding; docs/benchmarks.md)")
+                   "(default: about a quarter of a worker's share, at most 64)")
     p.add_argument("--no-maps", action="store_true", help="skip the PNG maps")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
@@ -46,7 +42,7 @@ def main(args: argparse.Namespace) -> int:
     print(f"{spec.name}: {len(spec.points)} points x {spec.duration:g} s, "
           f"{args.workers or os.cpu_count()} workers, out {out}", file=sys.stderr)
     res = run_sweep(spec, out, workers=args.workers, progress=not args.quiet,
-                    batch_size=args.batch, maps=not args.no_maps, engine=args.engine)
+                    batch_size=args.batch, maps=not args.no_maps)
     print(f"computed {res.computed}, already done {res.skipped}; "
           f"{res.simulated_s:.0f} simulated s in {res.wall_s:.1f} s wall "
           f"({res.throughput:.0f} simulated s per wall s)")

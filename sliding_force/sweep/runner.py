@@ -76,37 +76,8 @@ def run_batch(batch: list[Task], duration: float, window: float) -> list[dict[st
     return [{"key": key, **evaluate(values, duration, window)} for key, values in batch]
 
 
-def run_batch_vectorised(batch: list[Task], duration: float, window: float
-                         ) -> list[dict[str, Any]]:
-    """Worker entry for ``engine="batch"``: the numpy batch integrator (sweep/batch.py) for
-    the points it implements, the scalar core for the others and for diverged points (so
-    their truncated-run metrics are exactly the scalar ones)."""
-    from .batch import batchable, simulate_batch
-
-    t0 = time.perf_counter()
-    scs = [build_scenario(values) for _, values in batch]
-    vec = [i for i, sc in enumerate(scs) if not batchable(sc)]
-    out: dict[int, dict[str, Any]] = {}
-    if vec:
-        for i, r in zip(vec, simulate_batch([scs[i] for i in vec], duration, window),
-                        strict=True):
-            if not r["diverged"]:
-                out[i] = r
-    share = (time.perf_counter() - t0) / max(1, len(out))
-    for i in out:
-        out[i]["wall_time_s"] = share
-    for i, (_, values) in enumerate(batch):
-        if i not in out:
-            out[i] = evaluate(values, duration, window)
-    return [{"key": key, **out[i]} for i, (key, _) in enumerate(batch)]
-
-
-ENGINES = {"scalar": run_batch, "batch": run_batch_vectorised}
-
-
-def _run_batch_args(args: tuple[str, list[Task], float, float]) -> list[dict[str, Any]]:
-    engine, *rest = args
-    return ENGINES[engine](*rest)  # type: ignore[arg-type]
+def _run_batch_args(args: tuple[list[Task], float, float]) -> list[dict[str, Any]]:
+    return run_batch(*args)
 
 
 class Progress:
@@ -170,11 +141,9 @@ def read_done(path: Path) -> dict[str, dict[str, Any]]:
     return done
 
 
-def _batches(tasks: list[Task], workers: int, batch_size: int | None,
-             engine: str = "scalar") -> list[list[Task]]:
-    if batch_size is None:
-        share = len(tasks) // (4 * max(1, workers))
-        batch_size = max(1, min(16, share) if engine == "scalar" else min(512, share))
+def _batches(tasks: list[Task], workers: int, batch_size: int | None) -> list[list[Task]]:
+    if batch_size is None:  # ~4 tasks per worker, at most 64 points (≈1 s compiled) each
+        batch_size = max(1, min(64, len(tasks) // (4 * max(1, workers))))
     return [tasks[i:i + batch_size] for i in range(0, len(tasks), batch_size)]
 
 
@@ -195,16 +164,13 @@ class SweepOutcome:
 
 def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None,
               progress: bool = True, batch_size: int | None = None, maps: bool = True,
-              stream: TextIO | None = None, engine: str = "scalar",
+              stream: TextIO | None = None,
               on_result: Callable[[dict[str, Any]], None] | None = None) -> SweepOutcome:
     """Run the points of ``spec`` that ``out``/points.jsonl lacks; write the table and maps.
 
-    workers: processes (default os.cpu_count()); 1 runs in this process. engine: "scalar"
-    (one ``simulate`` per point, the reference) or "batch" (numpy over the points of a
-    task, sweep/batch.py; agrees to rounding). batch_size: points per worker task.
+    workers: processes (default os.cpu_count()); 1 runs in this process. batch_size: points
+    per worker task (each point is one compiled ``simulate``).
     """
-    if engine not in ENGINES:
-        raise ValueError(f"engine must be one of {tuple(ENGINES)}, got {engine!r}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     workers = max(1, workers or os.cpu_count() or 1)
@@ -243,10 +209,10 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None,
                 if bar:
                     bar.update()
 
-        batches = _batches(tasks, workers, batch_size, engine)
+        batches = _batches(tasks, workers, batch_size)
         if workers == 1 or len(batches) <= 1:
             for b in batches:
-                record(ENGINES[engine](b, spec.duration, spec.window))
+                record(run_batch(b, spec.duration, spec.window))
         else:
             # Never plain fork: a parent with threads (rclpy, DDS) can leave a lock held in
             # the child, which then hangs (seen in the test suite). The fork server is a
@@ -254,7 +220,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None,
             methods = mp.get_all_start_methods()
             ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
             with ctx.Pool(min(workers, len(batches))) as pool:
-                args = [(engine, b, spec.duration, spec.window) for b in batches]
+                args = [(b, spec.duration, spec.window) for b in batches]
                 for rows in pool.imap_unordered(_run_batch_args, args):
                     record(rows)
     wall = time.perf_counter() - t0
