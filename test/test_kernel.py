@@ -54,10 +54,10 @@ import json, sys
 import numpy as np
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import simulate
-cases = json.loads(sys.argv[1])
-np.savez(sys.argv[2], **{name: simulate(load_scenario(path, over), %r).data
+cases, duration = json.loads(sys.argv[1]), float(sys.argv[3])
+np.savez(sys.argv[2], **{name: simulate(load_scenario(path, over), duration).data
                         for name, (path, over) in cases.items()})
-""" % DURATION
+"""
 
 
 def test_gauss_is_standard_normal_and_streams_are_independent():
@@ -80,7 +80,8 @@ def test_compiled_equals_interpreted_for_every_choice(tmp_path):
     cases = {name: (str(path), over) for name, (path, over) in CHOICES.items()}
     out = tmp_path / "interp.npz"
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
-    subprocess.run([sys.executable, "-c", INTERPRETED, json.dumps(cases), str(out)],
+    subprocess.run([sys.executable, "-c", INTERPRETED, json.dumps(cases), str(out),
+                    str(DURATION)],
                    env=env, check=True, cwd=ROOT, timeout=600)
     interp = np.load(out)
     for name, (path, over) in CHOICES.items():
