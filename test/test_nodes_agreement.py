@@ -1,0 +1,77 @@
+"""Lockstep nodes over DDS against ``simulate``, over the schema's choices.
+
+Each case groups several choices so that every law option, every controller type, the
+sensor model, every plant-side fault and the effort limits run at least once through the two
+node processes; the same cases run one choice at a time, compiled against interpreted, in
+test_kernel.py. The run's metrics (from the ground-truth force, every sample) and the final
+estimates must equal the headless ones to 1e-12.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from ros_helpers import DDS_TIMING, EXAMPLE1, cli, next_domain
+from sliding_force.core.scenario import load_scenario, read_yaml
+from sliding_force.core.simulation import simulate, summary
+
+pytestmark = DDS_TIMING
+RTOL = 1e-12
+DURATION = 0.6
+
+CASES = {
+    "law_options": {
+        "controller": {"switching": "sign", "bound": "paper", "absorption": "paper",
+                       "force_rate_cutoff_hz": 200.0},
+        "estimator": {"structure": "symmetric"},
+        "sensor": {"noise_std": 0.002, "bias": [0.01, -0.01], "quantum": 0.001},
+        "safety": {"max_effort": [40.0, 40.0], "max_effort_rate": [0.5, 0.5]},
+    },
+    "faults_sliding": {
+        "controller": {"absorption": "off"},
+        "fault": {"noise_start": 0.1, "noise_std": 0.01, "noise_duration": 0.05,
+                  "stiffness_step_time": 0.3, "stiffness_step_factor": 2.0},
+    },
+    "pi_dropout": {
+        "controller": {"type": "pi"},
+        "fault": {"dropout_start": 0.2, "dropout_duration": 0.03},
+    },
+    "admittance_delays": {
+        "controller": {"type": "admittance"},
+        "sensor": {"delay_periods": 1},
+        "fault": {"delay_start": 0.2, "delay_duration": 0.1, "delay_periods": 2},
+    },
+}
+
+
+def _scenario_file(tmp_path: Path, name: str) -> Path:
+    doc = read_yaml(EXAMPLE1.read_text())
+    doc.pop("claims", None)
+    for section, values in CASES[name].items():
+        doc.setdefault(section, {}).update(values)
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(json.dumps(doc))  # JSON is YAML
+    return path
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_lockstep_equals_simulate(tmp_path, name):
+    path = _scenario_file(tmp_path, name)
+    r = cli(next_domain(), "run", "--scenario", str(path), "--mode", "lockstep",
+            "--duration", str(DURATION), "--json", timeout=120)
+    assert r.returncode == 0, r.stderr
+    got = json.loads(r.stdout)
+    want = summary(simulate(load_scenario(path), duration=DURATION))
+    assert got["diverged"] == want["diverged"] is False
+    for g, w in zip(got["axes"], want["axes"], strict=True):
+        for key in ("steady_state_error_pct", "settling_time_s", "chattering_pp_N",
+                    "overshoot_pct"):
+            if w[key] is None:
+                assert g[key] is None, (name, key)
+            else:
+                assert g[key] == pytest.approx(w[key], rel=RTOL, abs=1e-12), (name, key)
+    if want["stiffness_estimate"] is not None:
+        assert got["stiffness_estimate"] == pytest.approx(want["stiffness_estimate"], rel=RTOL)
