@@ -15,6 +15,7 @@ plant_sim:
       bias: [0.0, 0.0]
       quantum: 0.0
       seed: 0
+      delay_periods: 0
     environment:
       inertia: [1.0, 0.0, 0.0, 1.0]
       damping: [3.0, -1.0, -1.0, 3.0]

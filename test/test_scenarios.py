@@ -79,3 +79,24 @@ def test_published_scenarios_diverge_when_sampled_at_1khz(name: str, before: flo
     assert r.diverged and r.diverged_at < before
     assert r.divergence_reason
     assert len(r.data) == round(r.diverged_at * 1000)
+
+
+def test_dataclass_defaults_are_the_schema_defaults() -> None:
+    """schema.py is the one source of defaults: a scenario of nothing but schema defaults
+    builds every section equal to its dataclass's own defaults."""
+    from sliding_force.core.arm import ArmParams
+    from sliding_force.core.baselines import AdmittanceParams, PIParams
+    from sliding_force.core.faults import FaultParams
+    from sliding_force.core.law import SlidingParams
+    from sliding_force.core.reference import ReferenceProfile
+    from sliding_force.core.safety import SafetyParams
+    from sliding_force.core.scenario import Limits, build_scenario
+    from sliding_force.core.schema import defaults
+    from sliding_force.core.sensor import SensorParams
+
+    sc = build_scenario(defaults())
+    assert sc.arm == ArmParams() and sc.sensor == SensorParams()
+    assert sc.controller == SlidingParams() and sc.pi == PIParams()
+    assert sc.admittance == AdmittanceParams() and sc.safety == SafetyParams()
+    assert sc.faults == FaultParams() and sc.limits == Limits()
+    assert sc.reference == ReferenceProfile()
