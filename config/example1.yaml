@@ -28,6 +28,7 @@ plant_sim:
     simulation:
       control_rate: 1000.0
       integration_step: 0.0005
+      actuation_delay_periods: 0
       duration: 10.0
     limits:
       max_joint_speed: 50.0
@@ -110,6 +111,7 @@ sliding_force_controller:
       frequency_hz: 0.5
     simulation:
       control_rate: 1000.0
+      actuation_delay_periods: 0
     safety:
       max_effort: [1000000.0, 1000000.0]
       max_effort_rate: [1000000.0, 1000000.0]

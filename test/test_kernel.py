@@ -44,6 +44,7 @@ CHOICES: dict[str, tuple[Path, dict]] = {
                     "fault.delay_periods": 3}),
     "nan": (EX1, {"fault.nan_time": 0.1, "fault.nan_count": 3, "fault.nan_spacing": 2}),
     "stiffness_step": (EX2, {"fault.stiffness_step_time": 0.1}),
+    "actuation_delay": (EX1, {"controller.type": "pi", "simulation.actuation_delay_periods": 1}),
     "effort_limits": (EX1, {"safety.max_effort": [30.0, 30.0],
                             "safety.max_effort_rate": [0.05, 0.05]}),
 }
@@ -137,3 +138,21 @@ def test_stiffness_step_and_noise_burst_act_from_their_start():
     assert np.array_equal(res.data[:200], stepped.data[:200])  # noise acts from k = 200
     assert not np.array_equal(res.data[200], stepped.data[200])
     assert not res.diverged and res.extra["faults"]["noisy"] == 10
+
+
+def test_actuation_delay_applies_each_effort_one_period_later():
+    """d = 1: the effort commanded after sample k acts over [t_k+1, t_k+2]: the plant's
+    motion equals that of a run fed the same efforts one period later."""
+    from sliding_force.core.simulation import build_loop
+
+    sc = load_scenario(EX1, {"controller.type": "pi", "simulation.actuation_delay_periods": 1})
+    res = simulate(sc, 0.2)
+    tau = _tau(res)
+    plant, _ = build_loop(sc)
+    x = plant.initial_state()
+    q = [x[0]]
+    for k in range(len(tau) - 1):
+        applied = tau[k - 1] if k >= 1 else (0.0, 0.0)
+        x = plant.advance(x, tuple(applied), sc.period, sc.integration_step)
+        q.append(x[0])
+    assert np.array_equal(np.array(q), res.data[:, COLUMNS.index("q_1")])

@@ -3,8 +3,8 @@
 Each case groups several choices so that every law option, every controller type, the
 sensor model, every plant-side fault and the effort limits run at least once through the two
 node processes; the same cases run one choice at a time, compiled against interpreted, in
-test_kernel.py. The run's metrics (from the ground-truth force, every sample) and the final
-estimates must equal the headless ones to 1e-12.
+test_kernel.py. The recorded ground truth and the final estimates must equal the headless
+run's to 1e-12.
 """
 
 from __future__ import annotations
@@ -12,11 +12,13 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from ros_helpers import DDS_TIMING, EXAMPLE1, cli, next_domain
+from sliding_force.bag.suite import load_run
 from sliding_force.core.scenario import load_scenario, read_yaml
-from sliding_force.core.simulation import simulate, summary
+from sliding_force.core.simulation import COLUMNS, simulate
 
 pytestmark = DDS_TIMING
 RTOL = 1e-12
@@ -37,6 +39,7 @@ CASES = {
     },
     "pi_dropout": {
         "controller": {"type": "pi"},
+        "simulation": {"actuation_delay_periods": 1},
         "fault": {"dropout_start": 0.2, "dropout_duration": 0.03},
     },
     "admittance_delays": {
@@ -59,19 +62,21 @@ def _scenario_file(tmp_path: Path, name: str) -> Path:
 
 @pytest.mark.parametrize("name", list(CASES))
 def test_lockstep_equals_simulate(tmp_path, name):
+    """The recorded ground truth (true force, deformation: every sample, whatever the faults
+    suppressed) and the controller's final estimates equal the headless run's."""
     path = _scenario_file(tmp_path, name)
+    bag = tmp_path / "bag"
     r = cli(next_domain(), "run", "--scenario", str(path), "--mode", "lockstep",
-            "--duration", str(DURATION), "--json", timeout=120)
+            "--duration", str(DURATION), "--record", str(bag), timeout=120)
     assert r.returncode == 0, r.stderr
-    got = json.loads(r.stdout)
-    want = summary(simulate(load_scenario(path), duration=DURATION))
-    assert got["diverged"] == want["diverged"] is False
-    for g, w in zip(got["axes"], want["axes"], strict=True):
-        for key in ("steady_state_error_pct", "settling_time_s", "chattering_pp_N",
-                    "overshoot_pct"):
-            if w[key] is None:
-                assert g[key] is None, (name, key)
-            else:
-                assert g[key] == pytest.approx(w[key], rel=RTOL, abs=1e-12), (name, key)
-    if want["stiffness_estimate"] is not None:
-        assert got["stiffness_estimate"] == pytest.approx(want["stiffness_estimate"], rel=RTOL)
+    rows, _ = load_run(bag)
+    want = simulate(load_scenario(path), duration=DURATION)
+    assert not want.diverged and rows.shape == want.data.shape
+    for col in ("F_x", "F_y", "xe_x", "xe_y", "dxe_x", "dxe_y"):
+        i = COLUMNS.index(col)
+        np.testing.assert_allclose(rows[:, i], want.data[:, i], rtol=RTOL, atol=1e-12,
+                                   err_msg=f"{name}: {col}")
+    if want.scenario.controller_type == "sliding":
+        for col in ("Khat_11", "Khat_12", "Khat_22", "Dk_11", "Dk_22"):
+            i = COLUMNS.index(col)
+            assert rows[-1, i] == pytest.approx(want.data[-1, i], rel=RTOL), (name, col)

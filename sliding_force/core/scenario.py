@@ -73,6 +73,7 @@ class Scenario:
     integration_step: float
     duration: float
     limits: Limits = field(default_factory=Limits)
+    actuation_delay: int = 0
     description: str = ""
     claims: dict[str, Any] = field(default_factory=dict)
     values: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
@@ -196,6 +197,7 @@ def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = 
         control_rate=values["simulation.control_rate"],
         integration_step=values["simulation.integration_step"],
         duration=values["simulation.duration"],
+        actuation_delay=values["simulation.actuation_delay_periods"],
         limits=Limits(values["limits.max_joint_speed"], values["limits.max_displacement"],
                       values["limits.max_force"]),
         description=description,

@@ -238,6 +238,9 @@ SPECS: tuple[ParamSpec, ...] = (
        read_only=True, min=1.0, max=1.0e6),
     _p("simulation.integration_step", "float", 5.0e-4, "s", "RK4 step (at most)",
        nodes=(PLANT,), read_only=True, max=0.01, **POS),
+    _p("simulation.actuation_delay_periods", "int", 0, "periods", "declared actuation "
+       "delay: the effort answering sample k is applied from t_(k+d) (a digital controller's "
+       "one-period delay: d = 1)", read_only=True, min=0, max=10),
     _p("simulation.duration", "float", 10.0, "s", "model time to run", nodes=(PLANT,), **POS),
     _p("limits.max_joint_speed", "float", 50.0, "rad/s", "divergence bound on |q̇|",
        nodes=(PLANT,), **POS),

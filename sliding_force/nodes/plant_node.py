@@ -16,6 +16,7 @@ import json
 import math
 import sys
 import time
+from collections import deque
 from typing import Any
 
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
@@ -57,7 +58,10 @@ class PlantNode(Node):
         self.finished: int | None = None
         self.x = self.plant.initial_state()
         self.k = 0
-        self.tau = (0.0, 0.0)
+        self.tau = (0.0, 0.0)  # the last valid effort command (N·m)
+        self.applied = (0.0, 0.0)  # the effort acting over the last period
+        self._pending: deque[tuple[float, float]] = deque(
+            maxlen=self.scenario.actuation_delay + 1)
         self.started = False
         self.efforts = 0  # valid effort messages received
         self.answered_at = 0  # value of self.efforts when the current sample was published
@@ -203,7 +207,10 @@ class PlantNode(Node):
                 self.finished = 0
                 return
             sc = self.scenario
-            self.x = self.plant.advance(self.x, self.tau, sc.period,
+            self._pending.append(self.tau)  # declared actuation delay: applied d periods later
+            self.applied = (self._pending[0] if len(self._pending) == self._pending.maxlen
+                            else (0.0, 0.0))
+            self.x = self.plant.advance(self.x, self.applied, sc.period,
                                         min(sc.integration_step, sc.period),
                                         self.faults.stiffness_factor(self.k))
             self.k += 1
@@ -229,7 +236,7 @@ class PlantNode(Node):
         stamp = runtime.stamp_of(self.k, sc.control_rate)
         if self.pub_clock is not None:
             self.pub_clock.publish(ClockMsg(clock=stamp))
-        out, events = self.faults.apply(self.k, (x[0], x[1], x[2], x[3], *self.tau), Fm)
+        out, events = self.faults.apply(self.k, (x[0], x[1], x[2], x[3], *self.applied), Fm)
         for line in events:
             self.get_logger().warning(line)
         self.expect_answer = out is not None

@@ -51,7 +51,8 @@ P_NB_K0, P_NB_K1, P_NB_STD, P_NB_SEED = 57, 58, 59, 60
 P_DL_K0, P_DL_K1, P_DL_N = 61, 62, 63
 P_NAN_K0, P_NAN_COUNT, P_NAN_SPACING = 64, 65, 66
 P_STEP_K, P_STEP_FACTOR = 67, 68
-P_SIZE = 69
+P_ADELAY = 69   # declared actuation delay, periods
+P_SIZE = 70
 
 # -- controller ------------------------------------------------------------------------------
 C_TYPE = 24       # TYPE_CODES
@@ -212,6 +213,7 @@ def pack_plant(sc: Scenario, faults=None) -> np.ndarray:
     T = sc.period
     pack_physics(P, sc.arm, sc.sensor, sc.environment, T)
     P[P_NSUB] = substeps(T, sc.integration_step)
+    P[P_ADELAY] = sc.actuation_delay
     pack_limits(P, sc.limits)
     pack_faults(P, fp, sc.control_rate)
     return P

@@ -4,7 +4,9 @@ Per sample k (t = k·T): the true contact force and the bounds check; the sensor
 measurement; the fault stage (noise burst, NaN, delay FIFO, dropout); if a sample leaves it,
 the controller's input guard and one controller step at that sample's own time (the effort
 is then held); the row of ``COLUMNS``; the plant over [t_k, t_k+1] with the held effort and
-the stiffness-step factor. The ROS nodes call the same functions in the same order.
+the stiffness-step factor. With a declared actuation delay of d periods the effort held
+after sample k is applied from t_(k+d) on (zero before). The ROS nodes call the same
+functions in the same order.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from .law import controller_step, input_ok
 from .layout import (
     C_TYPE,
     FIFO_COLS,
+    P_ADELAY,
     PERIOD,
     S_DK,
     S_DROPPED,
@@ -40,7 +43,10 @@ def run_loop(P, C, S, x, FS, fifo, n: int, rows) -> tuple[int, int]:
     T = P[PERIOD]
     payload = np.zeros(8)
     out = np.zeros(FIFO_COLS)
-    tau1, tau2 = 0.0, 0.0
+    tau1, tau2 = 0.0, 0.0  # the effort held after the last controller step (commanded)
+    ap1, ap2 = 0.0, 0.0    # the effort applied over the last period (joint states carry it)
+    da = int(P[P_ADELAY])
+    pending = np.zeros((da + 1, 2))  # efforts held after samples k-d .. k (ring)
     sliding = C[C_TYPE] == 0
     for k in range(n + 1):
         t = k * T
@@ -50,7 +56,7 @@ def run_loop(P, C, S, x, FS, fifo, n: int, rows) -> tuple[int, int]:
             return k, code
         Fm1, Fm2 = measure(P, k, F1, F2)
         payload[0], payload[1], payload[2], payload[3] = x[0], x[1], x[2], x[3]
-        payload[4], payload[5], payload[6], payload[7] = tau1, tau2, Fm1, Fm2
+        payload[4], payload[5], payload[6], payload[7] = ap1, ap2, Fm1, Fm2
         if apply(P, FS, fifo, k, payload, out):
             if input_ok(C, out[1], out[2], out[3], out[4], out[7], out[8]):
                 tk = out[0] * T
@@ -74,5 +80,8 @@ def run_loop(P, C, S, x, FS, fifo, n: int, rows) -> tuple[int, int]:
         K = stiffness_matrix(P, x[4], x[5], factor)
         r[29], r[30], r[31], r[32] = K[0], K[1], K[2], K[3]
         if k < n:
-            advance(P, x, tau1, tau2, factor)
+            pending[k % (da + 1), 0], pending[k % (da + 1), 1] = tau1, tau2
+            j = (k - da) % (da + 1)
+            ap1, ap2 = (pending[j, 0], pending[j, 1]) if k >= da else (0.0, 0.0)
+            advance(P, x, ap1, ap2, factor)
     return n + 1, 0
