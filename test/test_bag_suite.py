@@ -57,15 +57,20 @@ def test_rosbags_reads_the_headless_bag_with_the_published_values(run_and_bag) -
 
 
 def test_plot_writes_the_paper_panels_from_the_committed_fixture(tmp_path: Path, capsys) -> None:
+    """The fixture is a 0.3 s recording of a 10 s scenario that does not state its outcome:
+    the figure is drawn, the data are flagged incomplete and no claim is met (exit 3)."""
     out = tmp_path / "fig.png"
-    assert cli(["plot", str(FIXTURE), "-o", str(out)]) == 0
+    assert cli(["plot", str(FIXTURE), "-o", str(out)]) == 3
     img = Image.open(out)
     assert img.size[0] > 800 and img.size[1] > 800
     description = img.info["Description"]
     for title in PANELS:
         assert title in description
-    text = capsys.readouterr().out
+    captured = capsys.readouterr()
+    text = captured.out
     assert "steady-state error" in text and f"figure: {out}" in text
+    assert "INCOMPLETE DATA" in text and " met" not in text
+    assert "the samples end at t = 0.3 s, before the scenario's 10 s" in captured.err
 
 
 def test_bag_info_lists_topics_and_counts(capsys) -> None:

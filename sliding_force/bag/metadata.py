@@ -26,6 +26,7 @@ from .errors import BagError
 __all__ = [
     "METADATA_FILENAME",
     "METADATA_VERSION",
+    "REPAIRED_KEY",
     "ROS_DISTRO",
     "STORAGE_IDENTIFIER",
     "FileStats",
@@ -44,6 +45,7 @@ METADATA_VERSION = 9
 STORAGE_IDENTIFIER = "mcap"
 ROS_DISTRO = "jazzy"
 SERIALIZATION_FORMAT = "cdr"
+REPAIRED_KEY = "sliding_force.repaired"  # custom_data: what repair_bag found wrong
 
 
 def default_qos_profiles(

@@ -40,7 +40,7 @@ from mcap.stream_reader import StreamReader, breakup_chunk
 from rclpy.serialization import deserialize_message
 
 from .errors import BagError, BagTruncatedWarning
-from .metadata import METADATA_FILENAME, STORAGE_IDENTIFIER, read_metadata
+from .metadata import METADATA_FILENAME, REPAIRED_KEY, STORAGE_IDENTIFIER, read_metadata
 from .msgdefs import UnknownMessageTypeError, message_class
 
 __all__ = [
@@ -51,6 +51,7 @@ __all__ = [
     "bag_info",
     "format_info",
     "read_messages",
+    "repaired_note",
 ]
 
 MAGIC = b"\x89MCAP0\r\n"
@@ -492,7 +493,8 @@ def bag_info(path: str | Path) -> dict[str, Any]:
     Keys: path, storage_identifier, files (per-file dicts), bag_size (bytes), ros_distro,
     message_count, start_time_ns, end_time_ns, duration_ns (end - start), topics (name, type,
     message_count, serialization_format, offered_qos_profiles, type_description_hash) and
-    truncated (True if a file lacks its footer; see files[i]["problem"]).
+    truncated (True if a file lacks its footer; see files[i]["problem"]) and repaired (what
+    repair_bag found wrong, or None: the data may end before the recording did).
     """
     path = Path(path)
     files = [_file_info(f) for f in bag_files(path)]
@@ -519,7 +521,24 @@ def bag_info(path: str | Path) -> dict[str, Any]:
         "duration_ns": end - start if start is not None and end is not None else 0,
         "topics": list(topics.values()),
         "truncated": any(f["truncated"] for f in files),
+        "repaired": repaired_note(path),
     }
+
+
+def repaired_note(path: str | Path) -> str | None:
+    """What repair_bag found wrong with the bag folder ``path`` (its metadata.yaml's
+    custom_data, or the damaged original it kept), else None."""
+    path = Path(path)
+    if not path.is_dir():
+        return None
+    try:
+        custom = read_metadata(path).get("custom_data")
+    except BagError:
+        custom = None
+    if isinstance(custom, dict) and custom.get(REPAIRED_KEY):
+        return str(custom[REPAIRED_KEY])
+    damaged = sorted(path.glob("*.mcap.damaged*"))
+    return f"a damaged original is kept ({damaged[0].name})" if damaged else None
 
 
 def _format_size(size: int) -> str:
@@ -537,11 +556,15 @@ def _format_seconds(ns: int) -> str:
     return f"{ms // 1000}.{ms % 1000:03d}"
 
 
+_MODEL_TIME_BELOW_NS = 365 * 86400 * 1_000_000_000  # 1971-01-01: no real recording
 _MONTHS = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()
 
 
 def _format_time(ns: int) -> str:
-    """ "Mon dd YYYY HH:MM:SS.mmm (seconds.mmm)" in local time, like ros2 bag info."""
+    """ "Mon dd YYYY HH:MM:SS.mmm (seconds.mmm)" in local time, like ros2 bag info; a time
+    before 1971 is model time (bags of `simulate` are stamped from t = 0), shown as such."""
+    if ns < _MODEL_TIME_BELOW_NS:
+        return f"{_format_seconds(ns)} s of model time (log time = model time)"
     t = time.localtime(ns // 1_000_000_000)
     date = f"{_MONTHS[t.tm_mon - 1]} {t.tm_mday:2d} {t.tm_year}"
     clock = f"{t.tm_hour:02d}:{t.tm_min:02d}:{t.tm_sec:02d}.{(ns // 1_000_000) % 1000:03d}"
@@ -578,5 +601,7 @@ def format_info(info: dict[str, Any]) -> str:
     lines += [pad + t for t in topic_lines[1:]]
     for file in info["files"]:
         if file["problem"]:
-            lines.append(f"Warning:           {file['path']}: {file['problem']}")
+            lines.append(f"Warning:           TRUNCATED {file['path']}: {file['problem']}")
+    if info.get("repaired"):
+        lines.append(f"Warning:           REPAIRED, data may end early: {info['repaired']}")
     return "\n".join(lines) + "\n"

@@ -6,8 +6,11 @@ summary and indexes, streaming (memory use does not grow with the bag). The new 
 written next to the old one and then atomically renamed over it; the damaged original is
 kept as ``<name>.mcap.damaged``. Topics that the old metadata.yaml lists but whose channel
 record was lost are re-created (with no messages). Finally ``metadata.yaml`` is regenerated
-from the files. Complete files are left untouched (only metadata.yaml is rewritten), so
-repairing twice is harmless.
+from the files, with custom_data ``sliding_force.repaired`` saying what was wrong (so `plot`
+and `bag info` can say the data are incomplete). Complete files are left untouched; a bag
+whose files are complete and whose metadata.yaml already describes them is not written at
+all (``intact``), so repairing twice is harmless. A ``.mcap`` path repairs its bag folder,
+or the lone file if it is not in one.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from mcap.writer import Writer as McapWriter
 from .errors import BagError
 from .metadata import (
     METADATA_FILENAME,
+    REPAIRED_KEY,
     FileStats,
     TopicStats,
     build_metadata,
@@ -37,7 +41,7 @@ from .msgdefs import UnknownMessageTypeError, schema_for, type_description_hash
 from .reader import _file_info, _has_footer, _open, _scan_records, _ScanState
 from .writer import PROFILE, _library
 
-__all__ = ["repair_bag"]
+__all__ = ["REPAIRED_KEY", "repair_bag"]
 
 _COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "": CompressionType.NONE}
 
@@ -279,12 +283,19 @@ def repair_bag(path: str | Path) -> dict[str, Any]:
     Raises BagError, before changing anything, if a file is not MCAP at all.
     """
     bag_dir = Path(path)
+    only: Path | None = None
+    if bag_dir.is_file() and bag_dir.suffix == ".mcap":  # a file: its folder, or just it
+        only, bag_dir = bag_dir, bag_dir.parent
+        if not (bag_dir / METADATA_FILENAME).exists():
+            return _repair_lone_file(only)
     if not bag_dir.exists():
         raise BagError(bag_dir, "no such bag folder")
     if not bag_dir.is_dir():
-        raise BagError(bag_dir, "not a folder; repair_bag expects the bag folder")
+        raise BagError(bag_dir, "not a folder or .mcap file; repair_bag expects a bag")
     previous = _previous_metadata(bag_dir)
     files = _storage_files(bag_dir, previous)
+    if only is not None and only.resolve() not in {f.resolve() for f in files}:
+        raise BagError(only, f"not a storage file of the bag {bag_dir}")
     known_topics = _previous_topics(previous)
     intact: dict[Path, bool] = {}
     for file in files:
@@ -323,11 +334,52 @@ def repair_bag(path: str | Path) -> dict[str, Any]:
             )
             total.message_count += topic.message_count
     custom = (previous or {}).get("custom_data")
-    custom_data = {str(k): str(v) for k, v in custom.items()} if isinstance(custom, dict) else None
-    write_metadata(bag_dir, build_metadata(file_stats, merged.values(), custom_data=custom_data))
+    custom_data = {str(k): str(v) for k, v in custom.items()} if isinstance(custom, dict) else {}
+    problems = [f"{e['path']}: {e['problem']}" for e in entries if e["repaired"]]
+    if problems:
+        custom_data[REPAIRED_KEY] = "; ".join(problems)
+    document = build_metadata(file_stats, merged.values(), custom_data=custom_data or None)
+    intact_bag = not problems and _same_content(previous, document)
+    if not intact_bag:
+        write_metadata(bag_dir, document)
     return {
         "path": str(bag_dir),
+        "intact": intact_bag,
         "message_count": sum(s.message_count for s in file_stats),
         "topics": {name: t.message_count for name, t in merged.items()},
         "files": entries,
     }
+
+
+def _same_content(previous: dict[str, Any] | None, document: dict[str, Any]) -> bool:
+    """True if the old metadata.yaml already describes the files (names and counts)."""
+    if previous is None:
+        return False
+    new = document["rosbag2_bagfile_information"]
+
+    def counts(info: dict[str, Any]) -> dict[str, Any]:
+        return {str((e.get("topic_metadata") or {}).get("name")): e.get("message_count")
+                for e in info.get("topics_with_message_count") or [] if isinstance(e, dict)}
+
+    return (previous.get("relative_file_paths") == new["relative_file_paths"]
+            and previous.get("message_count") == new["message_count"]
+            and counts(previous) == counts(new))
+
+
+def _repair_lone_file(path: Path) -> dict[str, Any]:
+    """A .mcap file outside a bag folder: rewritten if it lacks its footer, else untouched."""
+    f, size = _open(path)
+    with f:
+        complete = _has_footer(f, size)
+    stats = FileStats(path=path.name)
+    if complete:
+        topics = _intact_topics(path, stats)
+        entry = {"path": path.name, "repaired": False, "problem": None, "dropped_bytes": 0,
+                 "damaged_copy": None}
+    else:
+        done = _rewrite(path, {}, stats)
+        topics = done.topics
+        entry = {"path": path.name, "repaired": True, "problem": done.problem,
+                 "dropped_bytes": done.dropped_bytes, "damaged_copy": str(done.damaged_copy)}
+    return {"path": str(path), "intact": complete, "message_count": stats.message_count,
+            "topics": {t.name: t.message_count for t in topics}, "files": [entry]}

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import warnings
 from collections.abc import Iterable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +26,7 @@ from sliding_force.core.simulation import COLUMNS, SimResult
 from sliding_force.messages import matrix2, stamp_ns, vector3, wrench
 
 from .errors import BagTruncatedWarning
-from .reader import BagError, read_messages
+from .reader import BagError, read_messages, repaired_note
 from .writer import BagWriter
 
 P, C = f"/{PLANT}", f"/{CONTROLLER}"
@@ -57,22 +58,58 @@ SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
 FRAME = "ft_sensor"
 
 
-def scenario_message(scenario: Scenario) -> String:
+# What summary()'s metrics read: SUITE keys (any one will do) and what is lost without them.
+NEEDS: tuple[tuple[tuple[str, ...], str], ...] = (
+    (("F", "Fm"), "force metrics"),
+    (("dxe",), "environment oscillation"),
+    (("tau",), "effort peak-to-peak"),
+    (("Khat",), "K̂_e error"),
+)
+TOPIC_OF = {key: topic for topic, (_, key, _, _) in SUITE.items()}
+
+
+def scenario_message(scenario: Scenario, outcome: dict[str, Any] | None = None) -> String:
+    """The scenario as YAML; ``outcome`` ({"diverged_at_s", "reason"}) if already known."""
     doc = {"name": scenario.name, "claims": scenario.claims,
            "values": {k: list(v) if isinstance(v, tuple) else v
                       for k, v in scenario.values.items()}}
+    if outcome is not None:
+        doc["outcome"] = outcome
     return String(data=yaml.safe_dump(doc, sort_keys=True))
+
+
+def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: bool = True
+                ) -> list[str]:
+    """What the metrics of a suite bag lack, from message counts per topic: a needed topic
+    with no messages, or with fewer than ``samples`` (default: the most of the wrench and
+    joint-state topics). [] for a bag holding no suite topic at all."""
+    if not any(counts.get(t) for t in (*SUITE, SCENARIO_TOPIC)):
+        return []
+    have = {key: counts.get(topic, 0) for key, topic in TOPIC_OF.items()}
+    n = samples if samples is not None else max(have["F"], have["Fm"], have["js"])
+    out = []
+    for keys, what in NEEDS:
+        if keys == ("Khat",) and not sliding:
+            continue
+        got = max(have[k] for k in keys)
+        names = " or ".join(TOPIC_OF[k] for k in keys)
+        if got == 0:
+            out.append(f"no {names} messages: no {what}")
+        elif got < n:
+            out.append(f"{names}: {got} messages for {n} samples: {what} from part of the run")
+    return out
 
 
 def write_result_bag(result: SimResult, path: str | Path) -> Path:
     """A headless run as a rosbag2 bag with the nodes' topics, stamped with model time."""
     sc = result.scenario
     names = list(sc.values.get("arm.joint_names", ("joint1", "joint2")))
+    outcome = {"diverged_at_s": result.diverged_at, "reason": result.divergence_reason or None}
     with BagWriter(path) as bag:
         bag.add_topic(SCENARIO_TOPIC, "std_msgs/msg/String")
         for topic, (type_name, *_rest) in SUITE.items():
             bag.add_topic(topic, type_name)
-        bag.write(SCENARIO_TOPIC, scenario_message(sc), 0)
+        bag.write(SCENARIO_TOPIC, scenario_message(sc, outcome), 0)
         col = {c: result.col(c) for c in COLUMNS}
         prev_tau = (0.0, 0.0)
         for k in range(len(result.data)):
@@ -166,9 +203,37 @@ def group(records: Iterable[tuple[str, Any]]) -> tuple[dict, dict]:
     return stamped, ordered
 
 
+@dataclass
+class RunData:
+    """A run read back from a bag: rows in COLUMNS order, its scenario (if carried), what
+    makes the data incomplete ([] if nothing) and the run's outcome if the bag states it."""
+
+    data: np.ndarray
+    scenario: Scenario | None
+    problems: list[str] = field(default_factory=list)
+    outcome: dict[str, Any] | None = None
+
+    def result(self) -> SimResult:
+        """A SimResult for summary() (requires the scenario)."""
+        assert self.scenario is not None
+        at = (self.outcome or {}).get("diverged_at_s")
+        return SimResult(self.scenario, self.data, at is not None, at,
+                         (self.outcome or {}).get("reason") or "")
+
+
 def load_run(path: str | Path) -> tuple[np.ndarray, Scenario | None]:
     """(rows in COLUMNS order, the scenario if the bag carries it) from a suite bag; a bag
-    without joint states or wrench is refused with a BagError."""
+    without joint states or wrench is refused with a BagError. See read_run for the data's
+    completeness."""
+    run = read_run(path)
+    return run.data, run.scenario
+
+
+def read_run(path: str | Path) -> RunData:
+    """The run of a suite bag, with why its data are incomplete: a truncated file, a bag
+    rebuilt by repair_bag, a topic the metrics need missing or short (``metric_gaps``), or,
+    in a bag that does not state its outcome (a recording), samples ending before the
+    scenario's duration."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", BagTruncatedWarning)
         messages = list(read_messages(path, topics=[SCENARIO_TOPIC, *SUITE]))
@@ -182,10 +247,27 @@ def load_run(path: str | Path) -> tuple[np.ndarray, Scenario | None]:
                              if m.topic != SCENARIO_TOPIC)
     if not ({"js", "F", "Fm"} & set(stamped)):
         raise BagError(Path(path), "no /joint_states or wrench messages: not a sliding_force bag")
-    scenario = None
+    scenario, outcome = None, None
     if docs:
         doc = docs[-1]
         values = validate_values(doc.get("values") or {}, f"{path}:{SCENARIO_TOPIC}")
         scenario = build_scenario(values, doc.get("name", "bag"), str(path),
                                   claims=doc.get("claims") or {})
-    return assemble(stamped, ordered), scenario
+        outcome = doc.get("outcome") if isinstance(doc.get("outcome"), dict) else None
+    data = assemble(stamped, ordered)
+    problems = [f"truncated: {w.message}" for w in truncated]
+    repaired = repaired_note(path)
+    if repaired:
+        problems.append(f"repaired after its writer died ({repaired}): the run's end is lost")
+    counts: dict[str, int] = {}
+    for m in messages:
+        counts[m.topic] = counts.get(m.topic, 0) + 1
+    sliding = scenario is None or scenario.controller_type == "sliding"
+    problems += metric_gaps(counts, len(data), sliding)
+    if scenario is not None and len(data) and outcome is None:  # a recording: did it end?
+        end = float(data[-1, 0])
+        if end < scenario.duration - 0.5 * scenario.period:
+            problems.append(f"the samples end at t = {end:.4g} s, before the scenario's "
+                            f"{scenario.duration:g} s (stopped, killed or diverged)")
+    return RunData(data, scenario, problems, outcome)
+

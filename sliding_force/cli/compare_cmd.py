@@ -17,24 +17,18 @@ from typing import Any
 
 import yaml
 
+from ..analysis.figures import save_figure
+from ..analysis.report import check_claims
 from ..core import simulation
 from ..core.continuous import METHODS, simulate_continuous
 from ..core.scenario import Scenario, ScenarioError, load_scenario
 from ..core.simulation import SimResult
+from . import outputs
+from .exits import verdict
+from .flags import number_flag, rates_flag, scenario_flag
 
 SCENARIO_DIRS = (Path("config/scenarios"), Path(__file__).resolve().parents[2] / "config/scenarios")
 MAX_PLOT_POINTS = 20000
-
-
-def _rates(text: str) -> list[float]:
-    try:
-        rates = [float(r) for r in text.split(",") if r.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected comma-separated rates in Hz, got {text!r}") from None
-    if not rates or min(rates) <= 0.0:
-        raise argparse.ArgumentTypeError(f"rates must be positive, got {text!r}")
-    return rates
 
 
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
@@ -46,21 +40,24 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
         "figure.",
     )
     p.add_argument("scenario", help="scenario file, or a name in config/scenarios/")
-    p.add_argument("--rates", type=_rates, default=[1000.0, 10000.0],
+    p.add_argument("--rates", type=rates_flag, default=[1000.0, 10000.0],
                    help="comma-separated control rates, Hz (default 1000,10000)")
     p.add_argument("--continuous", action="store_true",
                    help="add the continuous-time run (law evaluated inside the ODE)")
-    p.add_argument("--duration", type=float, default=None, help="model time, s")
+    p.add_argument("--duration", type=scenario_flag("simulation.duration"), default=None,
+                   help="model time, s (> 0)")
     p.add_argument("--json", action="store_true", help="print a JSON list of the summaries")
     p.add_argument("--out", type=Path, default=None,
                    help="figure directory (default out/compare_<scenario>/)")
     p.add_argument("--method", choices=tuple(METHODS), default="Radau",
                    help="stiff solver of the continuous run (default Radau)")
-    p.add_argument("--max-wall", type=float, default=120.0,
+    p.add_argument("--max-wall", type=number_flag(min=0.0, exclusive_min=True), default=120.0,
                    help="wall-time limit of the continuous run, s (default 120)")
     p.add_argument("--set", dest="overrides", action="append", default=[],
                    metavar="NAME=VALUE", help="override a dotted scenario value (YAML value)")
     p.add_argument("--no-plot", action="store_true", help="skip the figure")
+    p.add_argument("--force", action="store_true", help="replace this project's earlier "
+                   "figure in --out (never anything else)")
     return p
 
 
@@ -161,23 +158,25 @@ def plot(runs: list[tuple[str, SimResult]], path: Path, title: str) -> Path:
     axes[0][0].legend(fontsize=8)
     fig.suptitle(title)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, title, dpi=110)
     plt.close(fig)
     return path
 
 
 def main(args: argparse.Namespace) -> int:
-    """Run, print the table (or JSON with --json), write the figure; 0 on success."""
+    """Run, print the table (or JSON with --json), write the figure; exit 0 if every run
+    completed and met the scenario's claims, 3 if one diverged or missed one."""
     try:
         scenario = load_scenario(resolve_scenario(args.scenario),
                                  _parse_overrides(getattr(args, "overrides", []) or []))
     except ScenarioError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    if args.duration is not None and args.duration <= 0.0:
-        print("error: --duration must be > 0", file=sys.stderr)
-        return 2
+    plot_to = None
+    if not getattr(args, "no_plot", False):
+        out = args.out if args.out is not None else Path("out") / f"compare_{scenario.name}"
+        plot_to = out / f"compare_{scenario.name}.png"
+        outputs.check_targets([plot_to], getattr(args, "force", False) or args.out is None)
     runs = run_all(scenario, args.rates, args.continuous, args.duration,
                    getattr(args, "method", "Radau"), getattr(args, "max_wall", 120.0))
     summaries = []
@@ -186,6 +185,7 @@ def main(args: argparse.Namespace) -> int:
         s["run"] = label
         if label != "continuous":
             s["control"] = "sampled"
+        s["claims_met"] = check_claims(s, scenario.claims)
         summaries.append(s)
     labels = [label for label, _ in runs]
     if args.json:
@@ -196,9 +196,8 @@ def main(args: argparse.Namespace) -> int:
         for label, s in zip(labels, summaries, strict=True):
             if s["diverged"]:
                 print(f"  {label}: {s['divergence_reason']}")
-    if not getattr(args, "no_plot", False):
-        out = args.out if args.out is not None else Path("out") / f"compare_{scenario.name}"
-        path = plot(runs, out / f"compare_{scenario.name}.png",
-                    f"{scenario.name}: " + ", ".join(labels))
-        print(f"figure written to {path}", file=sys.stderr if args.json else sys.stdout)
-    return 0
+    if plot_to is not None:
+        with outputs.atomic_file(plot_to) as tmp:
+            plot(runs, tmp, f"{scenario.name}: " + ", ".join(labels))
+        print(f"figure written to {plot_to}", file=sys.stderr if args.json else sys.stdout)
+    return max(verdict(s, scenario.claims) for s in summaries)

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 from sliding_force.cli import plot_cmd, simulate_cmd
+from sliding_force.cli.exits import NOT_MET, OK
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "config" / "scenarios" / "example1.yaml"
@@ -26,7 +27,7 @@ def main(args: argparse.Namespace) -> int:
     if args.headless:
         return simulate_cmd.main(argparse.Namespace(
             scenario=args.scenario, duration=None, control_rate=None, control="sampled",
-            json=False, out="out/demo_headless", no_figure=False, no_bag=False))
+            json=False, out="out/demo_headless", force=True, no_figure=False, no_bag=False))
     from sliding_force.cli import run_cmd
 
     stamp = time.strftime("%Y%m%d_%H%M%S")
@@ -37,7 +38,8 @@ def main(args: argparse.Namespace) -> int:
     run_cmd.add_parser(parser.add_subparsers())
     rc = run_cmd.main(parser.parse_args(["run", "--scenario", args.scenario, "--mode",
                                          "lockstep", "--record", str(bag)]))
-    if rc:
+    if rc not in (OK, NOT_MET):  # no bag worth plotting
         return rc
     print(f"\n== plot of the recorded bag\nbag: {bag}")
-    return plot_cmd.main(argparse.Namespace(bag=str(bag), output=None))
+    return max(rc, plot_cmd.main(argparse.Namespace(bag=str(bag), output=None, force=False,
+                                                    json=False)))

@@ -7,12 +7,15 @@ import argparse
 import signal
 import sys
 
+from sliding_force.cli.flags import number_flag
+
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser("record", help="record topics into a rosbag2 bag (MCAP)")
     p.add_argument("bag", help="bag folder to create (e.g. bags/run1)")
     p.add_argument("--topics", nargs="+", help="topics to record (default: every topic)")
-    p.add_argument("--duration", type=float, help="stop after this many seconds")
+    p.add_argument("--duration", type=number_flag(min=0.0, exclusive_min=True),
+                   help="stop after this many seconds (> 0)")
     return p
 
 

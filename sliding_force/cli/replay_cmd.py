@@ -10,24 +10,24 @@ import signal
 import sys
 import time
 
+from sliding_force.cli.flags import number_flag
+
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p = sub.add_parser("replay", help="republish a bag with its recorded timing")
     p.add_argument("bag", help="bag folder or .mcap file")
-    p.add_argument("--rate", type=float, default=1.0, help="speed factor (0: as fast as "
-                   "possible; default 1)")
+    p.add_argument("--rate", type=number_flag(min=0.0), default=1.0,
+                   help="speed factor (0: as fast as possible; default 1)")
     p.add_argument("--topics", nargs="+", help="only these topics")
     p.add_argument("--clock", action="store_true", help="publish /clock from the log times")
     p.add_argument("--loop", action="store_true", help="start again at the end")
-    p.add_argument("--wait", type=float, default=2.0, help="wait up to this long (s) for a "
-                   "subscriber on every topic before starting (default 2)")
+    p.add_argument("--wait", type=number_flag(min=0.0), default=2.0,
+                   help="wait up to this long (s) for a subscriber on every topic before "
+                   "starting (default 2)")
     return p
 
 
 def main(args: argparse.Namespace) -> int:
-    if args.rate < 0:
-        print("error: --rate must be >= 0", file=sys.stderr)
-        return 2
     from sliding_force.bag import BagError, bag_info, message_class, read_messages
 
     try:

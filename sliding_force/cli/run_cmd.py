@@ -4,8 +4,9 @@ Sequence: write one parameter file for both nodes (plant ``paused``), start the 
 processes, wait until this process's monitor sees every topic, un-pause the plant through
 its parameter service, wait for the loop to close, show progress, and when the plant
 reaches the scenario's duration (or diverges) stop the controller. A node that dies stops
-the rest and is named with its last output lines. Exit: 0, 1 (a node failed or the loop
-did not close), 130 (Ctrl-C).
+the rest and is named with its last output lines. Exit (cli/exits.py): 0 completed and the
+claims met, 1 a node failed or the loop did not close, 2 bad input (an existing --record
+bag is refused before anything starts), 3 diverged or a claim not met, 130 Ctrl-C.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ from typing import Any
 
 import yaml
 
+from sliding_force.cli.exits import UsageError, verdict
+from sliding_force.cli.flags import scenario_flag
 from sliding_force.cli.launcher import NodeProcess
 from sliding_force.core import schema
 from sliding_force.core.scenario import (
@@ -47,7 +50,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    "the parameter files' mode, else lockstep)")
     p.add_argument("--executor", choices=("events", "single"), help="rclpy executor of both "
                    "nodes (default events)")
-    p.add_argument("--duration", type=float, help="model time to run (s)")
+    p.add_argument("--duration", type=scenario_flag("simulation.duration"),
+                   help="model time to run (s, > 0)")
     p.add_argument("--record", metavar="BAG", help="record every suite topic into this bag")
     p.add_argument("--json", action="store_true", help="print one JSON object instead")
     return p
@@ -140,6 +144,10 @@ def main(args: argparse.Namespace) -> int:
     except ScenarioError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    if args.record and Path(args.record).exists() and (
+            not Path(args.record).is_dir() or any(Path(args.record).iterdir())):
+        raise UsageError(f"--record {args.record}: exists; refusing to overwrite a bag "
+                         "(choose a new path)")
     from sliding_force.cli.session import Session
 
     with tempfile.TemporaryDirectory(prefix="sliding_force_run_") as tmp:
@@ -148,7 +156,10 @@ def main(args: argparse.Namespace) -> int:
         session = Session(scenario, pfile, node_values["mode"], record=args.record)
         code, result = session.run()
     if result is not None:
-        _print_metrics(summary(result), scenario.claims, args.json)
+        summ = summary(result)
+        _print_metrics(summ, scenario.claims, args.json)
+        if code == 0:
+            code = verdict(summ, scenario.claims)
     return code
 
 

@@ -5,11 +5,17 @@
   2 % band around the final desired force (None if it is outside the band at the end);
 - overshoot: the largest excursion past the final value, in the direction of travel, in %;
 - chattering: peak-to-peak force over the last ``window`` s, N.
+
+Beside the force (``loop_metrics``), over the same last ``window`` s: the environment's
+residual oscillation (peak-to-peak of ẋ_e and its dominant frequency), the effort's
+peak-to-peak and the mean and max of K̂_e's relative error.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 
@@ -52,3 +58,81 @@ def axis_metrics(
     excess = direction * (force[after] - target)
     over = 100.0 * max(0.0, float(np.max(excess))) / scale if scale > 0 else None
     return AxisMetrics(sse, settle, over, chat)
+
+
+def tail_mask(t: np.ndarray, window: float = 1.0) -> np.ndarray:
+    """Samples of the last ``window`` s of ``t`` (s)."""
+    return t >= t[-1] - window + 1e-12 if len(t) else np.zeros(0, dtype=bool)
+
+
+def peak_to_peak(t: np.ndarray, x: np.ndarray, window: float = 1.0) -> float | None:
+    """max − min of ``x`` over the last ``window`` s (unit of ``x``); None without two finite
+    samples there."""
+    if len(t) < 2:
+        return None
+    tail = x[tail_mask(t, window)]
+    if len(tail) < 2 or not np.all(np.isfinite(tail)):
+        return None
+    return float(np.max(tail) - np.min(tail))
+
+
+def dominant_frequency(t: np.ndarray, x: np.ndarray, window: float = 1.0) -> float | None:
+    """Frequency (Hz) of the largest spectral peak of ``x`` over the last ``window`` s, mean
+    removed, Hann-windowed, zero-padded 8× and refined by a parabola through the peak bin;
+    None if the tail is constant, non-finite or has fewer than 8 samples. The samples must
+    be uniform in time (one per control period)."""
+    if len(t) < 8:
+        return None
+    m = tail_mask(t, window)
+    tail, tt = x[m], t[m]
+    if len(tail) < 8 or not np.all(np.isfinite(tail)) or np.ptp(tail) == 0.0:
+        return None
+    dt = float(np.median(np.diff(tt)))
+    if not dt > 0:
+        return None
+    y = (tail - np.mean(tail)) * np.hanning(len(tail))
+    n = 8 * len(y)
+    mag = np.abs(np.fft.rfft(y, n))
+    k = int(np.argmax(mag[1:])) + 1
+    shift = 0.0
+    if 1 <= k < len(mag) - 1:
+        a, b, c = np.log(mag[k - 1:k + 2] + 1e-300)
+        den = a - 2 * b + c
+        shift = 0.5 * (a - c) / den if den != 0 else 0.0
+    return float((k + shift) / (n * dt))
+
+
+def relative_error_pct(t: np.ndarray, estimate: np.ndarray, truth: np.ndarray,
+                       window: float = 1.0) -> tuple[float | None, float | None]:
+    """(mean, max) over the last ``window`` s of 100·‖estimate − truth‖/‖truth‖ (Frobenius,
+    row by row); ``estimate`` and ``truth`` are (n, k) arrays, e.g. K̂_e and K_e row-major.
+    (None, None) if a row there is non-finite or the truth is zero."""
+    if len(t) == 0:
+        return None, None
+    m = tail_mask(t, window)
+    est, tru = estimate[m], truth[m]
+    norm = np.linalg.norm(tru, axis=1)
+    if not (np.all(np.isfinite(est)) and np.all(np.isfinite(tru)) and np.all(norm > 0)):
+        return None, None
+    err = 100.0 * np.linalg.norm(est - tru, axis=1) / norm
+    return float(np.mean(err)), float(np.max(err))
+
+
+def loop_metrics(t: np.ndarray, col: Callable[[str], np.ndarray], window: float = 1.0,
+                 stiffness: bool = True) -> dict[str, Any]:
+    """What a control engineer reads off the figure, over the last ``window`` s: the
+    environment's residual oscillation per axis (peak-to-peak of ẋ_e, m/s, and its dominant
+    frequency, Hz), the effort's peak-to-peak per joint (N·m) and, with ``stiffness`` (an
+    estimate comparable to the true K_e), the mean and max of K̂_e's error (% of ‖K_e‖).
+    ``col(name)`` returns a column of ``simulation.COLUMNS`` (dxe_x, dxe_y, tau_1, tau_2,
+    Khat_*, K_*)."""
+    env = [{"axis": ax, "velocity_pp_mps": peak_to_peak(t, col(f"dxe_{ax}"), window),
+            "frequency_hz": dominant_frequency(t, col(f"dxe_{ax}"), window)} for ax in "xy"]
+    mean = worst = None
+    if stiffness:
+        ij = ("11", "12", "21", "22")
+        mean, worst = relative_error_pct(t, np.column_stack([col(f"Khat_{k}") for k in ij]),
+                                         np.column_stack([col(f"K_{k}") for k in ij]), window)
+    return {"environment_oscillation": env,
+            "effort_pp_Nm": [peak_to_peak(t, col(f"tau_{j}"), window) for j in (1, 2)],
+            "stiffness_error_mean_pct": mean, "stiffness_error_max_pct": worst}

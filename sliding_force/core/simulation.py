@@ -21,7 +21,7 @@ from .kernel import layout
 from .kernel import loop as kloop
 from .kernel import plant as kplant
 from .law import SlidingForceController
-from .metrics import axis_metrics
+from .metrics import axis_metrics, loop_metrics
 from .plant import Plant, State
 from .safety import SafeController
 from .scenario import Scenario
@@ -201,6 +201,7 @@ def summary(result: SimResult, window: float = 1.0) -> dict[str, Any]:
         "stiffness_error_pct": rel,
         "uncertainty_bound": D_k,
         "estimator_enabled": sliding and sc.controller.estimator.enabled,
+        **loop_metrics(t, result.col, window, sliding and sc.environment.stiffness.constant),
         "wall_time_s": result.wall_time,
         **result.extra,
     }

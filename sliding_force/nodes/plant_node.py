@@ -77,6 +77,7 @@ class PlantNode(Node):
         self.latency = Histogram()  # s, sample publish -> first effort after it
         self.jitter = Histogram()  # s, |time between effort arrivals - period|
         self._wall0 = 0.0
+        self._wall_end: float | None = None  # when the model finished (not the shutdown)
         names = self.values["arm.joint_names"]
         self.joint_names = list(names)
         q = runtime.PUB_QOS
@@ -204,7 +205,7 @@ class PlantNode(Node):
         expects no answer, so the plant goes on at once with the held effort."""
         while self.finished is None:
             if self.k >= self.n_samples:
-                self.finished = 0
+                self.finished, self._wall_end = 0, time.perf_counter()
                 return
             sc = self.scenario
             self._pending.append(self.tau)  # declared actuation delay: applied d periods later
@@ -230,7 +231,7 @@ class PlantNode(Node):
                 f"model diverged at t={t:.6f} s: {reason}; state q=({x[0]:.6g}, {x[1]:.6g}) rad "
                 f"dq=({x[2]:.6g}, {x[3]:.6g}) rad/s x_e=({x[4]:.6g}, {x[5]:.6g}) m "
                 f"dx_e=({x[6]:.6g}, {x[7]:.6g}) m/s F=({F[0]:.6g}, {F[1]:.6g}) N")
-            self.finished = EXIT_DIVERGED
+            self.finished, self._wall_end = EXIT_DIVERGED, time.perf_counter()
             return False
         Fm = self.plant.sensor.measure(F, self.k)
         stamp = runtime.stamp_of(self.k, sc.control_rate)
@@ -278,7 +279,8 @@ class PlantNode(Node):
     # -- end ------------------------------------------------------------------------------
     def summary(self) -> dict[str, Any]:
         T = self.scenario.period
-        wall = time.perf_counter() - self._wall0 if self.started else 0.0
+        end = self._wall_end if self._wall_end is not None else time.perf_counter()
+        wall = end - self._wall0 if self.started else 0.0
         model = self.k * T
         return {
             "mode": self.mode, "executor": self.executor_kind, "samples": self.k + 1,
