@@ -100,12 +100,13 @@ def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: boo
     return out
 
 
-def write_result_bag(result: SimResult, path: str | Path) -> Path:
-    """A headless run as a rosbag2 bag with the nodes' topics, stamped with model time."""
+def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 << 20) -> Path:
+    """A headless run as a rosbag2 bag with the nodes' topics, stamped with model time
+    (log time = model time, so `replay --clock` matches the stamps), and its outcome."""
     sc = result.scenario
     names = list(sc.values.get("arm.joint_names", ("joint1", "joint2")))
     outcome = {"diverged_at_s": result.diverged_at, "reason": result.divergence_reason or None}
-    with BagWriter(path) as bag:
+    with BagWriter(path, chunk_size=chunk_size) as bag:
         bag.add_topic(SCENARIO_TOPIC, "std_msgs/msg/String")
         for topic, (type_name, *_rest) in SUITE.items():
             bag.add_topic(topic, type_name)

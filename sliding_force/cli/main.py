@@ -72,8 +72,16 @@ def _one_line(text: object) -> str:
     return "; ".join(ln.strip() for ln in str(text).splitlines() if ln.strip())
 
 
+_SHOW_WARNING = warnings.showwarning
+
+
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
-    print(f"warning: {_one_line(message)}", file=sys.stderr)
+    """A user-facing warning (a truncated bag, a numerical one) as one line, without the
+    source line; developer warnings (deprecations) as Python shows them."""
+    if issubclass(category, UserWarning | RuntimeWarning):
+        print(f"warning: {_one_line(message)}", file=sys.stderr)
+    else:
+        _SHOW_WARNING(message, category, filename, lineno, file, line)
 
 
 def main(argv: list[str] | None = None) -> int:
