@@ -21,9 +21,10 @@ RTOL = 1e-12
 def test_run_json_matches_simulate_metrics():
     d = next_domain()
     r = cli(d, "run", "--scenario", str(EXAMPLE1), "--duration", "2", "--json")
-    assert r.returncode == 0, r.stderr
+    assert r.returncode == 3, r.stderr  # 2 s are too short for example 1's claims (exit 3)
     assert "loop closed" in r.stderr
     got = json.loads(r.stdout)
+    assert got["claims_met"]["steady_state_error_pct"] is False
     want = summary(simulate(load_scenario(EXAMPLE1), duration=2.0))
     for g, w in zip(got["axes"], want["axes"], strict=True):
         for key in ("steady_state_error_pct", "settling_time_s", "chattering_pp_N"):
@@ -39,7 +40,7 @@ def test_realtime_meets_headless_accuracy():
     d = next_domain()
     r = cli(d, "run", "--scenario", str(EXAMPLE1), "--duration", "3", "--mode", "realtime",
             "--json")
-    assert r.returncode == 0, r.stderr
+    assert r.returncode == 3, r.stderr  # 3 s: the steady-state claim is not met yet (exit 3)
     got = json.loads(r.stdout)
     met = got["ros"]["deadline_met_pct"]
     assert got["ros"]["deadline_misses"] is not None
