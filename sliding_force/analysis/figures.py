@@ -126,7 +126,7 @@ def paper_figure(series: Mapping[str, np.ndarray], title: str, path: str | Path)
     a.plot(t, series["tau_2"], "C6", lw=0.8, label="$\\tau_2$")
     a.set_ylabel("effort (N·m)")
     a.set_title("Joint efforts")
-    a.legend()
+    a.legend(loc="upper right")
     for a in axes.flat:
         a.grid(True, alpha=0.3)
     fig.suptitle(title)

@@ -19,6 +19,7 @@ from pathlib import Path
 from sliding_force.cli.exits import UsageError
 
 MARK = b"sliding_force"  # in the MCAP header's library, a figure's metadata
+OLD_MARK = b"panels: Desired and achieved force"  # paper_figure's PNGs before the MARK
 FIGURE_FORMATS = (".png", ".pdf", ".svg")
 _MCAP_MAGIC = b"\x89MCAP0\r\n"
 
@@ -32,10 +33,12 @@ def _head(path: Path, n: int) -> bytes:
 
 
 def _is_our_bag(folder: Path) -> bool:
-    """A bag folder holding only metadata.yaml and MCAP files written by sliding_force."""
+    """A bag folder holding only metadata.yaml and MCAP files written by sliding_force (and
+the figure.png an older `plot` put there)."""
     names = [p.name for p in folder.iterdir()]
     mcaps = [folder / n for n in names if n.endswith(".mcap")]
-    extra = [n for n in names if n != "metadata.yaml" and not n.endswith((".mcap", ".damaged"))]
+    extra = [n for n in names if n != "metadata.yaml" and not n.endswith((".mcap", ".damaged"))
+             and not (n == "figure.png" and is_ours(folder / n))]
     return bool(mcaps) and not extra and all(
         (h := _head(m, 512)).startswith(_MCAP_MAGIC) and MARK + b"/" in h for m in mcaps)
 
@@ -52,7 +55,8 @@ def is_ours(path: Path) -> bool:
 
         return _head(path, 4096).split(b"\n", 1)[0].strip() == ",".join(COLUMNS).encode()
     if path.suffix in FIGURE_FORMATS:
-        return MARK in path.read_bytes()
+        data = path.read_bytes()
+        return MARK in data or OLD_MARK in data
     return False
 
 
