@@ -143,3 +143,16 @@ def test_one_and_two_workers_give_the_same_rows(spec_file: Path, tmp_path: Path)
     for ra, rb in zip(a.rows, b.rows, strict=True):
         assert {k: v for k, v in ra.items() if k != "wall_time_s"} == \
             {k: v for k, v in rb.items() if k != "wall_time_s"}
+
+
+def test_cli_refuses_an_out_folder_that_is_not_a_sweeps(tmp_path: Path, capsys):
+    """Issue 15: a folder holding someone's results.csv is not resumed into."""
+    p = tmp_path / "s.yaml"
+    p.write_text(SPEC)
+    out = tmp_path / "theirs"
+    out.mkdir()
+    (out / "results.csv").write_text("the user's own table\n")
+    assert cli_main(["sweep", str(p), "--out", str(out)]) == 2
+    assert "is not a sweep output folder" in capsys.readouterr().err
+    assert [x.name for x in out.iterdir()] == ["results.csv"]
+    assert (out / "results.csv").read_text() == "the user's own table\n"
