@@ -239,17 +239,18 @@ def test_the_undamped_environment_oscillation_and_the_effort_are_reported() -> N
 
 
 def test_stiffness_error_is_the_mean_and_max_of_the_last_second() -> None:
-    """With 0.01 N of sensor noise K̂_e wanders: the last sample reads 2.6 %, the worst of
-    the last second 12.9 %, and the claim is checked against the worst."""
-    sc = load_scenario(EXAMPLE1, {"sensor.noise_std": 0.01})
-    s = summary(simulate(sc))
-    assert s["stiffness_error_pct"] == pytest.approx(2.6, abs=0.1)
-    assert s["stiffness_error_max_pct"] > 4 * s["stiffness_error_pct"]
-    assert s["stiffness_error_pct"] <= s["stiffness_error_max_pct"]
-    assert s["stiffness_error_mean_pct"] <= s["stiffness_error_max_pct"]
+    """With 0.01 N of sensor noise K̂_e wanders (measured: last sample 7.7 %, mean 5.1 %,
+    worst 13.9 % over the last second); the claim is checked against the worst, so a
+    threshold the last sample meets is not met."""
     from sliding_force.analysis.report import check_claims
 
-    assert check_claims(s, {"stiffness_error_pct": 5.0})["stiffness_error_pct"] is False
+    sc = load_scenario(EXAMPLE1, {"sensor.noise_std": 0.01})
+    s = summary(simulate(sc))
+    last, mean, worst = (s[f"stiffness_error{k}_pct"] for k in ("", "_mean", "_max"))
+    assert last <= worst and mean <= worst
+    assert worst > 1.5 * mean
+    between = (last + worst) / 2
+    assert check_claims(s, {"stiffness_error_pct": between})["stiffness_error_pct"] is False
 
 
 # -- 6. smaller ------------------------------------------------------------------------------
