@@ -81,6 +81,14 @@ sliding_force_controller:
       absorption: squared
       epsilon: 0.0001
       force_rate_cutoff_hz: 0.0
+      phi_rate: 0.0
+    observer:
+      enabled: false
+      force_noise: 0.05
+      force_drift: 0.0001
+      accel_noise: 0.0
+      delay_periods: 0
+      damping: 0.0
     estimator:
       enabled: true
       gamma: 400.0
@@ -90,6 +98,10 @@ sliding_force_controller:
       start_time: 0.0
       bound_update: true
       min_deflection: 1.0e-05
+      filter_bandwidth: 0.0
+      projection: false
+      k_min: 10.0
+      k_max: 1000000.0
     pi:
       K_p: [3.0, 3.0]
       K_i: [10.0, 10.0]

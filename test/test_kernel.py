@@ -20,6 +20,8 @@ from sliding_force.core.simulation import COLUMNS, simulate
 
 EX1 = ROOT / "config" / "scenarios" / "example1.yaml"
 EX2 = ROOT / "config" / "scenarios" / "example2.yaml"
+RS1 = ROOT / "config" / "scenarios" / "example1_real_sensor.yaml"
+RS2 = ROOT / "config" / "scenarios" / "example2_real_sensor.yaml"
 
 # One case per schema choice (file, overrides); each is run compiled and interpreted.
 CHOICES: dict[str, tuple[Path, dict]] = {
@@ -45,6 +47,10 @@ CHOICES: dict[str, tuple[Path, dict]] = {
     "nan": (EX1, {"fault.nan_time": 0.1, "fault.nan_count": 3, "fault.nan_spacing": 2}),
     "stiffness_step": (EX2, {"fault.stiffness_step_time": 0.1}),
     "actuation_delay": (EX1, {"controller.type": "pi", "simulation.actuation_delay_periods": 1}),
+    "real_sensor_1": (RS1, {}),
+    "real_sensor_2": (RS2, {"observer.delay_periods": 2, "sensor.delay_periods": 2}),
+    "observer_no_filter": (RS1, {"estimator.filter_bandwidth": 0.0, "observer.damping": 0.0,
+                                 "controller.phi_rate": 0.0}),
     "effort_limits": (EX1, {"safety.max_effort": [30.0, 30.0],
                             "safety.max_effort_rate": [0.05, 0.05]}),
 }

@@ -52,6 +52,12 @@ class SampledController:
         """Write ``params`` into the law's slots of C (each law says how)."""
         raise NotImplementedError(type(self).__name__)
 
+    @property
+    def lead_time(self) -> float:
+        """How far past its sample's time (s) the reference of a step is taken: the loop
+        delay the law predicts across (observer.delay_periods), else 0."""
+        return klaw.lead_periods(self.C) * self.period
+
     def reset(self) -> None:
         self.S = layout.controller_state(self.C)
 

@@ -30,7 +30,8 @@ STRUCTURES = ("diagonal", "symmetric")
 
 @dataclass(frozen=True)
 class EstimatorParams:
-    """gamma: 1/(m²·s) (plain gradient) or 1/s (normalised); mu: m²; start_time: s."""
+    """gamma: 1/(m²·s) (plain gradient) or 1/s (normalised); mu: m²; start_time: s;
+    filter_bandwidth: rad/s (0: no filter); k_min, k_max: N/m (projection)."""
 
     enabled: bool = False
     gamma: float = 100.0
@@ -40,6 +41,10 @@ class EstimatorParams:
     start_time: float = 0.0
     bound_update: bool = True
     min_deflection: float = 1.0e-5
+    filter_bandwidth: float = 0.0
+    projection: bool = False
+    k_min: float = 10.0
+    k_max: float = 1.0e6
 
     def __post_init__(self) -> None:
         if self.gamma < 0.0:
@@ -50,6 +55,8 @@ class EstimatorParams:
             raise ValueError(f"structure must be one of {STRUCTURES}, got {self.structure!r}")
         if self.min_deflection <= 0.0:
             raise ValueError("min_deflection must be > 0")
+        if self.filter_bandwidth < 0.0 or not 0.0 <= self.k_min < self.k_max:
+            raise ValueError("filter_bandwidth must be >= 0 and 0 <= k_min < k_max")
 
 
 class StiffnessEstimator:

@@ -30,12 +30,32 @@ from .kernel import layout
 from .mat2 import Mat2, Vec2
 from .signals import ControlOutput, Reference, Sample
 
-__all__ = ["ControlOutput", "Reference", "Sample", "SlidingForceController", "SlidingParams",
-           "environment_state"]
+__all__ = ["ControlOutput", "ObserverParams", "Reference", "Sample", "SlidingForceController",
+           "SlidingParams", "environment_state"]
 
 SWITCHING = ("sign", "saturation")
 BOUNDS = ("elementwise", "paper")
 ABSORPTION = ("squared", "paper", "off")
+
+
+@dataclass(frozen=True)
+class ObserverParams:
+    """The real-sensor front end (kernel/observer.py): force_noise N, force_drift N²/s,
+    accel_noise m²/s³, delay_periods (prediction horizon), damping N·s/m (injected)."""
+
+    enabled: bool = False
+    force_noise: float = 0.05
+    force_drift: float = 1.0e-4
+    accel_noise: float = 0.0
+    delay_periods: int = 0
+    damping: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.force_noise <= 0.0 or min(self.force_drift, self.accel_noise,
+                                          self.damping) < 0.0:
+            raise ValueError("observer: force_noise must be > 0; drift, noise, damping >= 0")
+        if not 0 <= self.delay_periods < layout.UH_ROWS:
+            raise ValueError(f"observer.delay_periods must be in [0, {layout.UH_ROWS - 1}]")
 
 
 @dataclass(frozen=True)
@@ -51,6 +71,7 @@ class SlidingParams:
     absorption: "squared" (‖w‖², makes eq. 19 follow), "paper" (‖w‖ as printed) or "off".
     epsilon: regularisation of the absorption term's denominator (units of ‖w‖²).
     force_rate_cutoff_hz: low-pass on the Ḟ_s backward difference (0 = none).
+    phi_rate: 1/s; > 0 widens φ to K_s p / phi_rate (the robust term's slope cap).
     """
 
     lam: Vec2 = (1.5, 1.5)
@@ -68,7 +89,9 @@ class SlidingParams:
     absorption: str = "squared"
     epsilon: float = 1.0e-9
     force_rate_cutoff_hz: float = 0.0
+    phi_rate: float = 0.0
     estimator: EstimatorParams = field(default_factory=EstimatorParams)
+    observer: ObserverParams = field(default_factory=ObserverParams)
 
     def __post_init__(self) -> None:
         if min(self.lam) <= 0.0 or min(self.N) < 0.0:
@@ -85,8 +108,8 @@ class SlidingParams:
             raise ValueError("phi must be > 0 and epsilon >= 0")
         if min(self.D_k + self.D_c) < 0.0:
             raise ValueError("uncertainty bounds D_k and D_c must be >= 0")
-        if self.force_rate_cutoff_hz < 0.0:
-            raise ValueError("force_rate_cutoff_hz must be >= 0")
+        if self.force_rate_cutoff_hz < 0.0 or self.phi_rate < 0.0:
+            raise ValueError("force_rate_cutoff_hz and phi_rate must be >= 0")
 
 
 def environment_state(K_s_inv: Mat2, x_r: Vec2, dx_r: Vec2, F: Vec2, dF: Vec2) -> tuple[Vec2, Vec2]:
@@ -136,8 +159,10 @@ class SlidingForceController(SampledController):
     ) -> tuple[Vec2, Vec2]:
         """The Cartesian force u (N) of eq. 9 and the sliding variable s (N/s), as a pure
         function of the signals (continuous-time callers pass the exact Ḟ_s)."""
-        return klaw.sliding_law(self.C, cart.H_r, cart.C_r, cart.g_r, dx_r, F, dF, x_e, dx_e,
-                                ref.F_d, ref.dF_d, ref.ddF_d, K_hat, D_k)
+        C = self.C
+        return klaw.sliding_law(C, cart.H_r, cart.C_r, cart.g_r, dx_r, F, dF, x_e, dx_e,
+                                ref.F_d, ref.dF_d, ref.ddF_d, K_hat, D_k,
+                                (C[layout.C_PHI], C[layout.C_PHI + 1]))
 
     def _uncertainty_bound(self, cx: Vec2, kx: Vec2, D_k: Mat2) -> Vec2:
         """p of eq. 16 (m/s²)."""

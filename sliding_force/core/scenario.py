@@ -19,7 +19,7 @@ from .baselines import AdmittanceParams, PIParams
 from .environment import Environment, LinearStiffness, SaturatingStiffness
 from .estimator import EstimatorParams
 from .faults import FaultParams, scale_environment
-from .law import SlidingParams
+from .law import ObserverParams, SlidingParams
 from .reference import ReferenceProfile
 from .safety import SafetyParams
 from .schema import BY_NAME, SECTIONS, defaults
@@ -164,7 +164,8 @@ def build_controller(v: dict[str, Any]) -> SlidingParams:
     c = {s.key: v[s.name] for s in BY_NAME.values()
          if s.section == "controller" and s.key != "type"}
     c["lam"] = c.pop("Lambda")
-    return SlidingParams(**c, estimator=build_estimator(v))
+    o = ObserverParams(**{s.key: v[s.name] for s in BY_NAME.values() if s.section == "observer"})
+    return SlidingParams(**c, estimator=build_estimator(v), observer=o)
 
 
 def build_pi(v: dict[str, Any]) -> PIParams:

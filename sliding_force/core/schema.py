@@ -183,6 +183,24 @@ SPECS: tuple[ParamSpec, ...] = (
        nodes=(CONTROLLER,), **NONNEG),
     _p("controller.force_rate_cutoff_hz", "float", 0.0, "Hz", "low-pass on the Ḟ_s backward "
        "difference (0: none)", nodes=(CONTROLLER,), **NONNEG),
+    _p("controller.phi_rate", "float", 0.0, "1/s", "> 0: boundary layer φ_i = max(phi_i, "
+       "K_s,ii p_i / phi_rate), so the robust term's slope stays below phi_rate (0: off)",
+       nodes=(CONTROLLER,), **NONNEG),
+    # real-sensor front end (core/kernel/observer.py, docs/real_sensor.md)
+    _p("observer.enabled", "bool", False, "", "contact Kalman filter on the eq.-6 deflection: "
+       "F_s, Ḟ_s, x_e, ẋ_e and eq. 5's environment term from the arm and contact model "
+       "instead of backward differences", nodes=(CONTROLLER,)),
+    _p("observer.force_noise", "float", 0.05, "N", "standard deviation of the measured force "
+       "the filter assumes (noise and quantisation together)", nodes=(CONTROLLER,), **POS),
+    _p("observer.force_drift", "float", 1.0e-4, "N²/s", "spectral density of the random walk "
+       "of the environment's internal force beyond k̂ ẋ_e", nodes=(CONTROLLER,), **NONNEG),
+    _p("observer.accel_noise", "float", 0.0, "m²/s³", "spectral density of unmodelled tool "
+       "acceleration", nodes=(CONTROLLER,), **NONNEG),
+    _p("observer.delay_periods", "int", 0, "periods", "loop delay the law predicts across "
+       "with the arm and contact model: sensor transport + declared actuation delay",
+       nodes=(CONTROLLER,), min=0, max=9),
+    _p("observer.damping", "float", 0.0, "N·s/m", "environment damping injected through the "
+       "reference: F_d − B ẋ_e (0: a pure force regulator)", nodes=(CONTROLLER,), **NONNEG),
     # estimator (section 3.2)
     _p("estimator.enabled", "bool", False, "", "run the stiffness estimator (eqs. 24–34)",
        nodes=(CONTROLLER,)),
@@ -200,6 +218,15 @@ SPECS: tuple[ParamSpec, ...] = (
        nodes=(CONTROLLER,)),
     _p("estimator.min_deflection", "float", 1.0e-5, "m", "hold D_k below this ‖x_e‖ (eq. 34 "
        "is singular at 0)", nodes=(CONTROLLER,), **POS),
+    _p("estimator.filter_bandwidth", "float", 0.0, "rad/s", "> 0: regressors x_e, ẍ_e and F_s "
+       "from a state-variable filter ω²/(s+ω)² of the measured deflection and force (no "
+       "double differencing; 0: the law's own signals)", nodes=(CONTROLLER,), **NONNEG),
+    _p("estimator.projection", "bool", False, "", "keep the eigenvalues of K̂_e's symmetric "
+       "part within [k_min, k_max]", nodes=(CONTROLLER,)),
+    _p("estimator.k_min", "float", 10.0, "N/m", "lower bound of the projection",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("estimator.k_max", "float", 1.0e6, "N/m", "upper bound of the projection",
+       nodes=(CONTROLLER,), **POS),
     # baselines (core/baselines.py): explicit PI force control (Volpe & Khosla 1993)
     _p("pi.K_p", "vec2", (3.0, 3.0), "", "K_p, proportional force gain (N per N)",
        nodes=(CONTROLLER,), **NONNEG),

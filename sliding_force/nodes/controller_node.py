@@ -196,7 +196,7 @@ class ControllerNode(Node):
         c0 = time.perf_counter()
         if self._safe_since is not None:
             self._leave_safe()
-        ref = self._reference(t)
+        ref = self._reference(t + self.ctrl.lead_time)  # when the effort acts
         out = self.ctrl.update(t, Sample(q, dq, F), ref)
         tau = self._blend_resume(out.tau)
         if not all(map(math.isfinite, tau)):  # never reaches the actuators

@@ -56,11 +56,18 @@ from .layout import (
     C_MAXE,
     C_MAXR,
     C_N,
+    C_OBS_B,
+    C_OBS_EN,
+    C_OBS_N,
     C_PHI,
+    C_PHI_RATE,
+    C_PROJ,
     C_SMAXDQ,
     C_SMAXF,
+    C_SVF_W,
     C_SWITCH,
     C_TYPE,
+    KS,
     KSI,
     PERIOD,
     S_DELTA,
@@ -73,6 +80,10 @@ from .layout import (
     S_INT,
     S_KHAT,
     S_LAST_TAU,
+    S_OBS,
+    S_OBS_AXIS,
+    S_OBS_HAS,
+    S_PREV,
     S_S,
     S_TAU,
     S_U,
@@ -80,6 +91,15 @@ from .layout import (
     S_VC,
     S_XC,
     S_XE,
+)
+from .observer import (
+    Z,
+    observer_start,
+    observer_step,
+    predict,
+    project_stiffness,
+    push_u,
+    svf_filtered,
 )
 
 SLIDING, PI, ADMITTANCE = range(3)
@@ -139,9 +159,10 @@ def uncertainty_bound(C, cx, kx, D_k) -> tuple[float, float]:
 
 
 @jit
-def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, D_k):
+def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, D_k, phi):
     """(u, s): the Cartesian force u (N) of eq. 9 and the sliding variable s (N/s), a pure
-    function of the signals (the continuous mode passes the exact Ḟ_s)."""
+    function of the signals (the continuous mode passes the exact Ḟ_s); phi is the
+    saturation's boundary layer per axis (N/s)."""
     lam0, lam1 = C[C_LAM], C[C_LAM + 1]
     Ksi = C[KSI:KSI + 4]
     # eq. 4
@@ -165,8 +186,8 @@ def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, 
     if C[C_SWITCH] == 0:
         m0, m1 = pb[0] * _sgn(s0), pb[1] * _sgn(s1)
     else:
-        m0 = pb[0] * max(-1.0, min(1.0, s0 / C[C_PHI]))
-        m1 = pb[1] * max(-1.0, min(1.0, s1 / C[C_PHI + 1]))
+        m0 = pb[0] * max(-1.0, min(1.0, s0 / phi[0]))
+        m1 = pb[1] * max(-1.0, min(1.0, s1 / phi[1]))
     Qs = _mv(H_r, C[C_N] * sig0 + m0, C[C_N + 1] * sig1 + m1)
     # eq. 18
     kd0, kd1 = 0.0, 0.0
@@ -337,6 +358,91 @@ def input_ok(C, q1: float, q2: float, dq1: float, dq2: float, F1: float, F2: flo
     return True
 
 
+# -- the real-sensor front end (kernel/observer.py, docs/real_sensor.md) ------------------
+@jit
+def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd):
+    """The sliding law (eqs. 4-18) fed by the contact observer and the delay predictor:
+    (u, s, F_s, Ḟ_s, x_e, ẋ_e, F_d as tracked). The reference comes at the time the effort
+    acts (the sample's time + observer.delay_periods periods)."""
+    T = C[PERIOD]
+    m0, m1 = C[C_HE], C[C_HE + 3]
+    Ksi = C[KSI:KSI + 4]
+    y0 = x_r[0] - (Ksi[0] * Fm0 + Ksi[1] * Fm1)       # eq. 6's deflection
+    y1 = x_r[1] - (Ksi[2] * Fm0 + Ksi[3] * Fm1)
+    K = S[S_KHAT:S_KHAT + 4]
+    if S[S_OBS_HAS] == 0.0:
+        observer_start(C, S, y0, y1, K[0], K[3], m0, m1)
+        S[S_OBS_HAS] = 1.0
+    else:
+        b0, b1 = S_OBS + Z, S_OBS + S_OBS_AXIS + Z
+        pxr0, pxr1, pvr0, pvr1 = S[S_PREV], S[S_PREV + 1], S[S_PREV + 2], S[S_PREV + 3]
+        cross0, cross1 = K[1] * S[b1 + 1], K[2] * S[b0 + 1]   # k̂_12 ẋ_e2, k̂_21 ẋ_e1
+        xm0 = 0.5 * (pxr0 + x_r[0]) + T * (pvr0 - dx_r[0]) / 12.0  # mean x_r over the period
+        xm1 = 0.5 * (pxr1 + x_r[1]) + T * (pvr1 - dx_r[1]) / 12.0
+        observer_step(C, S, 0, xm0, y0, K[0], cross0, m0)
+        observer_step(C, S, 1, xm1, y1, K[3], cross1, m1)
+    S[S_PREV], S[S_PREV + 1], S[S_PREV + 2], S[S_PREV + 3] = x_r[0], x_r[1], dx_r[0], dx_r[1]
+    b0, b1 = S_OBS + Z, S_OBS + S_OBS_AXIS + Z
+    xe0, ve0, fe0 = S[b0], S[b0 + 1], S[b0 + 2]
+    xe1, ve1, fe1 = S[b1], S[b1 + 1], S[b1 + 2]
+    # estimator (eqs. 24-34) on filtered regressors, or on the observer's signals
+    if C[C_SVF_W] > 0.0:
+        xf, axf, Ff = svf_filtered(C, S, y0, y1, Fm0, Fm1)
+        estimator_update(C, S, t, xf, axf, Ff)
+    else:
+        Fo0 = C[KS] * (x_r[0] - xe0) + C[KS + 1] * (x_r[1] - xe1)
+        Fo1 = C[KS + 2] * (x_r[0] - xe0) + C[KS + 3] * (x_r[1] - xe1)
+        estimator_update(C, S, t, (xe0, xe1), ((Fo0 - fe0) / m0, (Fo1 - fe1) / m1),
+                         (Fo0, Fo1))
+    if C[C_PROJ] != 0:
+        project_stiffness(C, S, S_KHAT)
+    Kh = (S[S_KHAT], S[S_KHAT + 1], S[S_KHAT + 2], S[S_KHAT + 3])
+    Dk = (S[S_DK], S[S_DK + 1], S[S_DK + 2], S[S_DK + 3])
+    # prediction over the loop delay
+    st = (x_r[0], x_r[1], dx_r[0], dx_r[1], xe0, xe1, ve0, ve1, fe0, fe1)
+    n = int(C[C_OBS_N])
+    if n > 0:
+        st = predict(C, S, st, n, H_r, C_r, g_r, Kh, m0, m1)
+    xr0, xr1, vr0, vr1, xe0, xe1, ve0, ve1, fe0, fe1 = st
+    d0, d1, dv0, dv1 = xr0 - xe0, xr1 - xe1, vr0 - ve0, vr1 - ve1
+    F = (C[KS] * d0 + C[KS + 1] * d1, C[KS + 2] * d0 + C[KS + 3] * d1)
+    dF = (C[KS] * dv0 + C[KS + 1] * dv1, C[KS + 2] * dv0 + C[KS + 3] * dv1)
+    # damping of the environment mode injected through the reference: F_d − B ẋ_e
+    B = C[C_OBS_B]
+    if B > 0.0:
+        ae0, ae1 = (F[0] - fe0) / m0, (F[1] - fe1) / m1
+        je0 = (dF[0] - (Kh[0] * ve0 + Kh[1] * ve1)) / m0
+        je1 = (dF[1] - (Kh[2] * ve0 + Kh[3] * ve1)) / m1
+        Fd = (Fd[0] - B * ve0, Fd[1] - B * ve1)
+        dFd = (dFd[0] - B * ae0, dFd[1] - B * ae1)
+        ddFd = (ddFd[0] - B * je0, ddFd[1] - B * je1)
+    # eq. 5's environment term from the observer: K̂_e x_l = f_e − Ĉ_e ẋ_e
+    Ce = C[C_CEHAT:C_CEHAT + 4]
+    g0 = fe0 - (Ce[0] * ve0 + Ce[1] * ve1)
+    g1 = fe1 - (Ce[2] * ve0 + Ce[3] * ve1)
+    Ki = inv2(Kh[0], Kh[1], Kh[2], Kh[3])
+    xl = (Ki[0] * g0 + Ki[1] * g1, Ki[2] * g0 + Ki[3] * g1)
+    phi = (C[C_PHI], C[C_PHI + 1])
+    if C[C_PHI_RATE] > 0.0:
+        cx = _mv(Ce, ve0, ve1)
+        kx = _mv(Kh, xl[0], xl[1])
+        pb = uncertainty_bound(C, cx, kx, Dk)
+        phi = (max(phi[0], C[KS] * pb[0] / C[C_PHI_RATE]),
+               max(phi[1], C[KS + 3] * pb[1] / C[C_PHI_RATE]))
+    u, s = sliding_law(C, H_r, C_r, g_r, (vr0, vr1), F, dF, xl, (ve0, ve1), Fd, dFd, ddFd,
+                       Kh, Dk, phi)
+    push_u(S, u[0], u[1])
+    return u, s, F, dF, xl, (ve0, ve1), Fd
+
+
+@jit
+def lead_periods(C) -> int:
+    """Periods ahead of its sample that the law's reference is taken (the predicted delay)."""
+    if C[C_TYPE] == SLIDING and C[C_OBS_EN] != 0:
+        return int(C[C_OBS_N])
+    return 0
+
+
 # -- one period ------------------------------------------------------------------------------
 @jit
 def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float,
@@ -353,13 +459,17 @@ def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float
     x_e, dx_e = environment_state(C[KSI:KSI + 4], x_r[0], x_r[1], dx_r[0], dx_r[1], F1, F2,
                                   dF[0], dF[1])
     s = (0.0, 0.0)
-    if kind == SLIDING:
+    if kind == SLIDING and C[C_OBS_EN] != 0:
+        u, s, F, dF, x_e, dx_e, Fd = observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r,
+                                                      F1, F2, Fd, dFd, ddFd)
+    elif kind == SLIDING:
         ddx_e = differentiate(S, S_V_LAST, dx_e[0], dx_e[1], t, T, C[C_ALPHA])
         estimator_update(C, S, t, x_e, ddx_e, F)
         K = S[S_KHAT:S_KHAT + 4]
         D = S[S_DK:S_DK + 4]
         u, s = sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd,
-                           (K[0], K[1], K[2], K[3]), (D[0], D[1], D[2], D[3]))
+                           (K[0], K[1], K[2], K[3]), (D[0], D[1], D[2], D[3]),
+                           (C[C_PHI], C[C_PHI + 1]))
     elif kind == PI:
         u = pi_law(C, S, g_r, dx_r, F, Fd)
     else:

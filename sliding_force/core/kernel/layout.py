@@ -79,7 +79,19 @@ C_AM, C_AD, C_AK, C_KPD, C_KDD = 84, 86, 88, 90, 92  # admittance: 2 each
 C_MAXE, C_MAXR = 94, 96                              # effort limits: 2 each (rate: N·m/ms)
 C_SMAXF, C_SMAXDQ = 98, 99                           # input guard bounds
 C_RKIND, C_RVAL, C_RINIT, C_RSTART, C_RRAMP, C_RAMP, C_RFREQ = 100, 101, 103, 105, 106, 107, 109
-C_SIZE = 110
+# real-sensor front end (kernel/observer.py)
+C_OBS_EN = 110    # contact observer on
+C_OBS_R = 111     # measurement variance of the deflection per axis, m² (2)
+C_OBS_SF = 113    # f_e random-walk density, N²/s
+C_OBS_SV = 114    # unmodelled tool acceleration density, m²/s³
+C_OBS_N = 115     # loop delay predicted across, periods
+C_OBS_B = 116     # injected environment damping, N·s/m
+C_PHI_RATE = 117  # boundary layer from the robust term's size (1/s; 0: off)
+C_SVF_W = 118     # estimator's state-variable filter bandwidth, rad/s (0: off)
+C_SVF_AD = 119    # its ZOH matrices: Ad (4), Bd (2)
+C_SVF_BD = 123
+C_PROJ, C_KMIN, C_KMAX = 125, 126, 127  # projection of K̂_e's eigenvalues, N/m
+C_SIZE = 128
 
 TYPE_CODES = ("sliding", "pi", "admittance")
 SWITCHING_CODES = ("sign", "saturation")
@@ -97,7 +109,13 @@ S_INT, S_XC, S_VC, S_LAST_TAU = 26, 28, 30, 32      # PI ∫e, admittance x_c, �
 # outputs of the last step
 S_TAU, S_U, S_S, S_FD, S_DF, S_XE, S_DXE = 34, 36, 38, 40, 42, 44, 46
 S_DROPPED = 48  # samples refused by the input guard (headless loop)
-S_SIZE = 49
+S_OBS, S_OBS_AXIS = 49, 34  # contact observer: per axis z (3), P (9), k, Ad (9), Bd (3), Qd (9)
+S_OBS_HAS = 117             # observer started
+S_PREV = 118                # x_r, ẋ_r of the previous sample (4)
+S_SVF_X, S_SVF_F, S_SVF_HAS = 122, 126, 130   # the estimator's filters (4, 4), started
+UH_ROWS = 10
+S_UH, S_UH_HEAD = 131, 151  # the last UH_ROWS Cartesian forces commanded (ring), its head
+S_SIZE = 152
 
 # -- fault state FS (fifo rows: k, q1, q2, q̇1, q̇2, τ1, τ2, F1, F2) ----------------------------
 FS_HEAD, FS_COUNT = 0, 1
@@ -270,8 +288,24 @@ def pack_sliding(C: np.ndarray, p, T: float) -> None:
     C[C_EPS] = p.epsilon
     fc = p.force_rate_cutoff_hz
     C[C_ALPHA] = 1.0 if fc == 0.0 else 1.0 - math.exp(-2.0 * math.pi * fc * T)
+    C[C_PHI_RATE] = p.phi_rate
+    o = p.observer
+    C[C_OBS_EN], C[C_OBS_SF], C[C_OBS_SV] = o.enabled, o.force_drift, o.accel_noise
+    C[C_OBS_N], C[C_OBS_B] = o.delay_periods, o.damping
+    for i in range(2):
+        ks = C[KS + 3 * i]
+        C[C_OBS_R + i] = (o.force_noise ** 2 + 1e-8) / (ks * ks)
     e = p.estimator
     C[C_E_EN], C[C_E_GAMMA], C[C_E_NORM], C[C_E_MU] = e.enabled, e.gamma, e.normalised, e.mu
+    C[C_PROJ], C[C_KMIN], C[C_KMAX] = e.projection, e.k_min, e.k_max
+    w = e.filter_bandwidth
+    C[C_SVF_W] = w
+    if w > 0.0:
+        from .observer import expm_taylor
+
+        Ad, Gd = expm_taylor(np.array([[0.0, 1.0], [-w * w, -2.0 * w]]), T)
+        C[C_SVF_AD:C_SVF_AD + 4] = Ad.ravel()
+        C[C_SVF_BD], C[C_SVF_BD + 1] = Gd[0, 1] * w * w, Gd[1, 1] * w * w
     C[C_E_STRUCT] = STRUCTURE_CODES.index(e.structure)
     C[C_E_START], C[C_E_BOUND], C[C_E_XMIN] = e.start_time, e.bound_update, e.min_deflection
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from .faults import apply, stiffness_factor
 from .jit import jit
-from .law import controller_step, input_ok
+from .law import controller_step, input_ok, lead_periods
 from .layout import (
     C_TYPE,
     FIFO_COLS,
@@ -48,6 +48,7 @@ def run_loop(P, C, S, x, FS, fifo, n: int, rows) -> tuple[int, int]:
     da = int(P[P_ADELAY])
     pending = np.zeros((da + 1, 2))  # efforts held after samples k-d .. k (ring)
     sliding = C[C_TYPE] == 0
+    lead = lead_periods(C) * T  # the reference is taken when the effort acts
     for k in range(n + 1):
         t = k * T
         F1, F2 = contact_force(P, x[0], x[1], x[4], x[5])
@@ -60,7 +61,7 @@ def run_loop(P, C, S, x, FS, fifo, n: int, rows) -> tuple[int, int]:
         if apply(P, FS, fifo, k, payload, out):
             if input_ok(C, out[1], out[2], out[3], out[4], out[7], out[8]):
                 tk = out[0] * T
-                Fd, dFd, ddFd = reference(C, tk)
+                Fd, dFd, ddFd = reference(C, tk + lead)
                 controller_step(C, S, tk, out[1], out[2], out[3], out[4], out[7], out[8],
                                 Fd, dFd, ddFd)
                 tau1, tau2 = S[S_TAU], S[S_TAU + 1]

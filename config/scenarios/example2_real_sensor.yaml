@@ -1,0 +1,74 @@
+# Example 2 (section 4.2: saturating, coupled, damped environment; the published estimates) on
+# a realistic wrist sensor: 0.05 N of white noise, 0.01 N quantisation and one sample of
+# transport delay, at 1 kHz. The changes for the real sensor are marked "real sensor" and
+# measured in docs/real_sensor.md; the 1 kHz changes as in example2.yaml.
+name: example2_real_sensor
+description: Section 4.2's plant and estimates, a noisy, quantised, delayed sensor, at 1 kHz.
+arm:
+  lengths: [1.0, 1.0]
+  masses: [10.0, 10.0]
+  mass_model: point                # chosen
+  gravity: [0.0, 0.0]              # chosen
+  initial_joint_positions: [0.0, 1.5707963267948966]   # chosen
+sensor:
+  stiffness: [1.0e4, 1.0e4]
+  angle: 0.0
+  noise_std: 0.05                  # real sensor: white noise (N)
+  quantum: 0.01                    # real sensor: quantisation (N)
+  delay_periods: 1                 # real sensor: electronics and bus, one sample
+  seed: 1
+environment:
+  inertia: [[1.0, 0.0], [0.0, 1.0]]            # published H_e
+  damping: [[3.0, -1.0], [-1.0, 3.0]]          # published C_e
+  stiffness_model: saturating                  # published f(x) on the diagonal
+  slope: 5.0e5
+  knee: 2.0e-3
+  plateau: 500.0
+  coupling: -10.0
+controller:
+  K_e_hat: [[1.0e4, -15.0], [-15.0, 1.0e4]]    # published
+  D_k: [[25.0, 2.0], [2.0, 25.0]]              # published
+  C_e_hat: [[1.5, -1.0], [-1.0, 1.5]]          # published (unit read as N s/m)
+  D_c: [[5.0, 5.0], [5.0, 5.0]]                # published
+  H_e: [[1.0, 0.0], [0.0, 1.0]]
+  N: [50.0, 50.0]                  # published
+  Lambda: [5.0, 5.0]               # published
+  G: [[35.0, 0.0], [0.0, 35.0]]    # published
+  delta: 1000.0                    # real sensor: sized to the noisy loop (N/s)
+  switching: saturation            # 1 kHz: boundary layer instead of sgn
+  phi: [1000.0, 1000.0]            # 1 kHz (N/s)
+  bound: elementwise               # a true bound for mixed signs (ERRATA 3)
+  absorption: squared
+  epsilon: 1.0e-4                  # 1 kHz: regularises eq. 18 at w = 0
+  phi_rate: 100.0                  # real sensor: layer widens with the robust term (1/s)
+observer:
+  enabled: true                    # real sensor: contact Kalman filter, model-based signals
+  force_noise: 0.0501              # real sensor: sqrt(0.05^2 + 0.01^2/12) N
+  force_drift: 1.0e-4              # real sensor: environment-force random walk (N^2/s)
+  delay_periods: 1                 # real sensor: predict across the sensor's delay
+  damping: 63.0                    # real sensor: damps the environment mode (N s/m)
+estimator:
+  enabled: true                    # 1 kHz: adapts K_e_hat to the secant stiffness
+  gamma: 400.0                     # normalised rate (1/s)
+  normalised: true
+  mu: 1.0e-8                       # real sensor: normalisation floor (m^2)
+  structure: diagonal              # real sensor: the filtered regressors are per axis
+  bound_update: true
+  filter_bandwidth: 30.0           # real sensor: filtered regressors (rad/s)
+  projection: true                 # real sensor: K_hat_e eigenvalues kept in [k_min, k_max]
+  k_min: 10.0
+  k_max: 1.0e6
+reference:
+  kind: ramp                       # 1 kHz: smooth ramp
+  ramp_time: 1.0
+  value: [10.0, 10.0]              # chosen
+  start: 0.0
+simulation:
+  control_rate: 1000.0
+  integration_step: 5.0e-4
+  duration: 10.0
+claims:
+  source: "real-sensor goals at 1 kHz (issue 11)"
+  steady_state_error_pct: 0.03
+  settling_time_s: 1.5
+  chattering_pct: 0.4

@@ -1,0 +1,288 @@
+"""The real-sensor front end of the sliding law, compiled (issue 11, docs/real_sensor.md).
+
+- a contact Kalman filter per axis on the eq.-6 deflection y = x_r − K_s⁻¹ F_m, with state
+  z = (x_e, ẋ_e, f_e) (environment deformation m, its rate m/s, its internal force N):
+
+      H_e ẍ_e = k_s (x_r − x_e) − f_e,   ḟ_e = k̂ ẋ_e + w_f   (w_f white, density S_f N²/s)
+
+  exact-discretised (ZOH of the mean x_r over the period) and re-discretised when the
+  estimator's k̂ moves by more than 0.1 %;
+- a second-order state-variable filter ω²/(s + ω)² that gives the estimator filtered
+  regressors (x, ẋ, ẍ) without differencing the noise;
+- a predictor that integrates the arm (eq. 3, H_r, C_r, g_r frozen at the sample) and the
+  contact model over the loop delay with the Cartesian forces already commanded.
+
+Per-axis scalars assume a diagonal K_s and H_e (sensor frame aligned with the base).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .jit import jit
+from .layout import (
+    C_KMAX,
+    C_KMIN,
+    C_OBS_R,
+    C_OBS_SF,
+    C_OBS_SV,
+    C_SVF_AD,
+    C_SVF_BD,
+    C_SVF_W,
+    KS,
+    PERIOD,
+    S_OBS,
+    S_OBS_AXIS,
+    S_SVF_F,
+    S_SVF_HAS,
+    S_SVF_X,
+    S_UH,
+    S_UH_HEAD,
+    UH_ROWS,
+)
+
+# offsets inside one axis's observer block
+Z, PC, KMODEL, AD, BD, QD = 0, 3, 12, 13, 22, 25
+
+
+@jit
+def expm_taylor(A, T: float):
+    """(e^{AT}, ∫₀ᵀ e^{As} ds) of a small square matrix by 20 terms of the Taylor series
+    (accurate for ‖AT‖ ≲ 1), with explicit loops (the same bits compiled or interpreted)."""
+    n = A.shape[0]
+    Ad = np.eye(n)
+    Gd = np.eye(n) * T
+    term = np.eye(n)
+    new = np.zeros((n, n))
+    for i in range(1, 20):
+        for r in range(n):
+            for c in range(n):
+                acc = 0.0
+                for m in range(n):
+                    acc += term[r, m] * A[m, c] * T
+                new[r, c] = acc / i
+        for r in range(n):
+            for c in range(n):
+                term[r, c] = new[r, c]
+                Ad[r, c] += term[r, c]
+                Gd[r, c] += term[r, c] * T / (i + 1)
+    return Ad, Gd
+
+
+@jit
+def _model(C, S, b: int, ks: float, m: float, k: float) -> None:
+    """Ad, Bd, Qd of axis block b for model stiffness k (N/m)."""
+    T = C[PERIOD]
+    A = np.zeros((3, 3))
+    A[0, 1] = 1.0
+    A[1, 0], A[1, 2] = -ks / m, -1.0 / m
+    A[2, 1] = k
+    Ad, Gd = expm_taylor(A, T)
+    qc1, qc2 = C[C_OBS_SV], C[C_OBS_SF]
+    for r in range(3):
+        S[b + BD + r] = Gd[r, 1] * ks / m
+        for c in range(3):
+            S[b + AD + 3 * r + c] = Ad[r, c]
+            S[b + QD + 3 * r + c] = (Gd[r, 1] * qc1 * Gd[c, 1] + Gd[r, 2] * qc2 * Gd[c, 2]) / T
+    S[b + KMODEL] = k
+
+
+@jit
+def _predict_cov(S, b: int) -> None:
+    """P ← Ad P Adᵀ + Qd for axis block b."""
+    P = np.empty((3, 3))
+    for r in range(3):
+        for c in range(3):
+            acc = 0.0
+            for m in range(3):
+                for n in range(3):
+                    acc += S[b + AD + 3 * r + m] * S[b + PC + 3 * m + n] * S[b + AD + 3 * c + n]
+            P[r, c] = acc + S[b + QD + 3 * r + c]
+    for r in range(3):
+        for c in range(3):
+            S[b + PC + 3 * r + c] = P[r, c]
+
+
+@jit
+def _update_cov(S, b: int, R: float):
+    """Kalman gain on the first state and P ← P − L P[0, :]; returns L."""
+    den = S[b + PC] + R
+    L = np.empty(3)
+    for r in range(3):
+        L[r] = S[b + PC + 3 * r] / den
+    row0 = np.empty(3)
+    for c in range(3):
+        row0[c] = S[b + PC + c]
+    for r in range(3):
+        for c in range(3):
+            S[b + PC + 3 * r + c] -= L[r] * row0[c]
+    return L
+
+
+@jit
+def observer_start(C, S, y0: float, y1: float, k0: float, k1: float, m0: float,
+                   m1: float) -> None:
+    """z = (y, 0, k̂ y) per axis; P from the steady state of the filter with k = 0."""
+    for i in range(2):
+        b = S_OBS + S_OBS_AXIS * i
+        ks = C[KS + 3 * i]
+        m = m0 if i == 0 else m1
+        R = C[C_OBS_R + i]
+        _model(C, S, b, ks, m, 0.0)
+        for j in range(9):
+            S[b + PC + j] = 0.0
+        S[b + PC], S[b + PC + 4], S[b + PC + 8] = 1e-6, 1e-6, 1e-6
+        last = 0.0
+        for _ in range(20000):
+            _predict_cov(S, b)
+            _update_cov(S, b, R)
+            if abs(S[b + PC + 8] - last) <= 1e-14 * abs(last):
+                break
+            last = S[b + PC + 8]
+        y = y0 if i == 0 else y1
+        k = k0 if i == 0 else k1
+        S[b + Z], S[b + Z + 1], S[b + Z + 2] = y, 0.0, k * y
+        S[b + KMODEL] = math.nan  # re-discretise at the first step
+
+
+@jit
+def observer_step(C, S, i: int, xm: float, y: float, k: float, cross: float, m: float
+                  ) -> None:
+    """One period of axis i: time update with the mean x_r over it (m), the estimator's
+    k̂_ii (N/m) and the cross-axis drift k̂_ij ẋ_ej (N/s), then the measurement y (m)."""
+    b = S_OBS + S_OBS_AXIS * i
+    ks = C[KS + 3 * i]
+    km = S[b + KMODEL]
+    if not (abs(k - km) <= 1e-3 * max(abs(km), 1.0)):
+        _model(C, S, b, ks, m, k)
+    z0, z1, z2 = S[b + Z], S[b + Z + 1], S[b + Z + 2]
+    zn = np.empty(3)
+    for r in range(3):
+        zn[r] = (S[b + AD + 3 * r] * z0 + S[b + AD + 3 * r + 1] * z1
+                 + S[b + AD + 3 * r + 2] * z2 + S[b + BD + r] * xm)
+    zn[2] += C[PERIOD] * cross
+    _predict_cov(S, b)
+    L = _update_cov(S, b, C[C_OBS_R + i])
+    innov = y - zn[0]
+    for r in range(3):
+        S[b + Z + r] = zn[r] + L[r] * innov
+
+
+@jit
+def svf_step(C, S, base: int, y0: float, y1: float):
+    """ω²/(s + ω)² of a 2-vector (ZOH-exact): ((y_f), (ẏ_f), (ÿ_f)) per axis."""
+    w = C[C_SVF_W]
+    out = np.empty((3, 2))
+    for i in range(2):
+        y = y0 if i == 0 else y1
+        j = base + 2 * i
+        a, v = S[j], S[j + 1]
+        a2 = C[C_SVF_AD] * a + C[C_SVF_AD + 1] * v + C[C_SVF_BD] * y
+        v2 = C[C_SVF_AD + 2] * a + C[C_SVF_AD + 3] * v + C[C_SVF_BD + 1] * y
+        S[j], S[j + 1] = a2, v2
+        out[0, i], out[1, i], out[2, i] = a2, v2, w * w * (y - a2) - 2.0 * w * v2
+    return out
+
+
+@jit
+def svf_filtered(C, S, x0: float, x1: float, F0: float, F1: float):
+    """Filtered deflection (m), its second derivative (m/s²) and filtered force (N)."""
+    if S[S_SVF_HAS] == 0.0:
+        for i in range(2):
+            S[S_SVF_X + 2 * i], S[S_SVF_X + 2 * i + 1] = (x0, 0.0) if i == 0 else (x1, 0.0)
+            S[S_SVF_F + 2 * i], S[S_SVF_F + 2 * i + 1] = (F0, 0.0) if i == 0 else (F1, 0.0)
+        S[S_SVF_HAS] = 1.0
+    xs = svf_step(C, S, S_SVF_X, x0, x1)
+    fs = svf_step(C, S, S_SVF_F, F0, F1)
+    return (xs[0, 0], xs[0, 1]), (xs[2, 0], xs[2, 1]), (fs[0, 0], fs[0, 1])
+
+
+@jit
+def project_stiffness(C, S, i: int) -> None:
+    """Eigenvalues of K̂_e's symmetric part clipped into [k_min, k_max] (N/m)."""
+    a, b, c, d = S[i], S[i + 1], S[i + 2], S[i + 3]
+    o = 0.5 * (b + c)
+    mean, half = 0.5 * (a + d), math.sqrt(0.25 * (a - d) ** 2 + o * o)
+    lo, hi = mean - half, mean + half
+    klo, khi = C[C_KMIN], C[C_KMAX]
+    if klo <= lo and hi <= khi:
+        return
+    l1, l2 = min(max(lo, klo), khi), min(max(hi, klo), khi)
+    if half == 0.0:
+        S[i], S[i + 1], S[i + 2], S[i + 3] = l1, 0.0, 0.0, l1
+        return
+    # eigenvector of hi: (o, hi − a) or (hi − d, o)
+    vx, vy = (o, hi - a) if abs(o) + abs(hi - a) > abs(hi - d) + abs(o) else (hi - d, o)
+    n = math.hypot(vx, vy)
+    vx, vy = vx / n, vy / n
+    S[i] = l2 * vx * vx + l1 * vy * vy
+    S[i + 1] = S[i + 2] = (l2 - l1) * vx * vy
+    S[i + 3] = l2 * vy * vy + l1 * vx * vx
+
+
+@jit
+def push_u(S, u0: float, u1: float) -> None:
+    h = int(S[S_UH_HEAD])
+    S[S_UH + 2 * h], S[S_UH + 2 * h + 1] = u0, u1
+    S[S_UH_HEAD] = (h + 1) % UH_ROWS
+
+
+@jit
+def past_u(S, back: int) -> tuple[float, float]:
+    """The Cartesian force commanded ``back`` samples ago (1: the last one)."""
+    h = (int(S[S_UH_HEAD]) - back) % UH_ROWS
+    return S[S_UH + 2 * h], S[S_UH + 2 * h + 1]
+
+
+@jit
+def _contact_rates(C, s, u0, u1, H_r, C_r, g_r, K, m0, m1):
+    """d/dt of (x_r, ẋ_r, x_e, ẋ_e, f_e) under the Cartesian force u (eq. 3 with frozen
+    H_r, C_r, g_r; the observer's contact model)."""
+    xr0, xr1, vr0, vr1, xe0, xe1, ve0, ve1, f0, f1 = s
+    d0, d1 = xr0 - xe0, xr1 - xe1
+    F0 = C[KS] * d0 + C[KS + 1] * d1
+    F1 = C[KS + 2] * d0 + C[KS + 3] * d1
+    r0 = u0 - F0 - (C_r[0] * vr0 + C_r[1] * vr1) - g_r[0]
+    r1 = u1 - F1 - (C_r[2] * vr0 + C_r[3] * vr1) - g_r[1]
+    det = H_r[0] * H_r[3] - H_r[1] * H_r[2]
+    ar0 = (H_r[3] * r0 - H_r[1] * r1) / det
+    ar1 = (H_r[0] * r1 - H_r[2] * r0) / det
+    return (vr0, vr1, ar0, ar1, ve0, ve1, (F0 - f0) / m0, (F1 - f1) / m1,
+            K[0] * ve0 + K[1] * ve1, K[2] * ve0 + K[3] * ve1)
+
+
+@jit
+def predict(C, S, s, n: int, H_r, C_r, g_r, K, m0: float, m1: float):
+    """The contact state s (10-tuple) n periods ahead, RK4 one step per period with the
+    Cartesian forces commanded over them (the last n, oldest first)."""
+    h = C[PERIOD]
+    for j in range(n):
+        u0, u1 = past_u(S, n - j)
+        a = _contact_rates(C, s, u0, u1, H_r, C_r, g_r, K, m0, m1)
+        s2 = (s[0] + 0.5 * h * a[0], s[1] + 0.5 * h * a[1], s[2] + 0.5 * h * a[2],
+              s[3] + 0.5 * h * a[3], s[4] + 0.5 * h * a[4], s[5] + 0.5 * h * a[5],
+              s[6] + 0.5 * h * a[6], s[7] + 0.5 * h * a[7], s[8] + 0.5 * h * a[8],
+              s[9] + 0.5 * h * a[9])
+        b = _contact_rates(C, s2, u0, u1, H_r, C_r, g_r, K, m0, m1)
+        s3 = (s[0] + 0.5 * h * b[0], s[1] + 0.5 * h * b[1], s[2] + 0.5 * h * b[2],
+              s[3] + 0.5 * h * b[3], s[4] + 0.5 * h * b[4], s[5] + 0.5 * h * b[5],
+              s[6] + 0.5 * h * b[6], s[7] + 0.5 * h * b[7], s[8] + 0.5 * h * b[8],
+              s[9] + 0.5 * h * b[9])
+        c = _contact_rates(C, s3, u0, u1, H_r, C_r, g_r, K, m0, m1)
+        s4 = (s[0] + h * c[0], s[1] + h * c[1], s[2] + h * c[2], s[3] + h * c[3],
+              s[4] + h * c[4], s[5] + h * c[5], s[6] + h * c[6], s[7] + h * c[7],
+              s[8] + h * c[8], s[9] + h * c[9])
+        e = _contact_rates(C, s4, u0, u1, H_r, C_r, g_r, K, m0, m1)
+        s = (s[0] + h / 6 * (a[0] + 2 * b[0] + 2 * c[0] + e[0]),
+             s[1] + h / 6 * (a[1] + 2 * b[1] + 2 * c[1] + e[1]),
+             s[2] + h / 6 * (a[2] + 2 * b[2] + 2 * c[2] + e[2]),
+             s[3] + h / 6 * (a[3] + 2 * b[3] + 2 * c[3] + e[3]),
+             s[4] + h / 6 * (a[4] + 2 * b[4] + 2 * c[4] + e[4]),
+             s[5] + h / 6 * (a[5] + 2 * b[5] + 2 * c[5] + e[5]),
+             s[6] + h / 6 * (a[6] + 2 * b[6] + 2 * c[6] + e[6]),
+             s[7] + h / 6 * (a[7] + 2 * b[7] + 2 * c[7] + e[7]),
+             s[8] + h / 6 * (a[8] + 2 * b[8] + 2 * c[8] + e[8]),
+             s[9] + h / 6 * (a[9] + 2 * b[9] + 2 * c[9] + e[9]))
+    return s
