@@ -69,7 +69,7 @@ sliding_force_controller:
       Lambda: [5.0, 5.0]
       N: [50.0, 50.0]
       G: [35.0, 0.0, 0.0, 35.0]
-      delta: 1000.0
+      delta: 3000.0
       K_e_hat: [10000.0, -15.0, -15.0, 10000.0]
       C_e_hat: [1.5, -1.0, -1.0, 1.5]
       D_k: [25.0, 2.0, 2.0, 25.0]
@@ -85,7 +85,7 @@ sliding_force_controller:
     observer:
       enabled: true
       force_noise: 0.0501
-      force_drift: 0.0001
+      force_drift: 3.0e-05
       accel_noise: 0.0
       delay_periods: 1
       damping: 63.0

@@ -30,9 +30,9 @@ controller:
   D_c: [[0.0, 0.0], [0.0, 0.0]]
   H_e: [[1.0, 0.0], [0.0, 1.0]]
   N: [50.0, 50.0]                  # published
-  Lambda: [1.5, 1.5]               # published
+  Lambda: [5.0, 5.0]               # real sensor: example 2's published rate (was 1.5)
   G: [[35.0, 0.0], [0.0, 35.0]]    # published
-  delta: 1000.0                    # real sensor: sized to the noisy loop (N/s)
+  delta: 300.0                     # 1 kHz: sized to the period (N/s)
   switching: saturation            # 1 kHz: boundary layer instead of sgn
   phi: [1000.0, 1000.0]            # 1 kHz: boundary-layer width (N/s)
   bound: elementwise               # eq. 16 (identical to the paper's for diagonal matrices)
@@ -42,7 +42,7 @@ controller:
 observer:
   enabled: true                    # real sensor: contact Kalman filter, model-based signals
   force_noise: 0.0501              # real sensor: sqrt(0.05^2 + 0.01^2/12) N
-  force_drift: 1.0e-4              # real sensor: environment-force random walk (N^2/s)
+  force_drift: 3.0e-5              # real sensor: environment-force random walk (N^2/s)
   delay_periods: 1                 # real sensor: predict across the sensor's delay
   damping: 63.0                    # real sensor: damps the environment mode (N s/m)
 estimator:

@@ -1,0 +1,106 @@
+"""What each change of the real-sensor design buys (docs/real_sensor.md): every row is
+example{1,2}_real_sensor.yaml with one change undone, headless, 10 s, true force.
+
+    .venv/bin/python tools/real_sensor_table.py [--seeds 1 2 3] [--delays 1 2+1]
+
+A delay case "d" is a sensor transport delay of d periods, "d+a" adds a declared actuation
+delay of a periods; the observer's prediction horizon is d + a in every row but the one that
+removes it. Figures are the worse axis and the median over the seeds' noise realisations;
+a row that diverges for any seed says so.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+from pathlib import Path
+from typing import Any
+
+from sliding_force.core.scenario import load_scenario
+from sliding_force.core.simulation import simulate, summary
+
+ROOT = Path(__file__).resolve().parents[1]
+SC = ROOT / "config" / "scenarios"
+
+# (label, scenario file stem, overrides); "{ex}" is 1 or 2
+ROWS: list[tuple[str, str, dict[str, Any]]] = [
+    ("the 1 kHz design of example{ex}.yaml on this sensor", "example{ex}",
+     {"sensor.noise_std": 0.05, "sensor.quantum": 0.01}),
+    ("**real-sensor design**", "example{ex}_real_sensor", {}),
+    ("− observer (and with it prediction, damping, eq. 5's observed term)",
+     "example{ex}_real_sensor", {"observer.enabled": False}),
+    ("− damping injection (B = 0)", "example{ex}_real_sensor", {"observer.damping": 0.0}),
+    ("− filtered regressors (the observer's â_e)", "example{ex}_real_sensor",
+     {"estimator.filter_bandwidth": 0.0}),
+    ("− prediction", "example{ex}_real_sensor", {"observer.delay_periods": 0}),
+    ("− layer from the robust term (phi_rate 0)", "example{ex}_real_sensor",
+     {"controller.phi_rate": 0.0}),
+    ("− Λ = 5/s (example 1's published 1.5/s)", "example{ex}_real_sensor",
+     {"controller.Lambda": "base"}),
+    ("− observer force drift 3e-5 (1e-4 N²/s)", "example{ex}_real_sensor",
+     {"observer.force_drift": 1.0e-4}),
+    ("− μ = 1e-8 (1e-6)", "example{ex}_real_sensor", {"estimator.mu": 1.0e-6}),
+    ("− projection", "example{ex}_real_sensor", {"estimator.projection": False}),
+]
+
+
+def _delay(case: str) -> dict[str, Any]:
+    d, _, a = case.partition("+")
+    d, a = int(d), int(a or 0)
+    return {"sensor.delay_periods": d, "simulation.actuation_delay_periods": a,
+            "observer.delay_periods": d + a}
+
+
+def measure(stem: str, over: dict[str, Any]) -> dict[str, float] | str:
+    sc = load_scenario(SC / f"{stem}.yaml", over)
+    s = summary(simulate(sc))
+    if s["diverged"]:
+        return f"diverges at {s['diverged_at_s']:.3f} s"
+    ax = s["axes"]
+    settle = [a["settling_time_s"] for a in ax]
+    return {
+        "sse": max(a["steady_state_error_pct"] for a in ax),
+        "pp": max(100.0 * a["chattering_pp_N"] / abs(a["desired_N"]) for a in ax),
+        "settle": max(99.0 if v is None else v for v in settle),
+        "vpp": 1e3 * max(o["velocity_pp_mps"] for o in s["environment_oscillation"]),
+        "kerr": s.get("stiffness_error_max_pct") if s["stiffness_true"] else None,
+    }
+
+
+def cell(results: list[dict[str, float] | str]) -> str:
+    bad = [r for r in results if isinstance(r, str)]
+    if bad:
+        return bad[0]
+    med = {k: statistics.median(r[k] for r in results) if results[0][k] is not None else None
+           for k in results[0]}
+    text = (f"{med['sse']:.4f} / {med['pp']:.3f} / {med['settle']:.2f} / {med['vpp']:.3f}")
+    return text + (f" / {med['kerr']:.3f}" if med["kerr"] is not None else "")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--delays", nargs="+", default=["1", "2+1"])
+    args = ap.parse_args()
+    print("Cells: steady-state error % / true-force peak-to-peak % of F_d / 2 % settling s / "
+          "ẋ_e peak-to-peak mm/s / K̂_e error % (max over the last second; example 1); "
+          f"median over sensor seeds {args.seeds}.\n")
+    cols = [(ex, dl) for ex in (1, 2) for dl in args.delays]
+    print("| change | " + " | ".join(f"example {ex}, delay {dl}" for ex, dl in cols) + " |")
+    print("|---|" + "---|" * len(cols))
+    for label, stem, over in ROWS:
+        cells = []
+        for ex, dl in cols:
+            o = {**_delay(dl), **over}
+            base = load_scenario(SC / f"example{ex}.yaml")
+            if o.get("controller.Lambda") == "base":
+                o["controller.Lambda"] = list(base.controller.lam)
+            if stem == "example{ex}":  # the old design knows nothing of the delay
+                o = {k: v for k, v in o.items() if not k.startswith("observer.")}
+            cells.append(cell([measure(stem.format(ex=ex), {**o, "sensor.seed": s})
+                               for s in args.seeds]))
+        print(f"| {label.format(ex='1/2')} | " + " | ".join(cells) + " |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
