@@ -71,6 +71,40 @@ def test_1khz_examples_meet_the_accuracy_goal(name: str) -> None:
         assert s["stiffness_error_pct"] < 0.01
 
 
+REAL_SENSOR_DELAYS = [{}, {"sensor.delay_periods": 2, "observer.delay_periods": 2},
+                      {"sensor.delay_periods": 2, "simulation.actuation_delay_periods": 1,
+                       "observer.delay_periods": 3}]
+
+
+@pytest.mark.parametrize("name", ["example1_real_sensor", "example2_real_sensor"])
+@pytest.mark.parametrize("delay", REAL_SENSOR_DELAYS, ids=["d1", "d2", "d2+a1"])
+@pytest.mark.parametrize("seed", [1, 2])
+def test_real_sensor_designs_meet_their_goals(name: str, delay: dict, seed: int) -> None:
+    """Issue 11's goals on the true force with 0.05 N noise, 0.01 N quantum and 1–3 periods
+    of loop delay: error < 0.03 %, p-p < 0.4 % of F_d, settling <= 1.5 s, ẋ_e p-p < 0.2 mm/s,
+    example 1's K̂_e within 1 % over the whole last second."""
+    sc = load_scenario(SCENARIOS / f"{name}.yaml", {**delay, "sensor.seed": seed})
+    assert sc.sensor.noise_std >= 0.05 and sc.sensor.quantum >= 0.01
+    s = summary(simulate(sc))
+    assert not s["diverged"]
+    checks = check_claims(s, sc.claims)
+    assert checks and all(checks.values()), (checks, s["axes"])
+    for ax in s["axes"]:
+        assert ax["steady_state_error_pct"] < 0.03
+        assert ax["chattering_pp_N"] < 0.004 * abs(ax["desired_N"])
+        assert ax["settling_time_s"] <= 1.5
+    assert max(o["velocity_pp_mps"] for o in s["environment_oscillation"]) < 2e-4
+    if name == "example1_real_sensor":
+        assert s["stiffness_error_max_pct"] < 1.0
+
+
+def test_the_1khz_design_diverges_on_the_real_sensor() -> None:
+    """What the real-sensor design is for: example1.yaml itself does not survive it."""
+    s = summary(simulate(load_scenario(SCENARIOS / "example1.yaml", {
+        "sensor.noise_std": 0.05, "sensor.quantum": 0.01, "sensor.delay_periods": 1})))
+    assert s["diverged"] and s["diverged_at_s"] < 0.5
+
+
 @pytest.mark.parametrize("name, before", [("paper_example1", 0.5), ("paper_example2", 0.3)])
 def test_published_scenarios_diverge_when_sampled_at_1khz(name: str, before: float) -> None:
     """docs/reproduction.md: with the published values the sampled law leaves physical bounds
