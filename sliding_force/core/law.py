@@ -1,19 +1,8 @@
 """The sliding-mode force law (section 3.1, eqs. 4–9 and 14–18), sampled at a fixed period.
 
-Per sample, from the measured joint state and wrist force:
-
-    x_e = x_r − K_s⁻¹ F_s,  ẋ_e = ẋ_r − K_s⁻¹ Ḟ_s                        (eq. 6)
-    s   = (Ḟ_s − Ḟ_d) + Λ (F_s − F_d)                                  (eq. 4)
-    û   = F_s + C_r ẋ_r + g_r + H_r K_s⁻¹ [F̈_d − Λ(Ḟ_s − Ḟ_d)]
-          + H_r H_e⁻¹ (F_s − Ĉ_e ẋ_e − K̂_e x_e)                         (eq. 5, ERRATA 1)
-    Qσ  = H_r (N σ + m),  σ = s / (‖s‖ + δ),  m_i = p_i sgn(s_i)         (eqs. 7, 14, 15)
-    p   = |H_e⁻¹| (D_c |Ĉ_e ẋ_e| + D_k |K̂_e x_e|)                        (eqs. 16–17, ERRATA 3)
-    w   = H_r⁻¹ s + ẋ_r
-    K_d ẋ_r = w ẋ_rᵀ[(û − Qσ − F_s − g_r) + G ẋ_r] / (‖w‖² + ε)          (eq. 18, ERRATA 2)
-    u   = û − Qσ − K_d ẋ_r,  τ = Jᵀ u                                   (eqs. 9, 3)
-
-Ḟ_s is a causal derivative of the measured force, never the plant's. The maths is compiled
-in kernel/law.py; this module holds the parameters and the object layer. Every departure
+The law per sample (eqs. 6, 4, 5, 7, 14–18, 9 and 3 with ERRATA 1–3) is written out, with
+every equation, in the docstring of kernel/law.py, where it is compiled. Ḟ_s is a causal derivative of the measured force, never the plant's. This module holds the
+parameters and the object layer. Every departure
 from the printed law is an option here and is explained in docs/paper_notes.md.
 """
 
