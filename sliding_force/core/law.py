@@ -1,9 +1,10 @@
 """The sliding-mode force law (section 3.1, eqs. 4–9 and 14–18), sampled at a fixed period.
 
 The law per sample (eqs. 6, 4, 5, 7, 14–18, 9 and 3 with ERRATA 1–3) is written out, with
-every equation, in the docstring of kernel/law.py, where it is compiled. Ḟ_s is a causal derivative of the measured force, never the plant's. This module holds the
-parameters and the object layer. Every departure
-from the printed law is an option here and is explained in docs/paper_notes.md.
+every equation, in the docstring of kernel/law.py, where it is compiled. Ḟ_s is a causal
+derivative of the measured force, never the plant's. This module holds the parameters and
+the object layer. Every departure from the printed law is an option here and is explained in
+docs/paper_notes.md.
 """
 
 from __future__ import annotations
