@@ -32,6 +32,7 @@ setup(
         "console_scripts": [
             "plant_sim = sliding_force.nodes.plant_node:main",
             "sliding_force_controller = sliding_force.nodes.controller_node:main",
+            "sliding_force_composed = sliding_force.nodes.composed:main",
             "sliding-force = sliding_force.cli.main:main",
         ],
     },

@@ -1,12 +1,17 @@
-"""The ROS loop's timing: both nodes as processes over DDS, nothing else subscribed.
+"""The ROS loop's timing per layout: two node processes over DDS, or both nodes composed in
+one process on one executor (``sliding_force_composed``); nothing else subscribed.
 
     python bench/ros_loop.py [--duration 60] [--lockstep-duration 10]
+        [--layout both|processes|composed] [--executor events|single|both]
+        [--deadline-periods 1] [--thread-priority 0] [--cpu-affinity 0,1]
 
-Realtime (wall-clock 1 kHz): deadline-miss rate, effort period jitter |Δt − T| p50/p99/max,
-sensor→effort latency p50/p99 (plant: sample published → first effort after it), CPU % per
-node. Lockstep: control periods per second and the realtime factor. Each with the
-SingleThreadedExecutor and the EventsExecutor (``executor`` node parameter). The last three
-lines are the EventsExecutor's: deadline_met_pct, latency_p99_us, lockstep_realtime_factor.
+Realtime (wall-clock 1 kHz): efforts on time under the loop's declared timing (the plant's
+``deadline_periods``: sample k answered before tick k + 1, or k + 2 with a declared
+one-period actuation delay), effort period jitter |Δt − T| p50/p99/max, sensor→effort
+latency p50/p99 (plant: sample published → the effort answering it), CPU % per process,
+controller compute p50/p99 (law + effort publish). Lockstep: control periods per second and
+the realtime factor. ``--thread-priority`` / ``--cpu-affinity`` set the nodes' scheduling
+parameters. The last lines are ``<layout>.<measure>=<value>`` of the first executor.
 """
 
 from __future__ import annotations
@@ -24,20 +29,27 @@ sys.path.insert(0, str(ROOT))
 
 from sliding_force.cli.launcher import NodeProcess  # noqa: E402
 from sliding_force.core.scenario import build_scenario, load_scenario  # noqa: E402
+from sliding_force.core.schema import CONTROLLER, PLANT  # noqa: E402
 from sliding_force.nodes.export import params_yaml  # noqa: E402
 
 SCENARIO = ROOT / "config" / "scenarios" / "example1.yaml"
+NAN = float("nan")
 
 
-def run_once(mode: str, executor: str, duration: float) -> dict:
+def run_once(mode: str, executor: str, duration: float, layout: str = "processes",
+             node_values: dict | None = None) -> dict:
     sc = load_scenario(SCENARIO)
     sc = build_scenario(dict(sc.values, **{"simulation.duration": duration}), sc.name)
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "p.yaml"
-        f.write_text(params_yaml(sc, node_values={"mode": mode, "executor": executor}))
+        f.write_text(params_yaml(sc, node_values={"mode": mode, "executor": executor,
+                                                  **(node_values or {})}))
         args = ["--params-file", str(f)]
-        ctrl = NodeProcess("sliding_force_controller", args)
-        plant = NodeProcess("plant_sim", args)
+        if layout == "composed":
+            plant = ctrl = NodeProcess("sliding_force_composed", args)
+        else:
+            ctrl = NodeProcess(CONTROLLER, args)
+            plant = NodeProcess(PLANT, args)
         t0 = time.monotonic()
         try:
             while plant.poll() is None and time.monotonic() - t0 < duration * 5 + 60:
@@ -45,11 +57,12 @@ def run_once(mode: str, executor: str, duration: float) -> dict:
         finally:
             plant.stop()
             ctrl.stop()
-    p, c = plant.summary or {}, ctrl.summary or {}
-    wall = p.get("wall_time_s") or float("nan")
-    return {"mode": mode, "executor": executor, "plant": p, "controller": c,
-            "plant_cpu_pct": 100.0 * p.get("cpu_s", float("nan")) / wall,
-            "controller_cpu_pct": 100.0 * c.get("cpu_s", float("nan")) / wall,
+    p, c = plant.summaries.get(PLANT) or {}, ctrl.summaries.get(CONTROLLER) or {}
+    wall = p.get("wall_time_s") or NAN
+    return {"mode": mode, "executor": executor, "layout": layout, "plant": p, "controller": c,
+            "plant_cpu_pct": 100.0 * p.get("cpu_s", NAN) / wall,
+            "controller_cpu_pct": (NAN if ctrl is plant
+                                   else 100.0 * c.get("cpu_s", NAN) / wall),
             "exit": plant.proc.returncode, "tail": list(plant.tail)[-3:]}
 
 
@@ -57,47 +70,80 @@ def fmt(d: dict | None, key: str) -> str:
     return "n/a" if not d else f"{d[key]:.0f}"
 
 
+def _cpu(r: dict) -> str:
+    if r["layout"] == "composed":
+        return f"CPU {r['plant_cpu_pct']:.0f} %"
+    return f"CPU plant {r['plant_cpu_pct']:.0f} % controller {r['controller_cpu_pct']:.0f} %"
+
+
+def _compute(r: dict) -> str:
+    c = r["controller"].get("compute_us")
+    return f"controller compute p50/p99 {fmt(c, 'p50')}/{fmt(c, 'p99')} us"
+
+
+def realtime_line(r: dict, duration: float) -> str:
+    p = r["plant"]
+    d = p.get("deadline_periods") or 1
+    jit, lat = p.get("effort_period_jitter_us"), p.get("latency_us")
+    line = (f"{r['layout']:9s} realtime {r['executor']:6s} {duration:g} s: on time within "
+            f"{d} period{'s' if d > 1 else ''} {p.get('deadline_met_pct', NAN):.2f} % "
+            f"({p.get('deadline_misses')} misses of {p.get('samples')}), effort period "
+            f"jitter p50/p99/max {fmt(jit, 'p50')}/{fmt(jit, 'p99')}/{fmt(jit, 'max')} us, "
+            f"latency p50/p99 {fmt(lat, 'p50')}/{fmt(lat, 'p99')} us, {_cpu(r)}, "
+            f"{_compute(r)}, skipped samples {r['controller'].get('skipped')}")
+    if r["exit"] != 0:
+        why = [ln for ln in r["tail"] if "diverged" in ln][-1:]
+        line += f"  [plant exit {r['exit']}: {why}]"
+    return line
+
+
+def lockstep_line(r: dict, duration: float) -> str:
+    rf = r["plant"].get("realtime_factor") or NAN
+    return (f"{r['layout']:9s} lockstep {r['executor']:6s} {duration:g} s model: "
+            f"{rf * 1000:.0f} periods/s (realtime factor {rf:.2f}), {_cpu(r)}, {_compute(r)}")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=60.0, help="realtime run (s)")
     ap.add_argument("--lockstep-duration", type=float, default=10.0, help="model time (s)")
+    ap.add_argument("--layout", choices=("both", "processes", "composed"), default="both")
+    ap.add_argument("--executor", choices=("events", "single", "both"), default="events")
+    ap.add_argument("--deadline-periods", type=int, default=1,
+                    help="the plant's deadline_periods: 1, or 2 under a declared one-period "
+                    "actuation delay")
+    ap.add_argument("--thread-priority", type=int, default=0, help="SCHED_FIFO priority of "
+                    "the nodes (0: off)")
+    ap.add_argument("--cpu-affinity", default="", help="CPU indices, e.g. 0,1 (empty: off)")
     a = ap.parse_args()
     os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    layouts = ("processes", "composed") if a.layout == "both" else (a.layout,)
+    executors = ("events", "single") if a.executor == "both" else (a.executor,)
+    cpus = [int(c) for c in a.cpu_affinity.split(",") if c.strip()]
+    nv = {"deadline_periods": a.deadline_periods, "thread_priority": a.thread_priority,
+          "cpu_affinity": cpus}
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"load {os.getloadavg()[0]:.2f}, Python {platform.python_version()}, "
-          f"RMW {os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp (default)')}")
+          f"RMW {os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp (default)')}; "
+          f"thread_priority {a.thread_priority}, cpu_affinity {cpus}", flush=True)
     results = {}
-    for executor in ("single", "events"):
-        r = run_once("realtime", executor, a.duration)
-        p = r["plant"]
-        print(f"realtime {executor:6s} {a.duration:g} s: deadline met "
-              f"{p.get('deadline_met_pct', float('nan')):.2f} % ({p.get('deadline_misses')} "
-              f"misses of {p.get('samples')}), effort period jitter p50/p99/max "
-              f"{fmt(p.get('effort_period_jitter_us'), 'p50')}/"
-              f"{fmt(p.get('effort_period_jitter_us'), 'p99')}/"
-              f"{fmt(p.get('effort_period_jitter_us'), 'max')} us, latency p50/p99 "
-              f"{fmt(p.get('latency_us'), 'p50')}/{fmt(p.get('latency_us'), 'p99')} us, "
-              f"CPU plant {r['plant_cpu_pct']:.0f} % controller {r['controller_cpu_pct']:.0f} %, "
-              f"controller compute p50/p99 {fmt(r['controller'].get('compute_us'), 'p50')}/"
-              f"{fmt(r['controller'].get('compute_us'), 'p99')} us, skipped samples "
-              f"{r['controller'].get('skipped')}"
-              + ("" if r["exit"] == 0 else f"  [plant exit {r['exit']}: "
-                                           f"{[ln for ln in r['tail'] if 'diverged' in ln][-1:]}]"))
-        results[("realtime", executor)] = r
-    for executor in ("single", "events"):
-        r = run_once("lockstep", executor, a.lockstep_duration)
-        p = r["plant"]
-        rf = p.get("realtime_factor") or float("nan")
-        print(f"lockstep {executor:6s} {a.lockstep_duration:g} s model: {rf * 1000:.0f} "
-              f"periods/s (realtime factor {rf:.2f}), CPU plant {r['plant_cpu_pct']:.0f} % "
-              f"controller {r['controller_cpu_pct']:.0f} %")
-        results[("lockstep", executor)] = r
-    rt = results[("realtime", "events")]["plant"]
-    ls = results[("lockstep", "events")]["plant"]
-    print(f"deadline_met_pct={rt.get('deadline_met_pct', float('nan')):.2f}")
-    print(f"latency_p99_us={fmt(rt.get('latency_us'), 'p99')}")
-    print(f"lockstep_realtime_factor={(ls.get('realtime_factor') or float('nan')):.2f}")
+    for layout in layouts:
+        for executor in executors:
+            r = run_once("realtime", executor, a.duration, layout, nv)
+            print(realtime_line(r, a.duration), flush=True)
+            results[(layout, "realtime", executor)] = r
+        for executor in executors:
+            r = run_once("lockstep", executor, a.lockstep_duration, layout, nv)
+            print(lockstep_line(r, a.lockstep_duration), flush=True)
+            results[(layout, "lockstep", executor)] = r
+    for layout in layouts:
+        rt = results[(layout, "realtime", executors[0])]["plant"]
+        ls = results[(layout, "lockstep", executors[0])]["plant"]
+        print(f"{layout}.deadline_periods={rt.get('deadline_periods')}")
+        print(f"{layout}.deadline_met_pct={rt.get('deadline_met_pct', NAN):.2f}")
+        print(f"{layout}.latency_p99_us={fmt(rt.get('latency_us'), 'p99')}")
+        print(f"{layout}.lockstep_realtime_factor={(ls.get('realtime_factor') or NAN):.2f}")
     return 0
 
 

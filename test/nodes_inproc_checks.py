@@ -27,9 +27,10 @@ from sliding_force.nodes.export import params_yaml
 RTOL = 1e-12
 
 
-def _run_full(scenario, monkeypatch) -> np.ndarray:
+def _run_full(scenario, monkeypatch, composed: bool = False) -> np.ndarray:
     """One lockstep run with every column monitored (joint states, wrench, ground truth,
-    efforts and the controller's state: the whole message stream)."""
+    efforts and the controller's state: the whole message stream); two node processes, or
+    both nodes composed in one."""
     from sliding_force.cli.session import Session
 
     use_domain(monkeypatch, next_domain())
@@ -37,7 +38,8 @@ def _run_full(scenario, monkeypatch) -> np.ndarray:
         pfile = Path(tmp) / "p.yaml"
         pfile.write_text(params_yaml(scenario, node_values={"mode": "lockstep",
                                                             "paused": True}))
-        code, result = Session(scenario, pfile, "lockstep", full=True).run()
+        code, result = Session(scenario, pfile, "lockstep", full=True,
+                               composed=composed).run()
     assert code == 0 and result is not None
     assert result.extra["ros"]["incomplete_samples"] == 0, result.extra["ros"]["received"]
     return result.data
@@ -52,6 +54,16 @@ def test_lockstep_is_deterministic_and_equals_simulate(monkeypatch):
     assert a.shape == ref.shape == (1001, ref.shape[1])
     assert np.array_equal(a, b), "two lockstep runs gave different message streams"
     np.testing.assert_allclose(a, ref, rtol=RTOL, atol=1e-12)
+
+
+def test_composed_lockstep_equals_the_two_processes(monkeypatch):
+    """Both nodes in one process on one executor: the same message stream, bit for bit."""
+    sc = load_scenario(EXAMPLE1)
+    sc = build_scenario(dict(sc.values, **{"simulation.duration": 0.5}), sc.name)
+    a = _run_full(sc, monkeypatch)
+    b = _run_full(sc, monkeypatch, composed=True)
+    assert a.shape == b.shape == (501, a.shape[1])
+    assert np.array_equal(a, b), "composed and two-process lockstep runs differ"
 
 
 def _js(k: int, q, dq) -> JointState:

@@ -62,6 +62,7 @@ def test_colcon_build_installs_an_ament_python_package(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     inst = ws / "install" / "sliding_force"
     for rel in ("lib/sliding_force/plant_sim", "lib/sliding_force/sliding_force_controller",
+                "lib/sliding_force/sliding_force_composed",
                 "share/ament_index/resource_index/packages/sliding_force",
                 "share/sliding_force/package.xml", "share/sliding_force/config/example1.yaml",
                 "share/sliding_force/config/example2.yaml",

@@ -21,7 +21,8 @@ from collections.abc import Callable
 SUMMARY = re.compile(r"^(\w+) summary: (\{.*\})\s*$")
 DIVERGED = re.compile(r"model diverged at t=([-+0-9.eE]+) s: (.*?); state")
 MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
-           "sliding_force_controller": "sliding_force.nodes.controller_node"}
+           "sliding_force_controller": "sliding_force.nodes.controller_node",
+           "sliding_force_composed": "sliding_force.nodes.composed"}
 
 
 def ros_env(base: dict[str, str] | None = None) -> dict[str, str]:
@@ -44,7 +45,8 @@ def _die_with_parent() -> None:
 
 
 class NodeProcess:
-    """One node in a child process; output lines are collected by a reader thread."""
+    """One node (or the composed pair) in a child process; output lines are collected by a
+    reader thread, and each node's summary line by node name in ``summaries``."""
 
     def __init__(self, name: str, ros_args: list[str],
                  echo: Callable[[str, str], None] | None = None) -> None:
@@ -56,7 +58,7 @@ class NodeProcess:
                                      preexec_fn=_die_with_parent)
         self.pid = self.proc.pid
         self.tail: collections.deque[str] = collections.deque(maxlen=12)
-        self.summary: dict | None = None
+        self.summaries: dict[str, dict] = {}
         self.diverged: tuple[float, str] | None = None
         self._echo = echo
         self._reader = threading.Thread(target=self._read, daemon=True)
@@ -69,7 +71,7 @@ class NodeProcess:
             m = SUMMARY.match(line)
             if m:
                 try:
-                    self.summary = json.loads(m.group(2))
+                    self.summaries[m.group(1)] = json.loads(m.group(2))
                 except json.JSONDecodeError:
                     pass
                 continue
@@ -80,6 +82,11 @@ class NodeProcess:
             if self._echo and ("[WARN]" in line or "[ERROR]" in line or "[FATAL]" in line
                                or "Traceback" in line):
                 self._echo(self.name, line)
+
+    @property
+    def summary(self) -> dict | None:
+        """The summary line of the node this process is named after (None: none yet)."""
+        return self.summaries.get(self.name)
 
     def poll(self) -> int | None:
         return self.proc.poll()

@@ -1,4 +1,5 @@
-"""`sliding-force run`: both nodes as separate processes over DDS, metrics as `simulate`.
+"""`sliding-force run`: both nodes over DDS, as two processes or composed in one
+(``--composed``), metrics as `simulate`.
 
 Sequence: write one parameter file for both nodes (plant ``paused``), start the two
 processes, wait until this process's monitor sees every topic, un-pause the plant through
@@ -52,6 +53,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    "nodes (default events)")
     p.add_argument("--duration", type=scenario_flag("simulation.duration"),
                    help="model time to run (s, > 0)")
+    p.add_argument("--composed", action="store_true", help="both nodes in one process on one "
+                   "executor (sliding_force_composed) instead of two processes")
     p.add_argument("--record", metavar="BAG", help="record every suite topic into this bag")
     p.add_argument("--json", action="store_true", help="print one JSON object instead")
     return p
@@ -153,7 +156,8 @@ def main(args: argparse.Namespace) -> int:
     with tempfile.TemporaryDirectory(prefix="sliding_force_run_") as tmp:
         pfile = Path(tmp) / "params.yaml"
         pfile.write_text(params_yaml(scenario, node_values={**node_values, "paused": True}))
-        session = Session(scenario, pfile, node_values["mode"], record=args.record)
+        session = Session(scenario, pfile, node_values["mode"], record=args.record,
+                          composed=args.composed)
         code, result = session.run()
     if result is not None:
         summ = summary(result)
@@ -167,11 +171,13 @@ def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
                  missing: int, received: dict[str, int] | None = None) -> SimResult:
     plant = nodes[PLANT]
     div = plant.diverged
-    ps = plant.summary or {}
+    ps = plant.summaries.get(PLANT) or {}
     res = SimResult(scenario, data, div is not None, div[0] if div else None,
                     div[1] if div else "", float(ps.get("wall_time_s") or 0.0))
     keys = ("mode", "executor", "deadline_misses", "deadline_met_pct", "latency_us",
             "effort_period_jitter_us", "realtime_factor", "rejected_commands")
+    layout = "composed" if nodes[CONTROLLER] is plant else "processes"
     res.extra["ros"] = {k: ps.get(k) for k in keys} | {"incomplete_samples": missing,
-                                                        "received": received or {}}
+                                                        "received": received or {},
+                                                        "layout": layout}
     return res

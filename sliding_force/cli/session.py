@@ -1,4 +1,5 @@
-"""One `run`: the two node processes, the monitor node, start, progress and stop."""
+"""One `run`: the two node processes (or the composed one), the monitor node, start,
+progress and stop."""
 
 from __future__ import annotations
 
@@ -30,10 +31,12 @@ def _err(msg: str) -> None:
 
 class Session:
     def __init__(self, scenario: Scenario, params_file: Path, mode: str,
-                 record: str | None = None, full: bool = False) -> None:
+                 record: str | None = None, full: bool = False, composed: bool = False
+                 ) -> None:
         self.scenario, self.params_file, self.mode, self.record = (
             scenario, params_file, mode, record)
         self.full = full  # monitor every column (not only what summary() needs)
+        self.composed = composed  # both nodes in one process (nodes/composed.py)
         self.nodes: dict[str, NodeProcess] = {}
         self.failure = ""
 
@@ -56,8 +59,12 @@ class Session:
             executor = make_executor("events")
             executor.add_node(monitor)
             args = ["--params-file", str(self.params_file)]
+            if self.composed:
+                proc = NodeProcess("sliding_force_composed", args, echo=self._echo)
+                self.nodes = {CONTROLLER: proc, PLANT: proc}
             for name in (CONTROLLER, PLANT):
-                self.nodes[name] = NodeProcess(name, args, echo=self._echo)
+                if name not in self.nodes:
+                    self.nodes[name] = NodeProcess(name, args, echo=self._echo)
             code = self._loop(executor, monitor)
             # Stop the nodes before decoding what was received (seconds for a long run):
             # an idle controller would otherwise see its inputs go stale and go safe.
@@ -170,7 +177,7 @@ class Session:
             total = sum(len(v) for k, v in monitor.raw.items() if k != "tau")
             if total != last_total:
                 last_total, last_change = total, time.monotonic()
-        if self.nodes[CONTROLLER].poll() is not None:
+        if self.nodes[CONTROLLER] is not plant and self.nodes[CONTROLLER].poll() is not None:
             return self._fail(self.nodes[CONTROLLER], "died")
         return 0
 

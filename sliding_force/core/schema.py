@@ -15,7 +15,7 @@ from .mat2 import as_mat2, as_vec2
 
 PLANT, CONTROLLER = "plant_sim", "sliding_force_controller"
 BOTH = (PLANT, CONTROLLER)
-KINDS = ("float", "int", "bool", "str", "vec2", "mat2", "strlist")
+KINDS = ("float", "int", "bool", "str", "vec2", "mat2", "strlist", "intlist")
 
 
 @dataclass(frozen=True)
@@ -65,6 +65,15 @@ class ParamSpec:
                 raise ValueError(f"expected a list of strings, got {value!r}")
             if len(value) != 2:
                 raise ValueError(f"expected 2 names, got {len(value)}")
+            return tuple(value)
+        if k == "intlist":
+            if not (isinstance(value, list | tuple)
+                    and all(isinstance(v, int) and not isinstance(v, bool) for v in value)):
+                raise ValueError(f"expected a list of integers, got {value!r}")
+            if len(set(value)) != len(value):
+                raise ValueError(f"repeated values in {list(value)!r}")
+            for v in value:
+                self._check_range(float(v))
             return tuple(value)
         if k == "int":
             if isinstance(value, bool) or not isinstance(value, int):

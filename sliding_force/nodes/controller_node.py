@@ -57,6 +57,7 @@ class ControllerNode(Node):
             self, self.specs, self.values, self._rebuild)
         names = self.values["arm.joint_names"]
         self.joint_names = tuple(names)
+        self._names: list[str] = list(names)  # a JointState with these names: indices 0, 1
         # pending halves of samples by index: a joint state k+1 arriving before wrench k
         # must not replace joint state k (a skipped sample breaks the Ḟ_s difference)
         self._js: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
@@ -76,6 +77,7 @@ class ControllerNode(Node):
         self.compute = Histogram()  # bounded: constant memory over any run length
         self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
                                                 runtime.PUB_QOS)
+        self._effort_msg = Float64MultiArray(data=[0.0, 0.0])  # reused by _send
         st, q = "~/state/", runtime.PUB_QOS
         self.pub_s = self.create_publisher(Vector3Stamped, st + "sliding_surface", q)
         self.pub_fd = self.create_publisher(Vector3Stamped, st + "desired_force", q)
@@ -128,7 +130,9 @@ class ControllerNode(Node):
     # -- callbacks: convert and store ---------------------------------------------------
     def _on_joint_states(self, msg: JointState) -> None:
         try:
-            idx = [msg.name.index(n) for n in self.joint_names] if msg.name else [0, 1]
+            names = msg.name
+            idx = ((0, 1) if not names or names == self._names
+                   else [names.index(n) for n in self.joint_names])
             q = (msg.position[idx[0]], msg.position[idx[1]])
             dq = (msg.velocity[idx[0]], msg.velocity[idx[1]])
         except (ValueError, IndexError):
@@ -142,8 +146,13 @@ class ControllerNode(Node):
             self._drop(why)
             return
         self.wd_js.fresh()
-        self._js[runtime.sample_index(msg.header.stamp, self.scenario.control_rate)] = (q, dq)
-        self._maybe_step()
+        k = runtime.sample_index(msg.header.stamp, self.scenario.control_rate)
+        F = self._wrench.pop(k, None)
+        if F is None:
+            self._js[k] = (q, dq)
+            self._prune()
+        else:
+            self._complete(k, q, dq, F)
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         f = msg.wrench.force
@@ -152,9 +161,13 @@ class ControllerNode(Node):
             self._drop(why)
             return
         self.wd_wrench.fresh()
-        self._wrench[runtime.sample_index(msg.header.stamp, self.scenario.control_rate)] = (
-            f.x, f.y)
-        self._maybe_step()
+        k = runtime.sample_index(msg.header.stamp, self.scenario.control_rate)
+        half = self._js.pop(k, None)
+        if half is None:
+            self._wrench[k] = (f.x, f.y)
+            self._prune()
+        else:
+            self._complete(k, half[0], half[1], (f.x, f.y))
 
     def _on_reference(self, msg: WrenchStamped) -> None:
         if self._override is None:
@@ -163,19 +176,19 @@ class ControllerNode(Node):
         self._override_left = self.values["reference_timeout_periods"]
 
     # -- samples ---------------------------------------------------------------------------
-    def _maybe_step(self) -> None:
-        """Run every complete sample newer than the last one, oldest first."""
-        while True:
-            ready = self._js.keys() & self._wrench.keys()
-            if not ready:
-                if len(self._js) + len(self._wrench) > 100:  # a half that never completes
-                    self._drop_upto(max([*self._js, *self._wrench]) - 50)
-                return
-            k = min(ready)
-            (q, dq), F = self._js[k], self._wrench[k]
+    def _complete(self, k: int, q: tuple[float, float], dq: tuple[float, float],
+                  F: tuple[float, float]) -> None:
+        """Sample k is complete (a half arrived whose other half was waiting): halves of
+        older samples can no longer be used; run it if it is newer than the last one. Only
+        the newest half completes a sample, so at most one runs per message."""
+        if self._js or self._wrench:
             self._drop_upto(k)
-            if k > self._last_k:
-                self._step(k, q, dq, F)
+        if k > self._last_k:
+            self._step(k, q, dq, F)
+
+    def _prune(self) -> None:
+        if len(self._js) + len(self._wrench) > 100:  # a half that never completes
+            self._drop_upto(max([*self._js, *self._wrench]) - 50)
 
     def _drop_upto(self, k: int) -> None:
         for d in (self._js, self._wrench):
@@ -229,7 +242,9 @@ class ControllerNode(Node):
 
     def _send(self, tau: tuple[float, float]) -> None:
         self._last_tau = tau
-        self.pub_effort.publish(Float64MultiArray(data=[tau[0], tau[1]]))
+        msg = self._effort_msg  # reused: publish() serialises at once
+        msg.data[0], msg.data[1] = tau[0], tau[1]
+        self.pub_effort.publish(msg)
 
     def _drop(self, why: str) -> None:
         self.dropped += 1

@@ -31,7 +31,11 @@ def _nest(flat: dict[str, Any]) -> dict[str, Any]:
 
 
 class _Dumper(yaml.SafeDumper):
-    """Block mappings, flow lists (``[1.0, 0.0]``), as ROS parameter files are written."""
+    """Block mappings, flow lists (``[1.0, 0.0]``), as ROS parameter files are written; no
+    anchors for a value both nodes share (rcl's parser refuses aliases)."""
+
+    def ignore_aliases(self, data: object) -> bool:
+        return True
 
 
 _Dumper.add_representer(

@@ -33,6 +33,16 @@ NODE_SPECS: tuple[ParamSpec, ...] = (
     ParamSpec("executor", "str", "events", "", "rclpy executor: events (EventsExecutor driven "
               "by spin_once) or single (SingleThreadedExecutor)",
               choices=("events", "single"), read_only=True),
+    ParamSpec("thread_priority", "int", 0, "", "SCHED_FIFO priority of every thread of the "
+              "node's process (ros2_control's thread_priority; 0: off, the normal scheduler). "
+              "Not permitted: one warning and the node runs on", min=0, max=99, read_only=True),
+    ParamSpec("cpu_affinity", "intlist", (), "", "CPU indices the node's process runs on "
+              "(every thread; []: off, any CPU). CPUs this machine lacks: one warning, not "
+              "applied", min=0, read_only=True),
+    ParamSpec("deadline_periods", "int", 1, "periods", "realtime: sample k's effort is on time "
+              "if it arrives before tick k + deadline_periods (1: within the period; 2: a "
+              "declared one-period actuation delay)", min=1, max=10, read_only=True,
+              nodes=(PLANT,)),
     ParamSpec("paused", "bool", False, "", "hold the model (no integration, no samples); the "
               "loop starts when this is false and the controller is connected", nodes=(PLANT,)),
     ParamSpec("reference_timeout_periods", "int", 100, "periods", "a ~/reference message "
@@ -46,9 +56,11 @@ ROS_TYPE = {
     "bool": ParameterType.PARAMETER_BOOL, "str": ParameterType.PARAMETER_STRING,
     "vec2": ParameterType.PARAMETER_DOUBLE_ARRAY, "mat2": ParameterType.PARAMETER_DOUBLE_ARRAY,
     "strlist": ParameterType.PARAMETER_STRING_ARRAY,
+    "intlist": ParameterType.PARAMETER_INTEGER_ARRAY,
 }
 TYPE_NAME = {"float": "double", "int": "integer", "bool": "bool", "str": "string",
-             "vec2": "double[2]", "mat2": "double[4] (row-major 2x2)", "strlist": "string[2]"}
+             "vec2": "double[2]", "mat2": "double[4] (row-major 2x2)", "strlist": "string[2]",
+             "intlist": "integer[]"}
 
 
 def node_specs(node: str) -> list[ParamSpec]:
@@ -62,6 +74,8 @@ def to_ros(spec: ParamSpec, value: Any) -> Any:
         return [float(v) for v in value]
     if spec.kind == "strlist":
         return [str(v) for v in value]
+    if spec.kind == "intlist":
+        return [int(v) for v in value]
     return value
 
 
@@ -72,7 +86,7 @@ def from_ros(spec: ParamSpec, value: Any) -> Any:
         if len(v) != 4:
             raise ValueError(f"expected 4 numbers (row-major 2x2), got {len(v)}")
         return [[v[0], v[1]], [v[2], v[3]]]
-    if spec.kind in ("vec2", "strlist"):
+    if spec.kind in ("vec2", "strlist", "intlist"):
         return list(value)
     return value
 
@@ -101,8 +115,16 @@ def declare_all(node: Node, specs: list[ParamSpec]) -> dict[str, Any]:
     validated values by dotted name. Raises ValueError naming the parameter."""
     values: dict[str, Any] = {}
     for spec in specs:
-        node.declare_parameter(spec.name, to_ros(spec, spec.default), descriptor(spec))
-        raw = node.get_parameter(spec.name).value
+        default = to_ros(spec, spec.default)
+        if default == [] and spec.kind == "intlist":
+            # rclpy infers no type from [] (and a file's `[]` leaves it unset): declare the
+            # type; unset reads as the empty default
+            node.declare_parameter(spec.name, Parameter.Type.INTEGER_ARRAY, descriptor(spec))
+            param = node.get_parameters_by_prefix("").get(spec.name)
+            raw = [] if param is None or param.value is None else param.value
+        else:
+            node.declare_parameter(spec.name, default, descriptor(spec))
+            raw = node.get_parameter(spec.name).value
         try:
             values[spec.name] = spec.validate(from_ros(spec, raw))
         except ValueError as exc:

@@ -33,7 +33,7 @@ from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
 from sliding_force.nodes import params, runtime
-from sliding_force.nodes.stats import Histogram, percentiles
+from sliding_force.nodes.stats import Deadlines, Histogram, percentiles
 
 EXIT_DIVERGED = 2
 # lockstep: a published sample not answered within this wall time (s), once the loop has
@@ -64,22 +64,26 @@ class PlantNode(Node):
             maxlen=self.scenario.actuation_delay + 1)
         self.started = False
         self.efforts = 0  # valid effort messages received
-        self.answered_at = 0  # value of self.efforts when the current sample was published
+        self.deadlines = Deadlines(self.values["deadline_periods"])  # realtime: on time?
         self.expect_answer = False  # the last sample reached the sensor topics
         self.replies = 0  # effort messages received, valid or rejected (lockstep matching)
         self.replied_at = 0  # value of self.replies when the current sample was published
         self.stalls = 0  # lockstep samples given up after LOCKSTEP_STALL_S
-        self.misses = 0
         self.rejected = 0
         self._last_warn = -math.inf
         self._t_sample = 0.0
         self._t_effort: float | None = None
-        self.latency = Histogram()  # s, sample publish -> first effort after it
+        self.latency = Histogram()  # s, sample publish -> the effort answering it
         self.jitter = Histogram()  # s, |time between effort arrivals - period|
         self._wall0 = 0.0
         self._wall_end: float | None = None  # when the model finished (not the shutdown)
         names = self.values["arm.joint_names"]
         self.joint_names = list(names)
+        # the sensor messages are built once; each sample writes its stamp and values
+        self._js = JointState(name=self.joint_names, position=[0.0, 0.0],
+                              velocity=[0.0, 0.0], effort=[0.0, 0.0])
+        self._w = WrenchStamped()
+        self._w.header.frame_id = runtime.SENSOR_FRAME
         q = runtime.PUB_QOS
         self.pub_js = self.create_publisher(JointState, runtime.JOINT_STATES, q)
         self.pub_wrench = self.create_publisher(WrenchStamped, runtime.WRENCH, q)
@@ -118,6 +122,11 @@ class PlantNode(Node):
         return install
 
     @property
+    def misses(self) -> int:
+        """Realtime periods whose sample was not answered in time (``deadline_periods``)."""
+        return self.deadlines.misses
+
+    @property
     def n_samples(self) -> int:
         return int(round(self.scenario.duration * self.scenario.control_rate))
 
@@ -137,8 +146,9 @@ class PlantNode(Node):
                 self._step()
             return
         now = time.perf_counter()
-        if self.started and self.expect_answer and self.efforts == self.answered_at:
-            self.latency.add(now - self._t_sample)
+        lat = self.deadlines.answered(now)
+        if lat is not None:
+            self.latency.add(lat)
         if self._t_effort is not None:
             self.jitter.add(abs(now - self._t_effort - self.scenario.period))
         self._t_effort = now
@@ -160,8 +170,7 @@ class PlantNode(Node):
         """Realtime: one wall-clock period has passed."""
         if self.values["paused"] or self.finished is not None:
             return
-        if self.expect_answer and self.efforts == self.answered_at:
-            self.misses += 1
+        if self.deadlines.tick(self.k):
             self.pub_misses.publish(UInt64(data=self.misses))
         self._step()
 
@@ -242,8 +251,9 @@ class PlantNode(Node):
             self.get_logger().warning(line)
         self.expect_answer = out is not None
         if out is not None:
-            self.answered_at, self.replied_at = self.efforts, self.replies
+            self.replied_at = self.replies
             self._t_sample = time.perf_counter()
+            self.deadlines.published(self.k, self._t_sample)
             self._publish_sensor(out)
         # the controller has its sample: the ground truth follows, if anyone listens
         if not self._gt_listeners:
@@ -262,16 +272,12 @@ class PlantNode(Node):
     def _publish_sensor(self, out: SensorOutput) -> None:
         """Joint state and wrench of sample ``out.k`` (stamped with its own model time)."""
         j = out.joint
-        stamp = runtime.stamp_of(out.k, self.scenario.control_rate)
-        js = JointState()
-        js.header.stamp = stamp
-        js.name = self.joint_names
-        js.position = [j[0], j[1]]
-        js.velocity = [j[2], j[3]]
-        js.effort = [j[4], j[5]]
-        w = WrenchStamped()
-        w.header.stamp = stamp
-        w.header.frame_id = runtime.SENSOR_FRAME
+        js, w = self._js, self._w  # reused: publish() serialises at once
+        runtime.set_stamp(js.header.stamp, out.k, self.scenario.control_rate)
+        w.header.stamp.sec, w.header.stamp.nanosec = js.header.stamp.sec, js.header.stamp.nanosec
+        js.position[0], js.position[1] = j[0], j[1]
+        js.velocity[0], js.velocity[1] = j[2], j[3]
+        js.effort[0], js.effort[1] = j[4], j[5]
         w.wrench.force.x, w.wrench.force.y = out.wrench[0], out.wrench[1]
         self.pub_js.publish(js)
         self.pub_wrench.publish(w)
@@ -287,6 +293,7 @@ class PlantNode(Node):
             "model_time_s": model, "wall_time_s": wall,
             "realtime_factor": model / wall if wall > 0 else None,
             "deadline_misses": self.misses if self.mode == "realtime" else None,
+            "deadline_periods": self.deadlines.periods if self.mode == "realtime" else None,
             "deadline_met_pct": (100.0 * (1.0 - self.misses / self.k)
                                  if self.mode == "realtime" and self.k else None),
             "rejected_commands": self.rejected, "cpu_s": time.process_time(),
@@ -303,7 +310,8 @@ class PlantNode(Node):
         if self.mode == "realtime" and self.k:
             self.get_logger().info(
                 f"{self.misses} deadline misses in {self.k} periods "
-                f"({s['deadline_met_pct']:.2f} % on time)")
+                f"({s['deadline_met_pct']:.2f} % on time within "
+                f"{self.deadlines.periods} period{'s' if self.deadlines.periods > 1 else ''})")
 
 
 def main(args: list[str] | None = None) -> int:

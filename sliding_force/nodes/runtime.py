@@ -2,15 +2,18 @@
 
 The spin loop drives the chosen executor with ``spin_once`` (``EventsExecutor.spin()`` is
 not used: across processes it delivered nothing here and kept a core busy after Ctrl-C).
-Ctrl-C and an external shutdown end it quietly.
+Ctrl-C and an external shutdown end it quietly. :func:`run_nodes` holds several nodes in one
+process on one executor (the composed layout); :func:`apply_scheduling` applies the
+``thread_priority`` / ``cpu_affinity`` parameters to the process's threads.
 """
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Sequence
 
 import rclpy
 from builtin_interfaces.msg import Time
@@ -75,6 +78,12 @@ def stamp_of(k: int, rate: float) -> Time:
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
+def set_stamp(stamp: Time, k: int, rate: float) -> None:
+    """Write :func:`stamp_of` into an existing stamp (no message allocated)."""
+    ns = round(k * 1.0e9 / rate)
+    stamp.sec, stamp.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+
+
 def sample_index(stamp: Time, rate: float) -> int:
     """Inverse of :func:`stamp_of`."""
     return round((stamp.sec + stamp.nanosec * 1.0e-9) * rate)
@@ -107,13 +116,89 @@ def make_executor(kind: str) -> rclpy.executors.Executor:
     return SingleThreadedExecutor()
 
 
+def _threads() -> list[int]:
+    """Thread ids of this process (Linux)."""
+    try:
+        return [int(t) for t in os.listdir("/proc/self/task")]
+    except OSError:
+        return [0]
+
+
+def apply_scheduling(priority: int, cpus: Sequence[int], tids: Iterable[int] | None = None,
+                     set_fifo: Callable[[int, int], None] | None = None,
+                     set_affinity: Callable[[int, set[int]], None] | None = None,
+                     n_cpus: int | None = None) -> tuple[list[str], list[str]]:
+    """SCHED_FIFO at ``priority`` (when > 0) and the CPUs ``cpus`` (when not empty) for every
+    thread of this process, as ``chrt -a -f -p`` / ``taskset -a -p`` would; threads started
+    later inherit both. Nothing raises: returns (what was applied, warnings), one line each.
+
+    ``tids``, ``set_fifo(tid, priority)``, ``set_affinity(tid, cpus)`` and ``n_cpus`` default
+    to this process's threads, ``os.sched_setscheduler``, ``os.sched_setaffinity`` and
+    ``os.cpu_count()`` (tests replace them)."""
+    tids = _threads() if tids is None else list(tids)
+    n_cpus = (os.cpu_count() or 1) if n_cpus is None else n_cpus
+    if set_fifo is None:
+        def set_fifo(tid: int, prio: int) -> None:
+            os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(prio))
+    set_affinity = os.sched_setaffinity if set_affinity is None else set_affinity
+    done: list[str] = []
+    warn: list[str] = []
+    if priority > 0:
+        err = _each(tids, lambda t: set_fifo(t, priority))
+        if err is None:
+            done.append(f"thread_priority {priority}: SCHED_FIFO on {len(tids)} threads")
+        else:
+            warn.append(f"thread_priority {priority}: SCHED_FIFO not permitted ({err}; needs "
+                        f"CAP_SYS_NICE or an rtprio limit >= {priority}); running with the "
+                        "normal scheduler")
+    if cpus:
+        missing = sorted(c for c in cpus if c >= n_cpus)
+        err = (f"this machine has CPUs 0-{n_cpus - 1}" if missing
+               else _each(tids, lambda t: set_affinity(t, set(cpus))))
+        if err is None:
+            done.append(f"cpu_affinity {list(cpus)}: {len(tids)} threads pinned")
+        else:
+            warn.append(f"cpu_affinity {list(cpus)}: not applied ({err}); running on any CPU")
+    return done, warn
+
+
+def _each(tids: list[int], fn: Callable[[int], None]) -> str | None:
+    """Apply ``fn`` to every thread; the first error's text, or None. A thread that ended
+    meanwhile is no error."""
+    for tid in tids:
+        try:
+            fn(tid)
+        except ProcessLookupError:
+            continue
+        except OSError as exc:
+            return exc.strerror or str(exc)
+    return None
+
+
+def scheduling_of(nodes: Sequence[Node]) -> tuple[int, tuple[int, ...]]:
+    """The process's (thread_priority, cpu_affinity) from its nodes' ``values``: the highest
+    priority asked for and the union of the CPUs (one node: its own settings)."""
+    prio = max((n.values.get("thread_priority", 0) for n in nodes if hasattr(n, "values")),
+               default=0)
+    cpus = sorted({c for n in nodes if hasattr(n, "values")
+                   for c in n.values.get("cpu_affinity", ())})
+    return prio, tuple(cpus)
+
+
 def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
-    """Create the node, spin it until it finishes or is interrupted; the exit code.
+    """:func:`run_nodes` with one node."""
+    return run_nodes([factory], args)
+
+
+def run_nodes(factories: Sequence[Callable[[], Node]], args: list[str] | None = None) -> int:
+    """Create the nodes, spin them on one executor until one finishes or the process is
+    interrupted; the exit code (the first non-zero ``finished``).
 
     SIGINT / SIGTERM only set a flag that the spin loop checks (every ≤ 0.1 s), so Ctrl-C
     never raises inside a callback (the EventsExecutor would print that as a traceback).
-    The node may define ``executor_kind`` (str), ``finished`` (exit code or None) and
-    ``on_shutdown()`` (prints its summary).
+    A node may define ``executor_kind`` (str, the first node's is used), ``finished`` (exit
+    code or None), ``values`` (its parameters: ``thread_priority``, ``cpu_affinity``) and
+    ``on_shutdown()`` (prints its summary; called in order).
     """
     args = sys.argv if args is None else args
     stop: list[int] = []
@@ -126,25 +211,40 @@ def run_node(factory: Callable[[], Node], args: list[str] | None = None) -> int:
     try:
         # Jazzy's init is not a context manager; our own handlers replace rclpy's
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        nodes: list[Node] = []
         try:
-            node = factory()
+            for factory in factories:
+                nodes.append(factory())
         except ValueError as exc:
             print(f"[FATAL] {exc}", file=sys.stderr, flush=True)
+            for node in nodes:
+                node.destroy_node()
             return 1
-        executor = make_executor(getattr(node, "executor_kind", "single"))
-        executor.add_node(node)
+        executor = make_executor(getattr(nodes[0], "executor_kind", "single"))
+        for node in nodes:
+            executor.add_node(node)
+        done, warn = apply_scheduling(*scheduling_of(nodes))
+        log = nodes[0].get_logger()
+        for line in done:
+            log.info(line)
+        for line in warn:
+            log.warning(line)
         try:
-            while not stop and rclpy.ok() and getattr(node, "finished", None) is None:
+            while not stop and rclpy.ok() and all(
+                    getattr(n, "finished", None) is None for n in nodes):
                 executor.spin_once(timeout_sec=0.1)
-            code = getattr(node, "finished", None) or 0
+            code = next((c for c in (getattr(n, "finished", None) for n in nodes) if c), 0)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
         finally:
-            if hasattr(node, "on_shutdown"):
-                node.on_shutdown()
-            executor.remove_node(node)
+            for node in nodes:
+                if hasattr(node, "on_shutdown"):
+                    node.on_shutdown()
+            for node in nodes:
+                executor.remove_node(node)
             executor.shutdown(timeout_sec=0.5)
-            node.destroy_node()
+            for node in nodes:
+                node.destroy_node()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -4,12 +4,14 @@
 values in s), the exact count and maximum: memory is constant however long the run, and
 p50 / p99 are within 0.5 % of the exact nearest-rank value (the bin's geometric centre,
 clamped to the exact max). :func:`percentiles` gives the summary dict from a histogram or,
-as before, from a list of samples.
+as before, from a list of samples. :class:`Deadlines` tells which samples got their effort in
+time.
 """
 
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Iterable, Sequence
 
 LO = 1.0e-9  # s: smaller values (including 0) go to the first bin, reported as 0
@@ -89,3 +91,44 @@ def percentiles(samples: Histogram | Sequence[float], scale: float = 1.0
         return s[min(n - 1, max(0, int(round(p / 100.0 * n + 0.5)) - 1))] * scale
 
     return {"p50": rank(50.0), "p99": rank(99.0), "max": s[-1] * scale, "n": n}
+
+
+class Deadlines:
+    """Realtime deadline accounting of the plant: sample k is on time if an effort answering
+    it arrives before tick k + ``periods`` (tick j integrates [t_{j-1}, t_j]).
+
+    An effort does not say which sample it answers; the controller answers in order, at most
+    once each, so an arriving effort answers the oldest pending sample. A sample still pending
+    at its deadline is a miss and leaves the queue (a lost answer does not shift later ones).
+    With ``periods`` = 1 this is "an effort arrived within the period of the sample".
+    """
+
+    __slots__ = ("periods", "misses", "_pending")
+
+    def __init__(self, periods: int = 1) -> None:
+        if periods < 1:
+            raise ValueError(f"deadline periods must be >= 1, got {periods}")
+        self.periods = periods
+        self.misses = 0
+        self._pending: deque[tuple[int, float]] = deque(maxlen=periods + 1)
+
+    def published(self, k: int, t: float) -> None:
+        """Sample ``k`` went out at wall time ``t`` (s) and expects an answer."""
+        self._pending.append((k, t))
+
+    def answered(self, t: float) -> float | None:
+        """An effort arrived at ``t`` (s): the latency of the sample it answers (s), or None
+        if no sample was pending (a late answer of a sample already missed)."""
+        if not self._pending:
+            return None
+        return t - self._pending.popleft()[1]
+
+    def tick(self, k: int) -> int:
+        """The tick that integrates [t_k, t_k+1] is due: samples j <= k + 1 - periods still
+        pending are missed; returns how many."""
+        n = 0
+        while self._pending and self._pending[0][0] <= k + 1 - self.periods:
+            self._pending.popleft()
+            n += 1
+        self.misses += n
+        return n

@@ -1,0 +1,124 @@
+"""Realtime options: deadline accounting over one or two periods, the scheduling parameters
+(validation, what is applied, the warning when SCHED_FIFO is not permitted)."""
+
+from __future__ import annotations
+
+import ctypes
+import resource
+import subprocess
+import sys
+
+import pytest
+
+from ros_helpers import EXAMPLE1, next_domain, ros_env, wait_for_line
+from sliding_force.core.scenario import load_scenario
+from sliding_force.nodes.export import params_yaml
+from sliding_force.nodes.params import NODE_BY_NAME
+from sliding_force.nodes.runtime import apply_scheduling, scheduling_of
+from sliding_force.nodes.stats import Deadlines
+
+
+def test_one_period_deadline_counts_samples_without_an_answer_in_their_period():
+    d = Deadlines(1)
+    d.published(0, 0.0)
+    assert d.answered(0.0004) == pytest.approx(0.0004)
+    assert d.tick(0) == 0  # tick 1: sample 0 was answered
+    d.published(1, 0.001)
+    assert d.tick(1) == 1  # tick 2: no answer for sample 1
+    d.published(2, 0.002)
+    # the late answer of sample 1 arrives now: it is taken as sample 2's (as before)
+    assert d.answered(0.0021) == pytest.approx(0.0001)
+    assert d.tick(2) == 0 and d.misses == 1
+
+
+def test_two_period_deadline_accepts_an_answer_within_the_next_period():
+    d = Deadlines(2)
+    for k in range(4):  # every answer arrives 1.5 periods after its sample
+        d.published(k, k * 1e-3)
+        if k:
+            assert d.answered(k * 1e-3 + 0.5e-3) == pytest.approx(1.5e-3)
+        assert d.tick(k) == 0
+    assert d.misses == 0
+    d.published(4, 4e-3)
+    assert d.tick(4) == 1  # sample 3 had no answer before tick 5
+    d.published(5, 5e-3)
+    assert d.answered(5.2e-3) == pytest.approx(1.2e-3)  # sample 4's: no shift after the miss
+    assert d.tick(5) == 0 and d.misses == 1
+    with pytest.raises(ValueError):
+        Deadlines(0)
+
+
+def test_scheduling_parameters_are_validated():
+    prio, cpus = NODE_BY_NAME["thread_priority"], NODE_BY_NAME["cpu_affinity"]
+    assert prio.validate(50) == 50 and prio.default == 0
+    for bad in (-1, 100, 1.5, True):
+        with pytest.raises(ValueError):
+            prio.validate(bad)
+    assert cpus.validate([1, 0]) == (1, 0) and cpus.validate([]) == ()
+    for bad in ([-1], [0, 0], [0.5], [True], "0,1"):
+        with pytest.raises(ValueError):
+            cpus.validate(bad)
+    assert NODE_BY_NAME["deadline_periods"].validate(2) == 2
+    with pytest.raises(ValueError):
+        NODE_BY_NAME["deadline_periods"].validate(0)
+
+
+def test_apply_scheduling_sets_every_thread_or_warns_once():
+    calls = []
+    done, warn = apply_scheduling(50, (1,), tids=[10, 11],
+                                  set_fifo=lambda t, p: calls.append(("fifo", t, p)),
+                                  set_affinity=lambda t, c: calls.append(("cpu", t, c)),
+                                  n_cpus=2)
+    assert calls == [("fifo", 10, 50), ("fifo", 11, 50), ("cpu", 10, {1}), ("cpu", 11, {1})]
+    assert len(done) == 2 and warn == []
+
+    def refuse(tid: int, prio: int) -> None:
+        raise PermissionError(1, "Operation not permitted")
+
+    done, warn = apply_scheduling(50, (3,), tids=[10, 11], set_fifo=refuse, n_cpus=2)
+    assert done == [] and len(warn) == 2
+    assert warn[0].startswith("thread_priority 50: SCHED_FIFO not permitted (Operation not "
+                              "permitted;")
+    assert warn[1] == ("cpu_affinity [3]: not applied (this machine has CPUs 0-1); running "
+                       "on any CPU")
+    assert apply_scheduling(0, (), tids=[10], set_fifo=refuse) == ([], [])  # off: untouched
+
+    def gone(tid: int, prio: int) -> None:
+        raise ProcessLookupError(3, "No such process")
+
+    assert apply_scheduling(5, (), tids=[10], set_fifo=gone)[1] == []  # a thread that ended
+
+
+def test_composed_process_takes_the_highest_priority_and_all_cpus():
+    class N:
+        def __init__(self, **values):
+            self.values = values
+
+    assert scheduling_of([N(thread_priority=10, cpu_affinity=(1,)),
+                          N(thread_priority=40, cpu_affinity=(0, 1))]) == (40, (0, 1))
+    assert scheduling_of([N(thread_priority=0, cpu_affinity=())]) == (0, ())
+
+
+def _unprivileged() -> None:
+    """In the child: no real-time priority allowed (rtprio limit 0; as root, also drop
+    CAP_SYS_NICE from the bounding set, so the exec'd node lacks it)."""
+    resource.setrlimit(resource.RLIMIT_RTPRIO, (0, 0))
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(24, 23, 0, 0, 0)  # PR_CAPBSET_DROP, CAP_SYS_NICE
+
+
+def test_a_priority_that_is_not_permitted_is_one_warning_and_the_node_runs_on(tmp_path):
+    f = tmp_path / "p.yaml"
+    f.write_text(params_yaml(load_scenario(EXAMPLE1), node_values={"thread_priority": 50}))
+    proc = subprocess.Popen([sys.executable, "-m", "sliding_force.nodes.plant_node",
+                             "--ros-args", "--params-file", str(f)],
+                            env=ros_env(next_domain()), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, preexec_fn=_unprivileged)
+    try:
+        lines = wait_for_line(proc.stdout, "thread_priority", 30)
+        assert "[WARN]" in lines[-1] and "[plant_sim]" in lines[-1], lines[-1]
+        assert "thread_priority 50: SCHED_FIFO not permitted" in lines[-1]
+        assert proc.poll() is None  # still waiting for its controller
+    finally:
+        proc.kill()
+        proc.wait()
