@@ -117,19 +117,27 @@ def declare_all(node: Node, specs: list[ParamSpec]) -> dict[str, Any]:
     for spec in specs:
         default = to_ros(spec, spec.default)
         if default == [] and spec.kind == "intlist":
-            # rclpy infers no type from [] (and a file's `[]` leaves it unset): declare the
-            # type; unset reads as the empty default
-            node.declare_parameter(spec.name, Parameter.Type.INTEGER_ARRAY, descriptor(spec))
-            param = node.get_parameters_by_prefix("").get(spec.name)
-            raw = [] if param is None or param.value is None else param.value
+            _declare_empty_intlist(node, spec)
         else:
             node.declare_parameter(spec.name, default, descriptor(spec))
-            raw = node.get_parameter(spec.name).value
+        raw = node.get_parameter(spec.name).value
         try:
             values[spec.name] = spec.validate(from_ros(spec, raw))
         except ValueError as exc:
             raise ValueError(f"parameter {spec.name}: {exc}") from None
     return values
+
+
+def _declare_empty_intlist(node: Node, spec: ParamSpec) -> None:
+    """An integer list defaulting to []: rclpy infers no type from [] and a file's ``[]``
+    leaves the parameter unset, which ``ros2 param get/dump`` cannot show. Declared typed,
+    then set to [] when unset; the descriptor is writable for that one set, and
+    :func:`on_set_callback` refuses later sets of a read-only spec."""
+    d = descriptor(spec)
+    d.read_only = False
+    node.declare_parameter(spec.name, Parameter.Type.INTEGER_ARRAY, d)
+    if node.get_parameters_by_prefix("")[spec.name].type_ == Parameter.Type.NOT_SET:
+        node.set_parameters([Parameter(spec.name, Parameter.Type.INTEGER_ARRAY, [])])
 
 
 Builder = Callable[[dict[str, Any], set[str]], Callable[[], None]]
@@ -154,6 +162,9 @@ def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
             spec = by_name.get(p.name)
             if spec is None:  # e.g. use_sim_time: rclpy handles it
                 continue
+            if spec.read_only:  # rclpy refuses these itself, except an empty intlist's
+                return SetParametersResult(
+                    successful=False, reason=f"Trying to set a read-only parameter: {p.name}.")
             try:
                 new[p.name] = spec.validate(from_ros(spec, p.value))
             except (ValueError, TypeError) as exc:
