@@ -174,8 +174,8 @@ def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
     ps = plant.summaries.get(PLANT) or {}
     res = SimResult(scenario, data, div is not None, div[0] if div else None,
                     div[1] if div else "", float(ps.get("wall_time_s") or 0.0))
-    keys = ("mode", "executor", "deadline_misses", "deadline_met_pct", "latency_us",
-            "effort_period_jitter_us", "realtime_factor", "rejected_commands")
+    keys = ("mode", "executor", "deadline_misses", "deadline_periods", "deadline_met_pct",
+            "latency_us", "effort_period_jitter_us", "realtime_factor", "rejected_commands")
     layout = "composed" if nodes[CONTROLLER] is plant else "processes"
     res.extra["ros"] = {k: ps.get(k) for k in keys} | {"incomplete_samples": missing,
                                                         "received": received or {},
