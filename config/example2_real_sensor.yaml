@@ -51,6 +51,9 @@ plant_sim:
       stiffness_step_factor: 10.0
     mode: realtime
     executor: events
+    thread_priority: 0
+    cpu_affinity: []
+    deadline_periods: 1
     paused: false
 sliding_force_controller:
   ros__parameters:
@@ -136,4 +139,6 @@ sliding_force_controller:
       max_joint_speed: 100.0
     mode: realtime
     executor: events
+    thread_priority: 0
+    cpu_affinity: []
     reference_timeout_periods: 100
