@@ -3,7 +3,7 @@ one process on one executor (``sliding_force_composed``); nothing else subscribe
 
     python bench/ros_loop.py [--duration 60] [--lockstep-duration 10]
         [--layout both|processes|composed] [--executor events|single|both]
-        [--deadline-periods 1] [--thread-priority 0] [--cpu-affinity 0,1]
+        [--deadline-periods 1] [--thread-priority 0] [--cpu-affinity 0,1 | 0/1]
 
 Realtime (wall-clock 1 kHz): efforts on time under the loop's declared timing (the plant's
 ``deadline_periods``: sample k answered before tick k + 1, or k + 2 with a declared
@@ -11,12 +11,14 @@ one-period actuation delay), effort period jitter |Δt − T| p50/p99/max, senso
 latency p50/p99 (plant: sample published → the effort answering it), CPU % per process,
 controller compute p50/p99 (law + effort publish). Lockstep: control periods per second and
 the realtime factor. ``--thread-priority`` / ``--cpu-affinity`` set the nodes' scheduling
-parameters. The last lines are ``<layout>.<measure>=<value>`` of the first executor.
+parameters (``0/1``: plant on CPU 0, controller on CPU 1). The last lines are
+``<layout>.<measure>=<value>`` of the first executor.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import sys
@@ -24,26 +26,34 @@ import tempfile
 import time
 from pathlib import Path
 
+import yaml
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from sliding_force.cli.launcher import NodeProcess  # noqa: E402
 from sliding_force.core.scenario import build_scenario, load_scenario  # noqa: E402
 from sliding_force.core.schema import CONTROLLER, PLANT  # noqa: E402
-from sliding_force.nodes.export import params_yaml  # noqa: E402
+from sliding_force.nodes.export import params_document  # noqa: E402
+from sliding_force.nodes.params import NODE_BY_NAME  # noqa: E402
 
 SCENARIO = ROOT / "config" / "scenarios" / "example1.yaml"
 NAN = float("nan")
 
 
 def run_once(mode: str, executor: str, duration: float, layout: str = "processes",
-             node_values: dict | None = None) -> dict:
+             node_values: dict | None = None, per_node: dict | None = None) -> dict:
+    """One run; ``per_node`` = {node: {parameter: value}} overrides ``node_values``."""
     sc = load_scenario(SCENARIO)
     sc = build_scenario(dict(sc.values, **{"simulation.duration": duration}), sc.name)
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "p.yaml"
-        f.write_text(params_yaml(sc, node_values={"mode": mode, "executor": executor,
-                                                  **(node_values or {})}))
+        doc = params_document(sc.values, {"mode": mode, "executor": executor,
+                                          **(node_values or {})})
+        doc = json.loads(json.dumps(doc))  # no shared objects: rcl refuses YAML aliases
+        for node, values in (per_node or {}).items():
+            doc[node]["ros__parameters"].update(values)
+        f.write_text(yaml.safe_dump(doc, sort_keys=False))
         args = ["--params-file", str(f)]
         if layout == "composed":
             plant = ctrl = NodeProcess("sliding_force_composed", args)
@@ -120,9 +130,18 @@ def main() -> int:
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     layouts = ("processes", "composed") if a.layout == "both" else (a.layout,)
     executors = ("events", "single") if a.executor == "both" else (a.executor,)
-    cpus = [int(c) for c in a.cpu_affinity.split(",") if c.strip()]
+    per_node = None
+    if "/" in a.cpu_affinity:  # plant/controller
+        pc, cc = ([int(c) for c in part.split(",") if c.strip()]
+                  for part in a.cpu_affinity.split("/", 1))
+        for c in (pc, cc):
+            NODE_BY_NAME["cpu_affinity"].validate(c)
+        cpus: list[int] | str = a.cpu_affinity
+        per_node = {PLANT: {"cpu_affinity": pc}, CONTROLLER: {"cpu_affinity": cc}}
+    else:
+        cpus = [int(c) for c in a.cpu_affinity.split(",") if c.strip()]
     nv = {"deadline_periods": a.deadline_periods, "thread_priority": a.thread_priority,
-          "cpu_affinity": cpus}
+          "cpu_affinity": cpus if per_node is None else []}
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"load {os.getloadavg()[0]:.2f}, Python {platform.python_version()}, "
           f"RMW {os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp (default)')}; "
@@ -130,11 +149,11 @@ def main() -> int:
     results = {}
     for layout in layouts:
         for executor in executors:
-            r = run_once("realtime", executor, a.duration, layout, nv)
+            r = run_once("realtime", executor, a.duration, layout, nv, per_node)
             print(realtime_line(r, a.duration), flush=True)
             results[(layout, "realtime", executor)] = r
         for executor in executors:
-            r = run_once("lockstep", executor, a.lockstep_duration, layout, nv)
+            r = run_once("lockstep", executor, a.lockstep_duration, layout, nv, per_node)
             print(lockstep_line(r, a.lockstep_duration), flush=True)
             results[(layout, "lockstep", executor)] = r
     for layout in layouts:

@@ -170,7 +170,8 @@ class PlantNode(Node):
         """Realtime: one wall-clock period has passed."""
         if self.values["paused"] or self.finished is not None:
             return
-        if self.deadlines.tick(self.k):
+        # the last sample (k = n_samples) is never integrated: its answer is not due
+        if self.k < self.n_samples and self.deadlines.tick(self.k):
             self.pub_misses.publish(UInt64(data=self.misses))
         self._step()
 
