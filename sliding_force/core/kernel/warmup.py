@@ -1,0 +1,38 @@
+"""Compile the kernel into numba's cache once, at install time (`make setup` runs it), so
+that no command, node or test process pays for the compilation (docs/benchmarks.md,
+"Start-up"). Every entry point the library calls from Python runs once on a tiny input.
+
+    python -m sliding_force.core.kernel.warmup
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from ..faults import FaultInjector, FaultParams
+from ..law import Sample
+from ..scenario import load_scenario
+from ..simulation import build_loop, check_bounds, simulate
+
+SCENARIOS = Path(__file__).resolve().parents[3] / "config" / "scenarios"
+
+
+def main() -> None:
+    t0 = time.perf_counter()
+    sc = load_scenario(SCENARIOS / "example1_real_sensor.yaml")
+    simulate(sc, duration=0.002)                       # the whole loop
+    plant, ctrl = build_loop(sc)                        # what the nodes call per sample
+    x = plant.initial_state()
+    F = plant.contact_force(x)
+    check_bounds(x, F, sc, plant)
+    Fm = plant.sensor.measure(F, 0)
+    FaultInjector(FaultParams(), sc.control_rate, 1).apply(0, (*x[:4], 0.0, 0.0), Fm)
+    ctrl.update(0.0, Sample(x[:2], x[2:4], Fm), sc.reference(ctrl.lead_time))
+    plant.advance(x, (0.0, 0.0), sc.period, sc.integration_step)
+    plant.stiffness_matrix(x)
+    print(f"kernel compiled and cached in {time.perf_counter() - t0:.1f} s")
+
+
+if __name__ == "__main__":
+    main()
