@@ -122,3 +122,19 @@ def test_a_priority_that_is_not_permitted_is_one_warning_and_the_node_runs_on(tm
     finally:
         proc.kill()
         proc.wait()
+
+
+def test_each_answer_knows_its_sample_even_after_a_miss():
+    """The plant applies, under a declared actuation delay d, the newest answer to a sample
+    <= k - d: an answer is matched to the oldest pending sample, a late one to the sample it
+    missed."""
+    d = Deadlines(1)
+    d.published(0, 0.0)
+    assert d.tick(0) == 1            # sample 0 not answered by tick 1
+    assert d.answered(1.5e-3) is None and d.answer_k == 0   # its late answer
+    d.published(1, 1.0e-3)
+    d.published(2, 2.0e-3)
+    d.answered(2.1e-3)
+    assert d.answer_k == 1
+    d.answered(2.5e-3)
+    assert d.answer_k == 2

@@ -60,8 +60,7 @@ class PlantNode(Node):
         self.k = 0
         self.tau = (0.0, 0.0)  # the last valid effort command (N·m)
         self.applied = (0.0, 0.0)  # the effort acting over the last period
-        self._pending: deque[tuple[float, float]] = deque(
-            maxlen=self.scenario.actuation_delay + 1)
+        self._answers: deque[tuple[int, tuple[float, float]]] = deque()  # (sample, effort)
         self.started = False
         self.efforts = 0  # valid effort messages received
         self.deadlines = Deadlines(self.values["deadline_periods"])  # realtime: on time?
@@ -153,6 +152,7 @@ class PlantNode(Node):
             self.jitter.add(abs(now - self._t_effort - self.scenario.period))
         self._t_effort = now
         self.tau = (float(data[0]), float(data[1]))
+        self._answers.append((self.deadlines.answer_k, self.tau))
         self.efforts += 1
         if self.mode == "realtime" and self.started and self.tick_timer is None:
             self._start_ticks()  # the first answer arrived: periods start (no cold-start miss)
@@ -218,9 +218,11 @@ class PlantNode(Node):
                 self.finished, self._wall_end = 0, time.perf_counter()
                 return
             sc = self.scenario
-            self._pending.append(self.tau)  # declared actuation delay: applied d periods later
-            self.applied = (self._pending[0] if len(self._pending) == self._pending.maxlen
-                            else (0.0, 0.0))
+            # over [t_k, t_k+1] acts the newest answer to a sample <= k - d (d: the declared
+            # actuation delay; 0: the answer to sample k, or the held one if it is late)
+            due = self.k - sc.actuation_delay
+            while self._answers and self._answers[0][0] <= due:
+                self.applied = self._answers.popleft()[1]
             self.x = self.plant.advance(self.x, self.applied, sc.period,
                                         min(sc.integration_step, sc.period),
                                         self.faults.stiffness_factor(self.k))

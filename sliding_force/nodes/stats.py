@@ -103,7 +103,7 @@ class Deadlines:
     With ``periods`` = 1 this is "an effort arrived within the period of the sample".
     """
 
-    __slots__ = ("periods", "misses", "_pending")
+    __slots__ = ("periods", "misses", "_pending", "answer_k", "_last_missed")
 
     def __init__(self, periods: int = 1) -> None:
         if periods < 1:
@@ -111,6 +111,8 @@ class Deadlines:
         self.periods = periods
         self.misses = 0
         self._pending: deque[tuple[int, float]] = deque(maxlen=periods + 1)
+        self.answer_k = -1  # the sample the last answer belongs to (declared actuation delay)
+        self._last_missed = -1
 
     def published(self, k: int, t: float) -> None:
         """Sample ``k`` went out at wall time ``t`` (s) and expects an answer."""
@@ -120,15 +122,18 @@ class Deadlines:
         """An effort arrived at ``t`` (s): the latency of the sample it answers (s), or None
         if no sample was pending (a late answer of a sample already missed)."""
         if not self._pending:
+            self.answer_k = max(self.answer_k, self._last_missed)
             return None
-        return t - self._pending.popleft()[1]
+        k, t0 = self._pending.popleft()
+        self.answer_k = k
+        return t - t0
 
     def tick(self, k: int) -> int:
         """The tick that integrates [t_k, t_k+1] is due: samples j <= k + 1 - periods still
         pending are missed; returns how many."""
         n = 0
         while self._pending and self._pending[0][0] <= k + 1 - self.periods:
-            self._pending.popleft()
+            self._last_missed = self._pending.popleft()[0]
             n += 1
         self.misses += n
         return n
