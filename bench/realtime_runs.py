@@ -1,0 +1,71 @@
+"""Realtime runs in a row: does the loop hold on this box's clock? (issue 11; docs/benchmarks.md,
+"Realtime runs in a row").
+
+    ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=93 .venv/bin/python \\
+        bench/realtime_runs.py config/scenarios/example1_real_sensor.yaml \\
+        [--runs 10] [--duration 60] [--composed] [--busy-core]
+
+Each run is ``sliding-force run --mode realtime --json`` as a whole process; ``--busy-core``
+keeps one core busy with another process (a Python spin loop) for the whole batch. Prints one
+line per run (finished or diverged, worse-axis steady-state error, periods on time) and the
+summary; the last lines are ``finished=<n>/<runs>`` and ``max_sse_pct=<number>``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+SPIN = "while True: pass"
+
+
+def one_run(scenario: str, duration: float, composed: bool) -> dict:
+    cmd = [sys.executable, "-m", "sliding_force.cli.main", "run", "--scenario", scenario,
+           "--mode", "realtime", "--duration", str(duration), "--json"]
+    if composed:
+        cmd.append("--composed")
+    r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT,
+                       timeout=duration * 10 + 120)
+    try:
+        out = json.loads(r.stdout)
+    except json.JSONDecodeError:
+        return {"exit": r.returncode, "error": (r.stderr.strip().splitlines() or ["?"])[-1]}
+    sse = [a["steady_state_error_pct"] for a in out["axes"]]
+    ros = out.get("ros", {})
+    return {"exit": r.returncode, "diverged": out["diverged"],
+            "sse": None if None in sse else max(sse), "on_time": ros.get("deadline_met_pct"),
+            "p99_us": (ros.get("latency_us") or {}).get("p99")}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scenario")
+    ap.add_argument("--runs", type=int, default=10)
+    ap.add_argument("--duration", type=float, default=60.0)
+    ap.add_argument("--composed", action="store_true", help="both nodes in one process")
+    ap.add_argument("--busy-core", action="store_true", help="keep one core busy meanwhile")
+    args = ap.parse_args()
+    spin = subprocess.Popen([sys.executable, "-c", SPIN]) if args.busy_core else None
+    results = []
+    try:
+        for i in range(args.runs):
+            res = one_run(args.scenario, args.duration, args.composed)
+            results.append(res)
+            print(f"run {i + 1}: {json.dumps(res)}", flush=True)
+    finally:
+        if spin:
+            spin.kill()
+    done = [r for r in results if "diverged" in r and not r["diverged"]]
+    sse = [r["sse"] for r in done if r["sse"] is not None]
+    print(f"layout={'composed' if args.composed else 'two processes'} "
+          f"busy_core={args.busy_core} duration_s={args.duration:g}")
+    print(f"finished={len(done)}/{len(results)}")
+    print(f"max_sse_pct={max(sse) if sse else float('nan'):.4f}")
+
+
+if __name__ == "__main__":
+    main()
