@@ -38,8 +38,8 @@ from .metadata import (
     write_metadata,
 )
 from .msgdefs import UnknownMessageTypeError, schema_for, type_description_hash
-from .reader import _file_info, _has_footer, _open, _scan_records, _ScanState
-from .writer import PROFILE, _library
+from .scan import ScanState, file_info, has_footer, open_mcap, scan_records
+from .writer import PROFILE, library_id
 
 __all__ = ["REPAIRED_KEY", "repair_bag"]
 
@@ -175,7 +175,7 @@ class _Rewritten:
 
 def _rewrite(path: Path, known_topics: dict[str, TopicStats], stats: FileStats) -> _Rewritten:
     """Copy the complete records of the damaged file ``path`` into a new file, swap it in."""
-    state = _ScanState(path)
+    state = ScanState(path)
     tmp = path.with_name(path.name + ".repair.tmp")
     tmp.unlink(missing_ok=True)
     with open(tmp, "xb") as out:
@@ -188,14 +188,14 @@ def _rewrite(path: Path, known_topics: dict[str, TopicStats], stats: FileStats) 
             header = state.header
             writer.start(
                 profile=header.profile if header else PROFILE,
-                library=header.library if header and header.library else _library(),
+                library=header.library if header and header.library else library_id(),
             )
             c = _Copier(writer, stats)
             for record in early:
                 c.copy(record)
             return c
 
-        for record in _scan_records(state):
+        for record in scan_records(state):
             if copier is None:
                 # records before the first chunk: hold them until its compression is known
                 if state.compression is None and not isinstance(record, Message):
@@ -258,7 +258,7 @@ def _fsync_dir(folder: Path) -> None:
 
 
 def _intact_topics(path: Path, stats: FileStats) -> list[TopicStats]:
-    info = _file_info(path)
+    info = file_info(path)
     stats.message_count = info["message_count"]
     stats.start_ns, stats.end_ns = info["start_time_ns"], info["end_time_ns"]
     return [
@@ -299,9 +299,9 @@ def repair_bag(path: str | Path) -> dict[str, Any]:
     known_topics = _previous_topics(previous)
     intact: dict[Path, bool] = {}
     for file in files:
-        f, size = _open(file)
+        f, size = open_mcap(file)
         with f:
-            intact[file] = _has_footer(f, size)
+            intact[file] = has_footer(f, size)
     file_stats: list[FileStats] = []
     merged: dict[str, TopicStats] = {}
     entries = []

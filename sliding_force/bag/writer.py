@@ -49,7 +49,8 @@ _COMPRESSION = {
 PROFILE = "ros2"
 
 
-def _library() -> str:
+def library_id() -> str:
+    """The MCAP header's library string: this package's and mcap-python's versions."""
     try:
         from importlib.metadata import version
 
@@ -144,7 +145,7 @@ class BagWriter:
             use_statistics=True,
             use_summary_offsets=True,
         )
-        self._mcap.start(profile=PROFILE, library=_library())
+        self._mcap.start(profile=PROFILE, library=library_id())
         self._topics: dict[str, _Topic] = {}
         self._schemas: dict[str, int] = {}
         self._file_stats = FileStats(path=self.mcap_path.name)

@@ -1,7 +1,7 @@
 """`sliding-force`: the project's command line (what `ros2 run/param/bag` would do).
 
 Each subcommand lives in its own module exposing ``add_parser(subparsers)`` and
-``main(args) -> int``; a module that is missing is simply not offered. Exit codes are those
+``main(args) -> int``. Exit codes are those
 of :mod:`sliding_force.cli.exits`; a bad flag, an expected error (bad scenario, sweep spec,
 bag, refused output) and an unexpected exception each end in one line on stderr (the last
 with a pointer to ``--debug``, which shows its traceback).
@@ -40,12 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "unexpected error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"sliding_force.cli.{name}_cmd")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"sliding_force.cli.{name}_cmd":
-                continue
-            raise
+        module = importlib.import_module(f"sliding_force.cli.{name}_cmd")
         p = module.add_parser(sub)
         p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                        help="show the traceback of an unexpected error")
