@@ -127,6 +127,26 @@ def test_gain_change_keeps_state_and_applies_next_sample(controller_node):
     assert [s for s in sent[:500]] == [tuple(r[13:15]) for r in rows[:500]]
 
 
+def test_restart_only_parameters_are_refused_live_and_described(controller_node):
+    """The schema's restart_only specs (initial estimator/filter state): the descriptor says
+    so, a live set is refused with the reason and the value is unchanged."""
+    from sliding_force.nodes.params import to_ros
+
+    node = controller_node
+    names = [s.name for s in node.specs if s.restart_only]
+    assert set(names) == {"controller.K_e_hat", "controller.D_k",
+                          "controller.force_rate_cutoff_hz"}
+    for spec in (s for s in node.specs if s.restart_only):
+        before = node.get_parameter(spec.name).value
+        new = [2 * v + 1 for v in to_ros(spec, spec.default)] if spec.kind == "mat2" else 5.0
+        res = node.set_parameters([Parameter(spec.name, value=new)])
+        assert not res[0].successful and "restart the node" in res[0].reason, res[0].reason
+        assert np.array_equal(np.asarray(node.get_parameter(spec.name).value),
+                              np.asarray(before))
+        desc = node.describe_parameters([spec.name])[0]
+        assert "restart-only" in desc.description and not desc.read_only
+
+
 def test_reference_override_lasts_its_timeout(controller_node):
     node = controller_node
     fd: list[tuple[float, float]] = []

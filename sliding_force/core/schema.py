@@ -1,4 +1,5 @@
-"""Every scenario value, declared once: type, unit, default, range, description, read-only.
+"""Every scenario value, declared once: type, unit, default, range, description, read-only
+(refused live by ROS) or restart-only (an initial state: refused live by the node).
 
 The scenario loader validates YAML against these specs, the ROS nodes declare their
 parameters from them, and ``docs/parameters.md`` is generated from them, so the three can
@@ -30,6 +31,9 @@ class ParamSpec:
     choices: tuple[str, ...] | None = None
     read_only: bool = False
     nodes: tuple[str, ...] = BOTH
+    # initial value of a running state (estimator, filter): set at start, a live set is
+    # refused with the reason (restart the node)
+    restart_only: bool = False
     exclusive_min: bool = False
 
     @property
@@ -171,11 +175,11 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("controller.delta", "float", 1.0e-3, "N/s", "δ in s/(‖s‖ + δ) (eq. 7)",
        nodes=(CONTROLLER,), **POS),
     _p("controller.K_e_hat", "mat2", (1.0e4, 0.0, 0.0, 1.0e4), "N/m",
-       "K̂_e, initial stiffness estimate (eq. 5)", nodes=(CONTROLLER,)),
+       "K̂_e, initial stiffness estimate (eq. 5)", nodes=(CONTROLLER,), restart_only=True),
     _p("controller.C_e_hat", "mat2", (0.0, 0.0, 0.0, 0.0), "N·s/m", "Ĉ_e, damping estimate",
        nodes=(CONTROLLER,)),
     _p("controller.D_k", "mat2", (3.0, 0.0, 0.0, 3.0), "", "D_k, initial stiffness uncertainty "
-       "bound (eq. 2)", nodes=(CONTROLLER,), **NONNEG),
+       "bound (eq. 2)", nodes=(CONTROLLER,), restart_only=True, **NONNEG),
     _p("controller.D_c", "mat2", (0.0, 0.0, 0.0, 0.0), "", "D_c, damping uncertainty bound",
        nodes=(CONTROLLER,), **NONNEG),
     _p("controller.H_e", "mat2", (1.0, 0.0, 0.0, 1.0), "kg", "known tool/environment inertia",
@@ -191,7 +195,7 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("controller.epsilon", "float", 1.0e-9, "(m/s)²", "ε added to eq. 18's denominator",
        nodes=(CONTROLLER,), **NONNEG),
     _p("controller.force_rate_cutoff_hz", "float", 0.0, "Hz", "low-pass on the Ḟ_s backward "
-       "difference (0: none)", nodes=(CONTROLLER,), **NONNEG),
+       "difference (0: none)", nodes=(CONTROLLER,), restart_only=True, **NONNEG),
     _p("controller.phi_rate", "float", 0.0, "1/s", "> 0: boundary layer φ_i = max(phi_i, "
        "K_s,ii p_i / phi_rate), so the robust term's slope stays below phi_rate (0: off)",
        nodes=(CONTROLLER,), **NONNEG),

@@ -37,10 +37,7 @@ from sliding_force.core.schema import CONTROLLER
 from sliding_force.nodes import params, runtime
 from sliding_force.nodes.stats import Histogram, percentiles
 
-# Initial values of the estimator state and the derivative filter: fixed at start
-# (SlidingForceController.set_params keeps the running state), so a live set is refused.
 LOCKSTEP_WATCHDOG_S = 3.0  # s of wall time without samples before a lockstep controller goes safe
-RESTART_ONLY = ("controller.K_e_hat", "controller.D_k", "controller.force_rate_cutoff_hz")
 
 
 class ControllerNode(Node):
@@ -112,7 +109,8 @@ class ControllerNode(Node):
                                      CONTROLLER)
 
     def _rebuild(self, new: dict[str, Any], changed: set[str]):
-        fixed = [n for n in RESTART_ONLY if n in changed]
+        # initial estimator/filter state (schema restart_only): set_params keeps the running one
+        fixed = [s.name for s in self.specs if s.restart_only and s.name in changed]
         if fixed:
             raise ValueError(f"{', '.join(fixed)}: initial state of the estimator/filter, "
                              "fixed at start; restart the node to change it")

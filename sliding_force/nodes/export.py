@@ -88,7 +88,9 @@ def parameters_markdown() -> str:
         "",
         "Dotted names are nested YAML under `ros__parameters` (e.g. `controller.Lambda` is "
         "`controller: {Lambda: [...]}`). Types: 2x2 matrices are row-major double arrays of "
-        "4. Read-only parameters can only be set at start (`--params-file`, `-p`). "
+        "4. Read-only parameters can only be set at start (`--params-file`, `-p`); "
+        "`restart` marks an initial state (estimator, filter): set at start, a live set is "
+        "refused with the reason (restart the node). "
         "Nodes: P = `plant_sim`, C = `sliding_force_controller`.",
         "",
         "| name | type | unit | default | range | read-only | node | description |",
@@ -107,5 +109,6 @@ def parameters_markdown() -> str:
         desc = spec.description.replace("|", "\\|")
         lines.append(f"| `{spec.name}` | {TYPE_NAME[spec.kind]} | {spec.unit} | {default} | "
                      f"{spec.range_text().replace('|', '/')} | "
-                     f"{'yes' if spec.read_only else ''} | {nodes} | {desc} |")
+                     f"{'yes' if spec.read_only else 'restart' if spec.restart_only else ''} | "
+                     f"{nodes} | {desc} |")
     return "\n".join(lines) + "\n"

@@ -92,10 +92,11 @@ def from_ros(spec: ParamSpec, value: Any) -> Any:
 
 
 def descriptor(spec: ParamSpec) -> ParameterDescriptor:
-    """Description with unit, type, range (scalars) and read-only flag."""
+    """Description with unit, type, range (scalars), read-only and restart-only flags."""
     unit = f" [{spec.unit}]" if spec.unit else ""
+    restart = " (restart-only: set at start, refused live)" if spec.restart_only else ""
     d = ParameterDescriptor(name=spec.name, type=ROS_TYPE[spec.kind], read_only=spec.read_only,
-                            description=f"{spec.description}{unit}")
+                            description=f"{spec.description}{unit}{restart}")
     rng = spec.range_text()
     if rng:
         d.additional_constraints = rng
