@@ -7,7 +7,7 @@ import pytest
 
 from helpers import SCENARIOS
 from sliding_force.analysis.report import check_claims
-from sliding_force.core.scenario import ScenarioError, load_scenario
+from sliding_force.core.scenario import ScenarioError, load_scenario, validate_values
 from sliding_force.core.simulation import simulate, summary
 
 GOOD = (SCENARIOS / "example1.yaml").read_text()
@@ -51,6 +51,17 @@ def test_exponents_without_sign_are_numbers(tmp_path: Path) -> None:
     f = tmp_path / "e.yaml"
     f.write_text("environment:\n  slope: 5.0e5\n  stiffness_model: saturating\n")
     assert load_scenario(f).environment.stiffness.slope == 5.0e5
+
+
+def test_run_params_files_read_exponents_as_scenarios_do(tmp_path: Path) -> None:
+    """`run --params` reads node parameter files with the scenario reader: 5e5 is a number."""
+    from sliding_force.cli.run_cmd import read_param_files
+
+    f = tmp_path / "p.yaml"
+    f.write_text("plant_sim:\n  ros__parameters:\n    environment:\n      slope: 5e5\n")
+    scen, _ = read_param_files([str(f)])
+    assert scen == {"environment.slope": 5.0e5}
+    assert validate_values(scen, str(f))["environment.slope"] == 5.0e5
 
 
 @pytest.mark.parametrize("name", ["example1", "example2"])

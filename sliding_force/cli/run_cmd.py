@@ -19,7 +19,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-import yaml
+from yaml import YAMLError
 
 from sliding_force.cli.exits import UsageError, verdict
 from sliding_force.cli.flags import scenario_flag
@@ -30,6 +30,7 @@ from sliding_force.core.scenario import (
     ScenarioError,
     build_scenario,
     load_scenario,
+    read_yaml,
     validate_values,
 )
 from sliding_force.core.schema import CONTROLLER, PLANT
@@ -76,8 +77,8 @@ def read_param_files(paths: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
     flat: dict[str, Any] = {}
     for path in paths:
         try:
-            doc = yaml.safe_load(Path(path).read_text())
-        except (OSError, yaml.YAMLError) as exc:
+            doc = read_yaml(Path(path).read_text())
+        except (OSError, YAMLError) as exc:
             raise ScenarioError(f"{path}: cannot read: {exc}") from None
         if not isinstance(doc, dict):
             raise ScenarioError(f"{path}: expected `node_name: ros__parameters:` mappings")
