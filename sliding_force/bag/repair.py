@@ -368,9 +368,9 @@ def _same_content(previous: dict[str, Any] | None, document: dict[str, Any]) -> 
 
 def _repair_lone_file(path: Path) -> dict[str, Any]:
     """A .mcap file outside a bag folder: rewritten if it lacks its footer, else untouched."""
-    f, size = _open(path)
+    f, size = open_mcap(path)
     with f:
-        complete = _has_footer(f, size)
+        complete = has_footer(f, size)
     stats = FileStats(path=path.name)
     if complete:
         topics = _intact_topics(path, stats)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections import deque
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -150,7 +151,8 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
     return Path(path)
 
 
-def _payload(key: str, msg: Any) -> tuple[float, ...]:
+def payload(key: str, msg: Any) -> tuple[float, ...]:
+    """The values a decoded suite message gives its COLUMNS (SUITE key ``key``)."""
     if key == "js":
         return (*msg.position[:2], *msg.velocity[:2])
     if hasattr(msg, "wrench"):
@@ -160,34 +162,136 @@ def _payload(key: str, msg: Any) -> tuple[float, ...]:
     return tuple(msg.data)
 
 
+# key -> (stamped, COLUMNS indices it fills)
+KEYS: dict[str, tuple[bool, list[int]]] = {
+    key: (stamped, [COLUMNS.index(c) for c in cols]) for _, key, stamped, cols in SUITE.values()
+}
+BASES = ("F", "Fm", "js")  # the topic whose stamps define the samples, in order of preference
+
+
+class RowAssembler:
+    """Rows in COLUMNS order built as the suite's messages come, in bounded memory.
+
+    The samples are the stamps of the true force (without it the sensor's, else the joint
+    states'); stamped topics join a sample by stamp, the unstamped (Float64MultiArray) ones by
+    arrival order (the nodes publish one per sample, in order). A sample leaves (``take``)
+    once every key has its value or can no longer get it (a later stamp came on that topic),
+    or when more than ``max_pending`` samples wait; missing values are NaN. So at most
+    ``max_pending`` samples, and about as many messages per key, are held whatever the run's
+    length (``max_pending=None``: no bound, for a whole bag). Without ground truth the true
+    force columns repeat the sensor's.
+    """
+
+    def __init__(self, keys: Iterable[str], max_pending: int | None = 2000) -> None:
+        keys = set(keys)
+        self.base = next((k for k in BASES if k in keys), None)
+        if self.base is None:
+            raise ValueError(f"no sample topic among {sorted(keys)} (need one of {BASES})")
+        self.max_pending = max_pending
+        self.stamped: dict[str, dict[int, tuple[float, ...]]] = {
+            k: {} for k in keys if KEYS[k][0] and k != self.base}
+        self.latest = dict.fromkeys(self.stamped, -1)  # newest stamp seen per stamped key
+        self.ordered: dict[str, deque[tuple[float, ...]]] = {
+            k: deque() for k in keys if not KEYS[k][0]}
+        self.owed = dict.fromkeys(self.ordered, 0)  # values of samples that left without them
+        self.pending: deque[tuple[int, tuple[float, ...]]] = deque()  # base (stamp, payload)
+        self.last_base = self.last_emitted = -1
+        self.ready: list[np.ndarray] = []
+        self.copy_sensor = "F" not in keys and "Fm" in keys
+        self.dropped = 0  # messages that matched no sample (out of order, beyond the bound)
+
+    def add(self, key: str, stamp: int | None, payload: tuple[float, ...]) -> None:
+        """One message: its SUITE key, header stamp (ns; None if unstamped), payload."""
+        if key == self.base:
+            if stamp <= self.last_base:
+                self.dropped += 1
+                return
+            self.last_base = stamp
+            self.pending.append((stamp, payload))
+        elif key in self.stamped:
+            self.latest[key] = max(self.latest[key], stamp)
+            held = self.stamped[key]
+            if stamp <= self.last_emitted or (
+                    self.max_pending is not None and len(held) >= 2 * self.max_pending):
+                self.dropped += 1  # its sample left without it, or too far ahead
+                return
+            held[stamp] = payload
+        elif key in self.ordered:
+            queue = self.ordered[key]
+            if self.owed[key]:  # the value of a sample that already left without it
+                self.owed[key] -= 1
+                self.dropped += 1
+                return
+            if self.max_pending is not None and len(queue) >= 2 * self.max_pending:
+                self.dropped += 1
+                return
+            queue.append(payload)
+        self._emit(False)
+
+    def held(self) -> int:
+        """Samples and messages held now (the bounded buffer's size)."""
+        return (len(self.pending) + len(self.ready) + sum(map(len, self.stamped.values()))
+                + sum(map(len, self.ordered.values())))
+
+    def _known(self, stamp: int) -> bool:
+        return (all(stamp in held or self.latest[k] > stamp for k, held in self.stamped.items())
+                and all(self.ordered.values()))
+
+    def _emit(self, force: bool) -> None:
+        while self.pending and (force or self._known(self.pending[0][0]) or (
+                self.max_pending is not None and len(self.pending) > self.max_pending)):
+            stamp, payload = self.pending.popleft()
+            self.last_emitted = stamp
+            row = np.full(len(COLUMNS), math.nan)
+            row[0] = stamp * 1e-9
+            row[KEYS[self.base][1]] = payload
+            for k, held in self.stamped.items():
+                value = held.pop(stamp, None)
+                if value is not None:
+                    row[KEYS[k][1]] = value
+                while held and next(iter(held)) < stamp:  # stamps no sample has: drop
+                    del held[next(iter(held))]
+                    self.dropped += 1
+            for k, queue in self.ordered.items():
+                if queue:
+                    row[KEYS[k][1]] = queue.popleft()
+                else:
+                    self.owed[k] += 1
+            if self.copy_sensor:
+                row[KEYS["F"][1]] = row[KEYS["Fm"][1]]
+            self.ready.append(row)
+
+    def take(self, finish: bool = False) -> np.ndarray:
+        """The rows ready so far, shape (n, len(COLUMNS)); ``finish``: every sample held."""
+        if finish:
+            self._emit(True)
+        rows = np.array(self.ready).reshape(-1, len(COLUMNS))
+        self.ready = []
+        return rows
+
+
 def assemble(stamped: dict[str, dict[int, tuple[float, ...]]],
              ordered: dict[str, list[tuple[float, ...]]]) -> np.ndarray:
-    """Rows in COLUMNS order from messages grouped by SUITE key.
+    """Rows in COLUMNS order from messages grouped by SUITE key (see RowAssembler).
 
     ``stamped[key]`` maps a header stamp (ns) to the payload; ``ordered[key]`` lists the
     payloads of the unstamped (Float64MultiArray) topics, the k-th belonging to the k-th
-    sample (the nodes publish one per sample, in order). The samples are those of the true
-    force (or, without ground truth, the sensor or joint states); missing values are NaN.
+    sample. Samples are in stamp order; missing values are NaN.
     """
-    base = stamped.get("F") or stamped.get("Fm") or stamped.get("js") or {}
-    times = sorted(base)
-    n = len(times)
-    data = np.full((n, len(COLUMNS)), math.nan)
-    data[:, 0] = np.array(times, dtype=float) * 1e-9
-    for _, key, is_stamped, cols in SUITE.values():
-        idx = [COLUMNS.index(c) for c in cols]
-        if is_stamped and key in stamped:
-            src = stamped[key]
-            for i, t in enumerate(times):
-                if t in src:
-                    data[i, idx] = src[t]
-        elif key in ordered and ordered[key]:
-            seq = ordered[key][:n]
-            data[: len(seq), idx] = np.array(seq, dtype=float)
-    if "F" not in stamped and "Fm" in stamped:  # no ground truth: the sensor's force
-        for ax in "xy":
-            data[:, COLUMNS.index(f"F_{ax}")] = data[:, COLUMNS.index(f"Fm_{ax}")]
-    return data
+    keys = [k for k, v in (*stamped.items(), *ordered.items()) if v]
+    if not any(k in BASES for k in keys):
+        return np.full((0, len(COLUMNS)), math.nan)
+    rows = RowAssembler(keys, max_pending=None)
+    for key, held in stamped.items():
+        if key != rows.base:
+            for stamp, payload in held.items():
+                rows.add(key, stamp, payload)
+    for key, payloads in ordered.items():
+        for payload in payloads:
+            rows.add(key, None, payload)
+    for stamp in sorted(stamped.get(rows.base) or {}):
+        rows.add(rows.base, stamp, stamped[rows.base][stamp])
+    return rows.take(finish=True)
 
 
 def group(records: Iterable[tuple[str, Any]]) -> tuple[dict, dict]:
@@ -198,9 +302,9 @@ def group(records: Iterable[tuple[str, Any]]) -> tuple[dict, dict]:
         _, key, is_stamped, _ = SUITE[topic]
         if is_stamped:
             s = msg.header.stamp
-            stamped.setdefault(key, {})[s.sec * 1_000_000_000 + s.nanosec] = _payload(key, msg)
+            stamped.setdefault(key, {})[s.sec * 1_000_000_000 + s.nanosec] = payload(key, msg)
         else:
-            ordered.setdefault(key, []).append(_payload(key, msg))
+            ordered.setdefault(key, []).append(payload(key, msg))
     return stamped, ordered
 
 

@@ -1,9 +1,11 @@
-"""The ``run`` process's own node: subscribes to the suite's topics, rebuilds the time
-series of ``simulate`` (one row per sample, ``simulation.COLUMNS``), optionally records.
+"""The ``run`` process's own node: subscribes to the suite's topics, streams them into the
+recorder (raw CDR, as they come) and into the metrics, in bounded memory.
 
-The rows are assembled as from a bag (``bag.suite.assemble``): stamped messages by stamp, the
-unstamped Float64MultiArray ones (efforts, K̂_e, D_k, true K_e) by arrival order, which is the
-sample order because ``run`` starts the plant only after this node is connected.
+The rows are assembled as from a bag (``bag.suite.RowAssembler``): stamped messages by stamp,
+the unstamped Float64MultiArray ones (efforts, K̂_e, D_k, true K_e) by arrival order, which is
+the sample order because ``run`` starts the plant only after this node is connected. Complete
+rows go to a ``SummaryStream`` every ``FLUSH_ROWS`` rows; only with ``full`` (tests) are they
+also kept. So the process's memory does not grow with the run's length.
 """
 
 from __future__ import annotations
@@ -21,10 +23,16 @@ from rclpy.serialization import deserialize_message
 from std_msgs.msg import UInt64
 
 from sliding_force.bag.msgdefs import message_class
-from sliding_force.bag.suite import SCENARIO_TOPIC, SUITE, assemble, group, scenario_message
+from sliding_force.bag.suite import (
+    SCENARIO_TOPIC,
+    SUITE,
+    RowAssembler,
+    payload,
+    scenario_message,
+)
 from sliding_force.core.scenario import Scenario
 from sliding_force.core.schema import CONTROLLER, PLANT
-from sliding_force.core.simulation import COLUMNS
+from sliding_force.core.simulation import COLUMNS, SummaryStream
 
 # transient-local: receive the history a node published before this reader was matched
 QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
@@ -37,8 +45,10 @@ TOPICS: dict[str, tuple[type, str, bool]] = {
     for topic, (type_name, key, stamped, _) in SUITE.items()
 }
 # What summary() needs (true force, final K̂_e and D_k) plus the efforts (loop closed): the
-# default set, light enough not to disturb a realtime loop on 2 cores.
+# set decoded unless ``full``, light enough not to disturb a realtime loop on 2 cores.
 ESSENTIAL = ("F", "tau", "Khat", "Dk")
+MAX_PENDING = 5000  # samples waiting for their other halves (RowAssembler bound; QoS depth)
+FLUSH_ROWS = 200  # complete rows handed to the summary at a time
 EXTRA_RECORDED: dict[str, type] = {
     f"{C}/state/force_rate": Vector3Stamped,
     f"{P}/deadline_misses": UInt64,
@@ -51,39 +61,63 @@ def type_name(cls: type) -> str:
 
 
 class Monitor(Node):
-    """Stores what it receives; ``result_rows`` builds the COLUMNS array afterwards."""
+    """Records what it receives and folds it into ``stream`` (the metrics); with ``full`` it
+    also keeps the time series (``finish``)."""
 
-    def __init__(self, rate: float, recorder: Any = None, full: bool = False) -> None:
+    def __init__(self, scenario: Scenario, recorder: Any = None, full: bool = False) -> None:
         super().__init__(f"sliding_force_run_{os.getpid()}")
-        self.rate = rate
         self.recorder = recorder
-        full = full or recorder is not None
-        self.topics = {t: v for t, v in TOPICS.items() if full or v[1] in ESSENTIAL}
-        self.raw: dict[str, list[bytes]] = {key: [] for _, key, _ in self.topics.values()}
-        self.store: dict[str, Any] = {}
+        self.full = full
+        listen = full or recorder is not None
+        self.topics = {t: v for t, v in TOPICS.items() if listen or v[1] in ESSENTIAL}
+        assembled = {t: v for t, v in self.topics.items() if full or v[1] in ESSENTIAL}
+        self.received: dict[str, int] = {key: 0 for _, key, _ in self.topics.values()}
+        self.assembler = RowAssembler((v[1] for v in assembled.values()), MAX_PENDING)
+        self.check = [COLUMNS.index(c) for t in assembled for c in SUITE[t][3]]
+        self.stream = SummaryStream(scenario)
+        self.kept: list[np.ndarray] = []
+        self.incomplete = 0
+        self.max_held = 0  # the largest the assembler's buffer got (rows and messages)
         self.subs = []
         for topic, (cls, key, stamped) in self.topics.items():
+            decode = cls if topic in assembled else None
             self.subs.append(self.create_subscription(
-                cls, topic, self._handler(topic, key, stamped), QOS, raw=True))
+                cls, topic, self._handler(topic, key, stamped, decode), QOS, raw=True))
         if recorder is not None:
             for topic, cls in EXTRA_RECORDED.items():
                 self.create_subscription(cls, topic, self._record_only(topic), QOS, raw=True)
 
-    def _handler(self, topic: str, key: str, stamped: bool) -> Callable[[bytes], None]:
-        """Raw (CDR) callbacks: no deserialisation while the loop runs."""
-        store = self.raw[key]
+    def _handler(self, topic: str, key: str, stamped: bool,
+                 decode: type | None) -> Callable[[bytes], None]:
+        """Raw (CDR) callbacks: recorded as received, decoded only if assembled."""
+        rows = self.assembler
 
         def cb(data: bytes) -> None:
-            store.append(data)
+            self.received[key] += 1
             if self.recorder is not None:
                 self.recorder.write(topic, data, time.time_ns())
+            if decode is not None:
+                msg = deserialize_message(data, decode)
+                s = msg.header.stamp if stamped else None
+                rows.add(key, None if s is None else s.sec * 1_000_000_000 + s.nanosec,
+                         payload(key, msg))
+                self.max_held = max(self.max_held, rows.held())
+                if len(rows.ready) >= FLUSH_ROWS:
+                    self._flush(rows.take())
 
         return cb
+
+    def _flush(self, rows: np.ndarray) -> None:
+        complete = ~np.isnan(rows[:, self.check]).any(axis=1)
+        self.incomplete += int(np.count_nonzero(~complete))
+        self.stream.add(rows[complete])
+        if self.full:
+            self.kept.append(rows[complete])
 
     @property
     def last_k(self) -> int:
         """Index of the newest sample received (arrival count − 1)."""
-        return len(self.raw["F"]) - 1
+        return self.received["F"] - 1
 
     def _record_only(self, topic: str) -> Callable[[Any], None]:
         def cb(msg: Any) -> None:
@@ -96,17 +130,12 @@ class Monitor(Node):
         return all(s.get_publisher_count() >= 1 for s in self.subs)
 
     def loop_closed(self) -> bool:
-        return len(self.raw["tau"]) > 0
+        return self.received["tau"] > 0
 
-    def result_rows(self) -> tuple[np.ndarray, int]:
-        """(rows in COLUMNS order for every complete sample, number of incomplete samples)."""
-        records = [(topic, deserialize_message(b, cls))
-                   for topic, (cls, key, _) in self.topics.items() for b in self.raw[key]]
-        data = assemble(*group(records))
-        cols = [COLUMNS.index(c) for t, (_, key, _) in self.topics.items()
-                for c in SUITE[t][3]]
-        complete = ~np.isnan(data[:, cols]).any(axis=1)
-        return data[complete], int(np.count_nonzero(~complete))
+    def finish(self) -> np.ndarray:
+        """Hand every held sample to the summary; the kept rows (``full``), else none."""
+        self._flush(self.assembler.take(finish=True))
+        return np.concatenate([np.empty((0, len(COLUMNS))), *self.kept])
 
 
 def open_recorder(path: str, scenario: Scenario) -> Any:

@@ -34,7 +34,7 @@ from sliding_force.core.scenario import (
     validate_values,
 )
 from sliding_force.core.schema import CONTROLLER, PLANT
-from sliding_force.core.simulation import SimResult, summary
+from sliding_force.core.simulation import SimResult
 from sliding_force.nodes.export import params_yaml
 from sliding_force.nodes.params import NODE_BY_NAME
 
@@ -160,16 +160,16 @@ def main(args: argparse.Namespace) -> int:
         session = Session(scenario, pfile, node_values["mode"], record=args.record,
                           composed=args.composed)
         code, result = session.run()
-    if result is not None:
-        summ = summary(result)
-        _print_metrics(summ, scenario.claims, args.json)
+    if session.metrics is not None:
+        _print_metrics(session.metrics, scenario.claims, args.json)
         if code == 0:
-            code = verdict(summ, scenario.claims)
+            code = verdict(session.metrics, scenario.claims)
     return code
 
 
 def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
-                 missing: int, received: dict[str, int] | None = None) -> SimResult:
+                 missing: int, received: dict[str, int] | None = None,
+                 buffered_max: int = 0) -> SimResult:
     plant = nodes[PLANT]
     div = plant.diverged
     ps = plant.summaries.get(PLANT) or {}
@@ -178,7 +178,7 @@ def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
     keys = ("mode", "executor", "deadline_misses", "deadline_periods", "deadline_met_pct",
             "latency_us", "effort_period_jitter_us", "realtime_factor", "rejected_commands")
     layout = "composed" if nodes[CONTROLLER] is plant else "processes"
-    res.extra["ros"] = {k: ps.get(k) for k in keys} | {"incomplete_samples": missing,
-                                                        "received": received or {},
-                                                        "layout": layout}
+    res.extra["ros"] = {k: ps.get(k) for k in keys} | {
+        "incomplete_samples": missing, "received": received or {}, "layout": layout,
+        "buffered_max": buffered_max}  # most samples + messages run held at once
     return res

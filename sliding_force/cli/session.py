@@ -39,9 +39,12 @@ class Session:
         self.composed = composed  # both nodes in one process (nodes/composed.py)
         self.nodes: dict[str, NodeProcess] = {}
         self.failure = ""
+        self.metrics: dict | None = None  # summary() of the run, set by run()
 
     def run(self) -> tuple[int, SimResult | None]:
-        """(exit code, result or None). Never leaves a child process behind."""
+        """(exit code, result or None); ``self.metrics`` then holds its summary. The result's
+        time series is empty unless ``full`` (the bag has it). Never leaves a child process
+        behind."""
         os.environ.setdefault("AMENT_PREFIX_PATH", ros_env()["AMENT_PREFIX_PATH"])
         rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
         recorder = None
@@ -53,7 +56,7 @@ class Session:
                 recorder = open_recorder(self.record, self.scenario)
                 _err(f"run: recording to {self.record}" if recorder else
                      "run: recording unavailable (sliding_force.bag.writer not importable)")
-            monitor = Monitor(self.scenario.control_rate, recorder, self.full)
+            monitor = Monitor(self.scenario, recorder, self.full)
             from sliding_force.nodes.runtime import make_executor
 
             executor = make_executor("events")
@@ -66,16 +69,15 @@ class Session:
                 if name not in self.nodes:
                     self.nodes[name] = NodeProcess(name, args, echo=self._echo)
             code = self._loop(executor, monitor)
-            # Stop the nodes before decoding what was received (seconds for a long run):
-            # an idle controller would otherwise see its inputs go stale and go safe.
             self._stop_all()
-            data, _ = monitor.result_rows()
-            missing = max(0, getattr(self, "expected", 0) - len(data))
+            data = monitor.finish()
+            missing = max(0, getattr(self, "expected", 0) - monitor.stream.rows)
             from sliding_force.cli.run_cmd import build_result
 
             if code == 0 or self.nodes[PLANT].diverged:
                 result = build_result(self.scenario, data, self.nodes, missing,
-                                      {k: len(v) for k, v in monitor.raw.items()})
+                                      dict(monitor.received), monitor.max_held)
+                self.metrics = monitor.stream.summary(result)
         except KeyboardInterrupt:
             _err("\nrun: interrupted; stopping the nodes")
             code = 130
@@ -170,11 +172,11 @@ class Session:
         last_total, last_change = -1, time.monotonic()
         while time.monotonic() - last_change < DRAIN_TIMEOUT:
             executor.spin_once(timeout_sec=0.02)
-            if all(len(v) > n_last for v in monitor.raw.values()):
+            if all(n > n_last for n in monitor.received.values()):
                 break
             # efforts keep coming once the controller's watchdog sends the safe effort:
             # only the other topics say whether samples are still in flight
-            total = sum(len(v) for k, v in monitor.raw.items() if k != "tau")
+            total = sum(n for k, n in monitor.received.items() if k != "tau")
             if total != last_total:
                 last_total, last_change = total, time.monotonic()
         if self.nodes[CONTROLLER] is not plant and self.nodes[CONTROLLER].poll() is not None:

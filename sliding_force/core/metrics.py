@@ -36,28 +36,66 @@ def axis_metrics(
     window: float = 1.0, band: float = 0.02, initial: float = 0.0,
 ) -> AxisMetrics:
     """Metrics of one axis: ``t`` (s) and ``force`` (N) sampled together, final target (N)."""
-    if len(t) < 2 or not np.all(np.isfinite(force)):
-        return AxisMetrics(None, None, None, None)
-    last = t >= t[-1] - window + 1e-12
-    tail = force[last]
-    scale = abs(target)
-    sse = 100.0 * abs(float(np.mean(tail)) - target) / scale if scale > 0 else None
-    chat = float(np.max(tail) - np.min(tail))
-    after = t >= start
-    out = np.abs(force - target) > band * scale
-    idx = np.nonzero(out & after)[0]
-    if scale == 0:
-        settle = None
-    elif len(idx) == 0:
-        settle = 0.0
-    elif idx[-1] == len(t) - 1:
-        settle = None
-    else:
-        settle = float(t[idx[-1] + 1] - start)
-    direction = np.sign(target - initial) or 1.0
-    excess = direction * (force[after] - target)
-    over = 100.0 * max(0.0, float(np.max(excess))) / scale if scale > 0 else None
-    return AxisMetrics(sse, settle, over, chat)
+    return AxisStream(target, start, window, band, initial).add(t, force).result()
+
+
+class AxisStream:
+    """:func:`axis_metrics` of a series fed in pieces in time order (a run's samples as they
+    arrive): holds the last ``window`` s and a few running values, not the series."""
+
+    def __init__(self, target: float, start: float = 0.0, window: float = 1.0,
+                 band: float = 0.02, initial: float = 0.0) -> None:
+        self.target, self.start, self.window = float(target), start, window
+        self.scale = abs(self.target)
+        self.limit = band * self.scale
+        self.direction = np.sign(self.target - initial) or 1.0
+        self.n = 0
+        self.finite = True
+        self.tail_t, self.tail_f = np.empty(0), np.empty(0)
+        self.any_out = False  # a sample after start was outside the band
+        self.out_last = False  # ... and it is the newest one
+        self.settle_at: float | None = None  # t of the sample after the last one outside
+        self.max_excess = -np.inf
+
+    def add(self, t: np.ndarray, force: np.ndarray) -> AxisStream:
+        """Append samples (``t`` increasing, s; ``force``, N); returns self."""
+        t, force = np.asarray(t, dtype=float), np.asarray(force, dtype=float)
+        if len(t) == 0:
+            return self
+        self.n += len(t)
+        self.finite = self.finite and bool(np.all(np.isfinite(force)))
+        after = t >= self.start
+        if self.out_last:
+            self.settle_at, self.out_last = float(t[0]), False
+        idx = np.nonzero((np.abs(force - self.target) > self.limit) & after)[0]
+        if len(idx):
+            self.any_out = True
+            if idx[-1] == len(t) - 1:
+                self.out_last = True
+            else:
+                self.settle_at = float(t[idx[-1] + 1])
+        excess = self.direction * (force[after] - self.target)
+        if len(excess):
+            self.max_excess = max(self.max_excess, float(np.max(excess)))
+        tt, ff = np.concatenate((self.tail_t, t)), np.concatenate((self.tail_f, force))
+        keep = tt >= tt[-1] - self.window + 1e-12
+        self.tail_t, self.tail_f = tt[keep], ff[keep]
+        return self
+
+    def result(self) -> AxisMetrics:
+        if self.n < 2 or not self.finite:
+            return AxisMetrics(None, None, None, None)
+        scale, tail = self.scale, self.tail_f
+        sse = 100.0 * abs(float(np.mean(tail)) - self.target) / scale if scale > 0 else None
+        chat = float(np.max(tail) - np.min(tail))
+        if scale == 0 or self.out_last:
+            settle = None
+        elif not self.any_out:
+            settle = 0.0
+        else:
+            settle = float(self.settle_at - self.start)
+        over = 100.0 * max(0.0, self.max_excess) / scale if scale > 0 else None
+        return AxisMetrics(sse, settle, over, chat)
 
 
 def tail_mask(t: np.ndarray, window: float = 1.0) -> np.ndarray:

@@ -21,7 +21,7 @@ from .kernel import layout
 from .kernel import loop as kloop
 from .kernel import plant as kplant
 from .law import SlidingForceController
-from .metrics import axis_metrics, loop_metrics
+from .metrics import AxisStream, loop_metrics, tail_mask
 from .plant import Plant, State
 from .safety import SafeController
 from .scenario import Scenario
@@ -158,50 +158,78 @@ def simulate(scenario: Scenario, duration: float | None = None,
 
 def summary(result: SimResult, window: float = 1.0) -> dict[str, Any]:
     """The metrics object printed by ``simulate --json`` and ``run --json``."""
-    sc = result.scenario
-    ref = sc.reference
-    t = result.col("t")
-    axes = []
-    for i, ax in enumerate("xy"):
-        target = ref.final_value()[i]
-        m = axis_metrics(t, result.col(f"F_{ax}"), target, ref.start, window,
-                         initial=ref.initial[i])
-        if result.diverged:
-            m = replace(m, steady_state_error_pct=None, settling_time_s=None)
-        axes.append({"axis": ax, "desired_N": float(target),
-                     **{k: (None if v is None else float(v)) for k, v in m.as_dict().items()}})
-    last = result.data[-1] if len(result.data) else None
+    return SummaryStream(result.scenario, window).add(result.data).summary(result)
 
-    def mat(prefix: str) -> list[list[float]] | None:
-        if last is None:
-            return None
-        v = [float(last[COLUMNS.index(f"{prefix}_{ij}")]) for ij in ("11", "12", "21", "22")]
-        return [v[:2], v[2:]]
 
-    sliding = sc.controller_type == "sliding"
-    K_hat, D_k = (mat("Khat"), mat("Dk")) if sliding else (None, None)
-    K_true, rel = None, None
-    if sc.environment.stiffness.constant:
-        Kt = sc.environment.stiffness.matrix_at((0.0, 0.0))
-        K_true = [[Kt[0], Kt[1]], [Kt[2], Kt[3]]]
-        if K_hat is not None:
-            rel = 100.0 * float(np.linalg.norm(np.array(K_hat) - np.array(K_true))
-                                / np.linalg.norm(np.array(K_true)))
-    return {
-        "scenario": sc.name,
-        **({} if sliding else {"controller_type": sc.controller_type}),
-        "duration_s": float(t[-1]) if len(t) else 0.0,
-        "control_rate_hz": sc.control_rate,
-        "diverged": result.diverged,
-        "diverged_at_s": result.diverged_at,
-        "divergence_reason": result.divergence_reason or None,
-        "axes": axes,
-        "stiffness_estimate": K_hat,
-        "stiffness_true": K_true,
-        "stiffness_error_pct": rel,
-        "uncertainty_bound": D_k,
-        "estimator_enabled": sliding and sc.controller.estimator.enabled,
-        **loop_metrics(t, result.col, window, sliding and sc.environment.stiffness.constant),
-        "wall_time_s": result.wall_time,
-        **result.extra,
-    }
+class SummaryStream:
+    """:func:`summary` of rows (COLUMNS order) fed in pieces, in time order, as a run produces
+    them: per-axis :class:`~.metrics.AxisStream` and the rows of the last ``window`` s (for
+    ``loop_metrics``), not the series."""
+
+    def __init__(self, scenario: Scenario, window: float = 1.0) -> None:
+        self.scenario, self.window = scenario, window
+        self.tail = np.empty((0, len(COLUMNS)))
+        ref = scenario.reference
+        self.axes = [AxisStream(ref.final_value()[i], ref.start, window,
+                                initial=ref.initial[i]) for i in range(2)]
+        self.cols = [COLUMNS.index(f"F_{ax}") for ax in "xy"]
+        self.last: np.ndarray | None = None
+        self.rows = 0
+
+    def add(self, rows: np.ndarray) -> SummaryStream:
+        """Append rows (shape (n, len(COLUMNS))); returns self."""
+        if len(rows):
+            for axis, c in zip(self.axes, self.cols, strict=True):
+                axis.add(rows[:, 0], rows[:, c])
+            self.last = np.array(rows[-1])
+            self.rows += len(rows)
+            tail = np.concatenate((self.tail, rows))
+            self.tail = tail[tail_mask(tail[:, 0], self.window)]
+        return self
+
+    def summary(self, result: SimResult) -> dict[str, Any]:
+        """The metrics object; ``result`` gives the outcome (divergence, wall time, extra)."""
+        sc = self.scenario
+        axes = []
+        for i, (ax, stream) in enumerate(zip("xy", self.axes, strict=True)):
+            m = stream.result()
+            if result.diverged:
+                m = replace(m, steady_state_error_pct=None, settling_time_s=None)
+            axes.append({"axis": ax, "desired_N": float(sc.reference.final_value()[i]),
+                         **{k: (None if v is None else float(v)) for k, v in m.as_dict().items()}})
+        last = self.last
+
+        def mat(prefix: str) -> list[list[float]] | None:
+            if last is None:
+                return None
+            v = [float(last[COLUMNS.index(f"{prefix}_{ij}")]) for ij in ("11", "12", "21", "22")]
+            return [v[:2], v[2:]]
+
+        sliding = sc.controller_type == "sliding"
+        K_hat, D_k = (mat("Khat"), mat("Dk")) if sliding else (None, None)
+        K_true, rel = None, None
+        if sc.environment.stiffness.constant:
+            Kt = sc.environment.stiffness.matrix_at((0.0, 0.0))
+            K_true = [[Kt[0], Kt[1]], [Kt[2], Kt[3]]]
+            if K_hat is not None:
+                rel = 100.0 * float(np.linalg.norm(np.array(K_hat) - np.array(K_true))
+                                    / np.linalg.norm(np.array(K_true)))
+        return {
+            "scenario": sc.name,
+            **({} if sliding else {"controller_type": sc.controller_type}),
+            "duration_s": float(last[0]) if last is not None else 0.0,
+            "control_rate_hz": sc.control_rate,
+            "diverged": result.diverged,
+            "diverged_at_s": result.diverged_at,
+            "divergence_reason": result.divergence_reason or None,
+            "axes": axes,
+            "stiffness_estimate": K_hat,
+            "stiffness_true": K_true,
+            "stiffness_error_pct": rel,
+            "uncertainty_bound": D_k,
+            "estimator_enabled": sliding and sc.controller.estimator.enabled,
+            **loop_metrics(self.tail[:, 0], lambda c: self.tail[:, COLUMNS.index(c)],
+                           self.window, sliding and sc.environment.stiffness.constant),
+            "wall_time_s": result.wall_time,
+            **result.extra,
+        }

@@ -1,0 +1,143 @@
+"""`run` streams: the rows are assembled as the messages come in bounded memory, and the
+metrics are folded in pieces, equal to those of the whole series (issue 10)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import SCENARIOS
+from sliding_force.bag.suite import SUITE, RowAssembler, assemble
+from sliding_force.core.metrics import AxisStream, axis_metrics
+from sliding_force.core.scenario import load_scenario
+from sliding_force.core.simulation import COLUMNS, SimResult, SummaryStream, simulate, summary
+
+KEYS = {key: (stamped, [COLUMNS.index(c) for c in cols])
+        for _, key, stamped, cols in SUITE.values()}
+
+
+@pytest.fixture(scope="module")
+def rows() -> np.ndarray:
+    """A headless run's rows (3001 samples), times as read back from stamps (ns · 1e-9)."""
+    sc = load_scenario(SCENARIOS / "example1.yaml")
+    data = simulate(sc, duration=3.0).data
+    data[:, 0] = np.round(data[:, 0] * 1e9) * 1e-9
+    return data
+
+
+def _messages(rows: np.ndarray, lag: int, stall: range = range(0), gap: range = range(0)):
+    """(key, stamp, payload) in an arrival order like run's: per sample the plant's topics,
+    the controller's ``lag`` samples later; the efforts stall (arrive late, all at once) for
+    the samples in ``stall``; the sensor topics are missing for the samples in ``gap``."""
+    plant = [k for k in KEYS if k in ("F", "Fm", "js", "xe", "dxe", "K")]
+    ctrl = [k for k in KEYS if k not in plant]
+    late: list = []
+    n = len(rows)
+    for k in range(n + lag):
+        if k < n:
+            stamp = round(rows[k, 0] * 1e9)
+            for key in plant:
+                if key in ("Fm", "js") and k in gap:
+                    continue
+                yield key, stamp if KEYS[key][0] else None, tuple(rows[k, KEYS[key][1]])
+        j = k - lag
+        if 0 <= j < n:
+            stamp = round(rows[j, 0] * 1e9)
+            for key in ctrl:
+                msg = (key, stamp if KEYS[key][0] else None, tuple(rows[j, KEYS[key][1]]))
+                if key == "tau" and j in stall:
+                    late.append(msg)
+                    continue
+                if key == "tau" and late and j == stall.stop:
+                    yield from late
+                    late.clear()
+                yield msg
+
+
+@pytest.mark.parametrize("gap", [range(0), range(1000, 1100)])
+def test_rows_stream_in_bounded_memory_and_equal_the_series(rows: np.ndarray, gap) -> None:
+    """Arrival as in a run (controller 3 samples behind; with or without a 100-sample sensor
+    dropout): only the samples in flight are held (those of the dropout until it ends), and
+    every row equals the headless one (NaN in the dropout)."""
+    asm = RowAssembler(KEYS, max_pending=500)
+    peak, out = 0, []
+    for key, stamp, payload in _messages(rows, lag=3, gap=gap):
+        asm.add(key, stamp, payload)
+        peak = max(peak, asm.held())
+        if len(asm.ready) >= 50:
+            out.append(asm.take())
+    got = np.concatenate([*out, asm.take(finish=True)])
+    want = rows.copy()
+    for key in ("Fm", "js"):
+        want[gap.start:gap.stop, KEYS[key][1]] = np.nan
+    np.testing.assert_array_equal(got, want)
+    # the ready rows plus the samples in flight, each with its messages
+    assert peak <= 50 + (len(gap) + 4) * len(KEYS), peak
+    assert asm.dropped == 0
+
+
+def test_a_stalled_topic_cannot_grow_the_buffer(rows: np.ndarray) -> None:
+    """The efforts stall for 1500 samples (7.5x the bound): at most ``max_pending`` samples
+    wait; the samples pushed out are incomplete (no effort), the late efforts are dropped,
+    and the rows after the stall line up again."""
+    bound = 200
+    asm = RowAssembler(KEYS, max_pending=bound)
+    peak, out = 0, []
+    stall = range(500, 2000)
+    for key, stamp, payload in _messages(rows, lag=3, stall=stall):
+        asm.add(key, stamp, payload)
+        peak = max(peak, asm.held())
+        out.append(asm.take())
+    got = np.concatenate([*out, asm.take(finish=True)])
+    assert len(got) == len(rows)
+    assert peak <= bound * (1 + 2 * len(KEYS)), peak
+    tau = KEYS["tau"][1]
+    incomplete = np.isnan(got[:, tau]).any(axis=1)
+    assert 0 < incomplete.sum() <= len(stall)
+    np.testing.assert_array_equal(got[~incomplete], rows[~incomplete])
+    np.testing.assert_array_equal(got[2000:], rows[2000:])
+
+
+def test_whole_bag_assembly_is_the_unbounded_stream(rows: np.ndarray) -> None:
+    stamped: dict = {}
+    ordered: dict = {}
+    for key, stamp, payload in _messages(rows, lag=2):
+        if stamp is None:
+            ordered.setdefault(key, []).append(payload)
+        else:
+            stamped.setdefault(key, {})[stamp] = payload
+    np.testing.assert_array_equal(assemble(stamped, ordered), rows)
+
+
+@pytest.mark.parametrize("piece", [1, 7, 1000, 3001])
+def test_metrics_folded_in_pieces_equal_the_whole(rows: np.ndarray, piece: int) -> None:
+    sc = load_scenario(SCENARIOS / "example1.yaml")
+    stream = SummaryStream(sc)
+    for i in range(0, len(rows), piece):
+        stream.add(rows[i:i + piece])
+    whole = SimResult(sc, rows)
+    assert stream.summary(whole) == summary(whole)
+    assert len(stream.axes[0].tail_t) <= 1001  # the last second, not the series
+
+
+def test_axis_metrics_known_answers() -> None:
+    """A first-order step to 10 N (τ = 0.1 s) from t = 0.5 s, 2 % band: settles at
+    0.5 + τ·ln 50 (to the next sample), no overshoot; a 0.4 N p-p ripple in the last
+    second; the error of the mean over the last second is that of the exponential."""
+    t = np.arange(0, 3.0005, 0.001)
+    f = np.where(t < 0.5, 0.0, 10.0 * (1 - np.exp(-(t - 0.5) / 0.1)))
+    m = axis_metrics(t, f, 10.0, start=0.5)
+    assert m.settling_time_s == pytest.approx(0.1 * np.log(50), abs=1.5e-3)
+    assert m.overshoot_pct == 0.0
+    last = t >= t[-1] - 1.0 + 1e-12  # the last second
+    assert m.steady_state_error_pct == pytest.approx(
+        100 * np.mean(np.exp(-(t[last] - 0.5) / 0.1)), rel=1e-9)
+    ripple = f + 0.2 * np.sin(2 * np.pi * 50 * t)
+    r = axis_metrics(t, ripple, 10.0, start=0.5)
+    assert r.chattering_pp_N == pytest.approx(0.4, rel=1e-3)
+    assert r.overshoot_pct == pytest.approx(2.0, rel=1e-3)
+    pieces = AxisStream(10.0, 0.5)
+    for i in range(0, len(t), 333):
+        pieces.add(t[i:i + 333], ripple[i:i + 333])
+    assert pieces.result() == r
+    assert axis_metrics(t, np.where(t > 2.9, 11.0, f), 10.0, start=0.5).settling_time_s is None
