@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 ROS_ENV := ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=$${ROS_DOMAIN_ID:-42} \
 	AMENT_PREFIX_PATH=$(abspath $(VENV)) RMW_IMPLEMENTATION=rmw_fastrtps_cpp MPLBACKEND=Agg
 
-.PHONY: setup demo test lint bench clean
+.PHONY: setup demo test test-all slow soak lint bench clean
 
 $(STAMP): requirements.txt requirements-dev.txt setup.py
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -22,9 +22,23 @@ setup: $(STAMP)
 demo: setup
 	$(ROS_ENV) $(BIN)/sliding-force demo
 
+# The default suite (minutes): every test but those marked `slow`; its soak is 60 s.
 test: setup
 	$(BIN)/ruff check .
+	$(ROS_ENV) $(BIN)/python -m pytest -q -m "not slow" test
+
+# Everything, the slow real-process DDS tests included (the soak still 60 s).
+test-all: setup
+	$(BIN)/ruff check .
 	$(ROS_ENV) $(BIN)/python -m pytest -q test
+
+# Only the tests marked `slow`.
+slow: setup
+	$(ROS_ENV) $(BIN)/python -m pytest -q -m slow test
+
+# The 10-minute lockstep soak (docs/reliability.md "Soak"), with its report.
+soak: setup
+	$(ROS_ENV) SLIDING_FORCE_SOAK_S=600 $(BIN)/python -m pytest -q -s test/test_faults_plant.py -k soak
 
 lint: setup
 	$(BIN)/ruff check .

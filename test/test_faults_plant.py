@@ -4,8 +4,8 @@
 (b) a NaN wrench sample is published and the plant keeps running to the end;
     fault parameters are settable live and validated;
 (c) environment stiffness ×10 mid-run through `sliding-force run --mode lockstep`;
-(d) a lockstep soak (SLIDING_FORCE_SOAK_S of model time, default 600): node memory and
-    per-sample cost do not grow.
+(d) a lockstep soak (SLIDING_FORCE_SOAK_S of model time: 60 in `make test`, 600 in
+    `make soak`): node memory and per-sample cost do not grow; `run` stays under 300 MB.
 """
 
 from __future__ import annotations
@@ -41,7 +41,12 @@ pytestmark = DDS_TIMING
 
 MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
            "sliding_force_controller": "sliding_force.nodes.controller_node"}
-SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "600"))
+SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "60"))  # `make soak`: 600
+# Memory and cost are judged after the warm-up (the first minute of model time, or the first
+# quarter of a shorter soak), sampled every 10 s (every 2 s for a short soak).
+WARMUP_S = min(60.0, SOAK_S / 4)
+SAMPLE_EVERY_S = 10.0 if SOAK_S >= 300 else 2.0
+RUN_RSS_MAX_MB = 300.0  # `run` itself (issue 10: it streams, nothing grows with the run)
 
 
 def _scenario(duration: float, **values):
@@ -102,9 +107,21 @@ def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **valu
         _stop(procs)
 
 
-def test_dropout_100ms_publishes_nothing_in_the_window(tmp_path):
-    got, code, out = _lockstep_with_listener(
-        tmp_path, 1.5, **{"fault.dropout_start": 1.0, "fault.dropout_duration": 0.1})
+@pytest.fixture(scope="module")
+def nan_then_dropout(tmp_path_factory) -> tuple[dict, int, str]:
+    """One 1.5 s lockstep run (one node pair) with a NaN wrench at 0.5 s and a 100 ms sensor
+    dropout at 1.0 s: (listener JSON, plant exit code, plant output)."""
+    return _lockstep_with_listener(
+        tmp_path_factory.mktemp("faults"), 1.5, **{
+            "fault.nan_time": 0.5, "fault.dropout_start": 1.0, "fault.dropout_duration": 0.1})
+
+
+def _summary(out: str) -> dict:
+    return json.loads(out.split("plant_sim summary: ", 1)[1].splitlines()[0])
+
+
+def test_dropout_100ms_publishes_nothing_in_the_window(nan_then_dropout):
+    got, code, out = nan_then_dropout
     assert code == 0, out
     window = set(range(1000, 1100))
     want = [k for k in range(1501) if k not in window]
@@ -113,20 +130,19 @@ def test_dropout_100ms_publishes_nothing_in_the_window(tmp_path):
     assert got["gt"][-1] == 1500  # the model ran through the dropout
     assert "fault dropout started at t=1.0000 s" in out and "until t=1.1000 s" in out
     assert "fault dropout ended at t=1.1000 s" in out
-    summary = json.loads(out.split("plant_sim summary: ", 1)[1].splitlines()[0])
-    assert summary["faults"]["dropped"] == 100
+    assert _summary(out)["faults"]["dropped"] == 100
 
 
-def test_nan_wrench_is_published_and_the_plant_keeps_running(tmp_path):
-    got, code, out = _lockstep_with_listener(tmp_path, 1.0, **{"fault.nan_time": 0.5})
+def test_nan_wrench_is_published_and_the_plant_keeps_running(nan_then_dropout):
+    got, code, out = nan_then_dropout
     assert code == 0, out  # ran to the end: no divergence, no crash
     w = {k: (fx, fy) for k, fx, fy in got["wrench"]}
-    assert sorted(w) == list(range(1001))
+    assert sorted(w) == [k for k in range(1501) if not 1000 <= k < 1100]  # the dropout
     assert all(math.isnan(v) for v in w[500])
     assert all(math.isfinite(v) for k, f in w.items() if k != 500 for v in f)
     assert "fault nan started at t=0.5000 s" in out
-    summary = json.loads(out.split("plant_sim summary: ", 1)[1].splitlines()[0])
-    assert summary["faults"]["nan"] == 1 and summary["samples"] == 1001
+    summary = _summary(out)
+    assert summary["faults"]["nan"] == 1 and summary["samples"] == 1501
 
 
 def test_fault_parameters_are_live_and_validated(tmp_path):
@@ -170,7 +186,8 @@ def _headless_step(path: Path, duration: float) -> list[float]:
     return [est["stiffness_estimate"][0][0], est["stiffness_estimate"][1][1]]
 
 
-@pytest.mark.parametrize("damping", [0.0, 2.0])
+# the undamped case is slow (another 12 s lockstep run); the damped one covers the feature
+@pytest.mark.parametrize("damping", [pytest.param(0.0, marks=pytest.mark.slow), 2.0])
 def test_stiffness_step_x10_mid_run(tmp_path, damping):
     """Example 1, K_e 1000 → 10⁴ N/m at t = 2 s, 12 s of model time. The loop stays stable
     in both cases. With the published undamped environment (C_e = 0) the step puts 0.45 J
@@ -221,9 +238,10 @@ def _cmdline(pid: int) -> str:
 
 @pytest.mark.skipif(SOAK_S <= 0, reason="SLIDING_FORCE_SOAK_S=0")
 def test_lockstep_soak_no_growth_in_memory_or_cost():
-    """RSS of each node sampled every 10 s: slope after the first minute < 1 MB/min and
-    growth first→last sample < 5 MB; node CPU time per model second and the model-time
-    rate in the last fifth within 25 % of the second fifth (the first holds start-up)."""
+    """RSS of each node sampled every SAMPLE_EVERY_S: after WARMUP_S of model time the slope
+    is < 1 MB per minute (of model time) and the growth first→last sample < 5 MB; node CPU
+    time per model second and the model-time rate in the last fifth within 25 % of the
+    second fifth (the first holds start-up); `run`'s own RSS stays under RUN_RSS_MAX_MB."""
     d = next_domain()
     run = start_cli(d, "run", "--scenario", str(EXAMPLE1), "--mode", "lockstep",
                     "--duration", f"{SOAK_S:g}", "--json")
@@ -243,28 +261,36 @@ def test_lockstep_soak_no_growth_in_memory_or_cost():
         kids = children(run.pid)
         names = {p: ("plant" if "plant_node" in _cmdline(p) else "controller") for p in kids}
         t0 = time.monotonic()
+        # (model min, MB) and (wall min, model s, CPU s) per node
         rss: dict[str, list[tuple[float, float]]] = {n: [] for n in names.values()}
         cpu: dict[str, list[tuple[float, float, float]]] = {n: [] for n in names.values()}
+        run_rss: list[float] = []
         while run.poll() is None:
             now = (time.monotonic() - t0) / 60.0
             model = progress[-1][1] if progress else 0.0
             for pid, name in names.items():
                 if alive(pid):
                     try:
-                        rss[name].append((now, _rss_mb(pid)))
+                        rss[name].append((model / 60.0, _rss_mb(pid)))
                         cpu[name].append((now, model, _cpu_s(pid)))
                     except (OSError, AssertionError):
                         pass
-            time.sleep(10.0)
+            try:
+                run_rss.append(_rss_mb(run.pid))
+            except (OSError, AssertionError):
+                pass
+            time.sleep(SAMPLE_EVERY_S)
         out = run.stdout.read()
         assert run.returncode == 0, "".join(err_lines[-20:])
-        report = {"wall_min": (time.monotonic() - t0) / 60.0}
+        report = {"wall_min": (time.monotonic() - t0) / 60.0, "soak_s": SOAK_S,
+                  "run_rss_first_mb": run_rss[0], "run_rss_max_mb": max(run_rss),
+                  "run_rss_last_mb": run_rss[-1]}
         for name in rss:
-            pts = [p for p in rss[name] if p[0] >= 1.0] or rss[name]
+            pts = [p for p in rss[name] if p[0] >= WARMUP_S / 60.0] or rss[name]
             slope = _slope(pts) if len(pts) > 2 else 0.0
             grow = pts[-1][1] - pts[0][1]
             report[name] = {"rss_first_mb": rss[name][0][1], "rss_last_mb": rss[name][-1][1],
-                            "slope_mb_per_min": slope, "growth_after_1min_mb": grow}
+                            "slope_mb_per_min": slope, "growth_after_warmup_mb": grow}
             c = cpu[name]
             fifth = max(1, len(c) // 5)
             a, b = c[fifth], c[2 * fifth]
@@ -280,13 +306,15 @@ def test_lockstep_soak_no_growth_in_memory_or_cost():
         report["rate_late"] = (pz[1] - py[1]) / (pz[0] - py[0])
         got = json.loads(out)
         report["plant_latency_us"] = got["ros"]["latency_us"]
+        report["run_buffered_max"] = got["ros"]["buffered_max"]
         print("soak:", json.dumps(report))
         for name in ("plant", "controller"):
             r = report[name]
             assert r["slope_mb_per_min"] < 1.0, report
-            assert r["growth_after_1min_mb"] < 5.0, report
+            assert r["growth_after_warmup_mb"] < 5.0, report
             assert r["cpu_per_model_s_late"] < 1.25 * r["cpu_per_model_s_early"], report
         assert report["rate_late"] > 0.75 * report["rate_early"], report
+        assert report["run_rss_max_mb"] < RUN_RSS_MAX_MB, report
     finally:
         if run.poll() is None:
             run.kill()

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import signal
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 from ros_helpers import (
     DDS_TIMING,
@@ -33,26 +34,43 @@ def test_live_sets_through_the_param_command():
         kids = children(run.pid)
         assert len(kids) == 2
         c = "sliding_force_controller"
-        r = cli(d, "param", "set", c, "controller.Lambda", "[2.0, 2.0]")
-        assert (r.returncode, r.stdout.strip()) == (0, "Set parameter successful"), r.stderr
-        r = cli(d, "param", "set", c, "controller.Lambda", "[-1.0, 2.0]")
-        assert r.returncode == 1
-        assert r.stderr.startswith("Setting parameter failed: controller.Lambda: -1 is out of "
-                                   "range"), r.stderr
-        r = cli(d, "param", "get", c, "controller.Lambda")
-        assert r.stdout.strip() == "Double values are: array('d', [2.0, 2.0])"
-        r = cli(d, "param", "set", "plant_sim", "environment.stiffness", "[[-5, 0], [0, 100]]")
-        assert r.returncode == 1 and "Setting parameter failed: " in r.stderr
-        assert "environment" in r.stderr, r.stderr
-        r = cli(d, "param", "get", "plant_sim", "environment.stiffness")
-        assert "[1000.0, 0.0, 0.0, 1000.0]" in r.stdout
-        r = cli(d, "param", "set", "plant_sim", "arm.lengths", "[2.0, 2.0]")
-        assert r.stderr.strip() == ("Setting parameter failed: Trying to set a read-only "
-                                    "parameter: arm.lengths.")
-        r = cli(d, "param", "dump", "plant_sim")
-        assert r.stdout.startswith("/plant_sim:\n  ros__parameters:\n") and "stiffness" in r.stdout
-        r = cli(d, "param", "list", c)
-        assert "  controller.Lambda" in r.stdout.splitlines()
+
+        def controller_gain() -> None:  # ordered: a valid set, an invalid one, the value
+            r = cli(d, "param", "set", c, "controller.Lambda", "[2.0, 2.0]")
+            assert (r.returncode, r.stdout.strip()) == (0, "Set parameter successful"), (
+                r.stderr)
+            r = cli(d, "param", "set", c, "controller.Lambda", "[-1.0, 2.0]")
+            assert r.returncode == 1
+            assert r.stderr.startswith("Setting parameter failed: controller.Lambda: -1 is "
+                                       "out of range"), r.stderr
+            r = cli(d, "param", "get", c, "controller.Lambda")
+            assert r.stdout.strip() == "Double values are: array('d', [2.0, 2.0])"
+
+        def plant_stiffness() -> None:  # a non-passive environment is refused, unchanged
+            r = cli(d, "param", "set", "plant_sim", "environment.stiffness",
+                    "[[-5, 0], [0, 100]]")
+            assert r.returncode == 1 and "Setting parameter failed: " in r.stderr
+            assert "environment" in r.stderr, r.stderr
+            r = cli(d, "param", "get", "plant_sim", "environment.stiffness")
+            assert "[1000.0, 0.0, 0.0, 1000.0]" in r.stdout
+
+        def read_only() -> None:
+            r = cli(d, "param", "set", "plant_sim", "arm.lengths", "[2.0, 2.0]")
+            assert r.stderr.strip() == ("Setting parameter failed: Trying to set a read-only "
+                                        "parameter: arm.lengths.")
+
+        def dump_and_list() -> None:
+            r = cli(d, "param", "dump", "plant_sim")
+            assert r.stdout.startswith("/plant_sim:\n  ros__parameters:\n")
+            assert "stiffness" in r.stdout
+            r = cli(d, "param", "list", c)
+            assert "  controller.Lambda" in r.stdout.splitlines()
+
+        # independent clients at once (each is a process that discovers the graph)
+        with ThreadPoolExecutor(4) as pool:
+            for job in [pool.submit(f) for f in (controller_gain, plant_stiffness, read_only,
+                                                 dump_and_list)]:
+                job.result()
         assert run.poll() is None, "run ended while being tuned"
         run.send_signal(signal.SIGINT)  # Ctrl-C
         _, err = run.communicate(timeout=20)

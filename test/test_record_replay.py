@@ -65,6 +65,7 @@ def test_recorder_keeps_up_with_every_topic_at_1khz(tmp_path: Path, three_second
     assert "recorded 36013 messages" in out
 
 
+@pytest.mark.slow  # replay and record are in the default run (keeps_up_with_every_topic)
 def test_replay_then_record_keeps_counts_order_and_bytes(tmp_path: Path) -> None:
     domain = next_domain()
     bag = tmp_path / "again"
@@ -83,6 +84,7 @@ def test_replay_then_record_keeps_counts_order_and_bytes(tmp_path: Path) -> None
     assert info["message_count"] == sum(len(v) for v in got.values())
 
 
+@pytest.mark.slow  # default run: test_bag_repair's killed writer, keeps_up_with_every_topic
 def test_sigkilled_recorder_leaves_a_readable_bag_that_repair_mends(
         tmp_path: Path, three_seconds: Path) -> None:
     from rosbags.rosbag2 import Reader

@@ -5,12 +5,18 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 
 from helpers import SCENARIOS
-from sliding_force.bag.suite import SUITE, RowAssembler, assemble
+from sliding_force.bag.cdr import serialize
+from sliding_force.bag.msgdefs import message_class
+from sliding_force.bag.suite import SUITE, RowAssembler, assemble, payload, raw_payload
 from sliding_force.core.metrics import AxisStream, axis_metrics
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import COLUMNS, SimResult, SummaryStream, simulate, summary
+from sliding_force.messages import matrix2, stamp_ns, vector3, wrench
 
 KEYS = {key: (stamped, [COLUMNS.index(c) for c in cols])
         for _, key, stamped, cols in SUITE.values()}
@@ -61,8 +67,8 @@ def test_rows_stream_in_bounded_memory_and_equal_the_series(rows: np.ndarray, ga
     every row equals the headless one (NaN in the dropout)."""
     asm = RowAssembler(KEYS, max_pending=500)
     peak, out = 0, []
-    for key, stamp, payload in _messages(rows, lag=3, gap=gap):
-        asm.add(key, stamp, payload)
+    for key, stamp, values in _messages(rows, lag=3, gap=gap):
+        asm.add(key, stamp, values)
         peak = max(peak, asm.held())
         if len(asm.ready) >= 50:
             out.append(asm.take())
@@ -84,8 +90,8 @@ def test_a_stalled_topic_cannot_grow_the_buffer(rows: np.ndarray) -> None:
     asm = RowAssembler(KEYS, max_pending=bound)
     peak, out = 0, []
     stall = range(500, 2000)
-    for key, stamp, payload in _messages(rows, lag=3, stall=stall):
-        asm.add(key, stamp, payload)
+    for key, stamp, values in _messages(rows, lag=3, stall=stall):
+        asm.add(key, stamp, values)
         peak = max(peak, asm.held())
         out.append(asm.take())
     got = np.concatenate([*out, asm.take(finish=True)])
@@ -101,11 +107,11 @@ def test_a_stalled_topic_cannot_grow_the_buffer(rows: np.ndarray) -> None:
 def test_whole_bag_assembly_is_the_unbounded_stream(rows: np.ndarray) -> None:
     stamped: dict = {}
     ordered: dict = {}
-    for key, stamp, payload in _messages(rows, lag=2):
+    for key, stamp, values in _messages(rows, lag=2):
         if stamp is None:
-            ordered.setdefault(key, []).append(payload)
+            ordered.setdefault(key, []).append(values)
         else:
-            stamped.setdefault(key, {})[stamp] = payload
+            stamped.setdefault(key, {})[stamp] = values
     np.testing.assert_array_equal(assemble(stamped, ordered), rows)
 
 
@@ -141,3 +147,26 @@ def test_axis_metrics_known_answers() -> None:
         pieces.add(t[i:i + 333], ripple[i:i + 333])
     assert pieces.result() == r
     assert axis_metrics(t, np.where(t > 2.9, 11.0, f), 10.0, start=0.5).settling_time_s is None
+
+
+def test_raw_payload_reads_what_the_decoder_reads() -> None:
+    """The monitor's CDR fast path equals ``payload(deserialize_message(...))`` for every
+    suite topic it handles (frame ids of several lengths: every alignment)."""
+    st = stamp_ns(1_234_567_891_011)
+    cases = []
+    for frame in ("", "a", "ft_sensor", "environment", "abcdefg"):
+        cases += [("F", wrench(st, frame, (1.5, -2.25))), ("xe", vector3(st, frame, (3.0, 4e-9)))]
+    cases += [("tau", Float64MultiArray(data=[0.1, -7.0])), ("Khat", matrix2(range(4)))]
+    labelled = Float64MultiArray(data=[1.0, 2.0, 3.0, 4.0])
+    labelled.layout.dim = [MultiArrayDimension(label="row", size=2, stride=4),
+                           MultiArrayDimension(label="column", size=2, stride=2)]
+    cases.append(("Dk", labelled))
+    type_of = {key: type_name for type_name, key, _, _ in SUITE.values()}
+    for key, msg in cases:
+        data = serialize(msg)
+        decoded = deserialize_message(data, message_class(type_of[key]))
+        stamp, values = raw_payload(key, data)
+        assert values == payload(key, decoded), (key, msg)
+        assert stamp == (1_234_567_891_011 if KEYS[key][0] else None)
+    js = JointState(position=[1.0, 2.0], velocity=[3.0, 4.0])
+    assert raw_payload("js", serialize(js)) is None  # the general decoder's

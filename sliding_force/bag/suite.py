@@ -9,6 +9,7 @@ as `simulate` from the bag alone.
 from __future__ import annotations
 
 import math
+import struct
 import warnings
 from collections import deque
 from collections.abc import Iterable
@@ -160,6 +161,42 @@ def payload(key: str, msg: Any) -> tuple[float, ...]:
     if hasattr(msg, "vector"):
         return (msg.vector.x, msg.vector.y)
     return tuple(msg.data)
+
+
+_U32, _HEAD, _XY = struct.Struct("<I"), struct.Struct("<iII"), struct.Struct("<2d")
+
+
+def _align8(pos: int) -> int:
+    """CDR alignment of a double: relative to the payload (after the 4-byte header)."""
+    return 4 + ((pos - 4 + 7) & ~7)
+
+
+def _string_end(data: bytes, pos: int) -> int:
+    return pos + 4 + _U32.unpack_from(data, pos)[0]
+
+
+def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] | None:
+    """(header stamp in ns or None, payload) read straight from little-endian CDR for the
+    wrench, vector and Float64MultiArray topics of the suite (1–5 µs instead of 50–110 µs
+    for ``deserialize_message``); None for the others (joint states) or another encoding.
+    ``test_run_stream.py`` checks it against ``payload(deserialize_message(...))``."""
+    if data[:2] != b"\x00\x01":
+        return None
+    stamped = KEYS[key][0]
+    if stamped:
+        if key == "js":
+            return None
+        sec, nsec, _ = _HEAD.unpack_from(data, 4)
+        pos = _align8(_string_end(data, 12))  # frame_id; then force / vector x, y
+        return sec * 1_000_000_000 + nsec, _XY.unpack_from(data, pos)
+    pos, (dims,) = 8, _U32.unpack_from(data, 4)  # MultiArrayLayout.dim[]
+    for _ in range(dims):
+        pos = _string_end(data, pos)  # label
+        pos = ((pos - 4 + 3) & ~3) + 4 + 8  # align 4; size, stride
+    pos += 4  # data_offset
+    (n,) = _U32.unpack_from(data, pos)
+    start = _align8(pos + 4)
+    return None, struct.unpack_from(f"<{n}d", data, start)
 
 
 # key -> (stamped, COLUMNS indices it fills)

@@ -28,6 +28,7 @@ from sliding_force.bag.suite import (
     SUITE,
     RowAssembler,
     payload,
+    raw_payload,
     scenario_message,
 )
 from sliding_force.core.scenario import Scenario
@@ -97,10 +98,13 @@ class Monitor(Node):
             if self.recorder is not None:
                 self.recorder.write(topic, data, time.time_ns())
             if decode is not None:
-                msg = deserialize_message(data, decode)
-                s = msg.header.stamp if stamped else None
-                rows.add(key, None if s is None else s.sec * 1_000_000_000 + s.nanosec,
-                         payload(key, msg))
+                got = raw_payload(key, data)
+                if got is None:  # joint states (full only): the general decoder
+                    msg = deserialize_message(data, decode)
+                    s = msg.header.stamp if stamped else None
+                    got = (None if s is None else s.sec * 1_000_000_000 + s.nanosec,
+                           payload(key, msg))
+                rows.add(key, *got)
                 self.max_held = max(self.max_held, rows.held())
                 if len(rows.ready) >= FLUSH_ROWS:
                     self._flush(rows.take())
