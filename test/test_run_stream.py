@@ -151,7 +151,8 @@ def test_axis_metrics_known_answers() -> None:
 
 def test_raw_payload_reads_what_the_decoder_reads() -> None:
     """The monitor's CDR fast path equals ``payload(deserialize_message(...))`` for every
-    suite topic it handles (frame ids of several lengths: every alignment)."""
+    suite message type (frame ids and joint names of several lengths: every alignment);
+    a big-endian buffer is left to the general decoder."""
     st = stamp_ns(1_234_567_891_011)
     cases = []
     for frame in ("", "a", "ft_sensor", "environment", "abcdefg"):
@@ -168,5 +169,10 @@ def test_raw_payload_reads_what_the_decoder_reads() -> None:
         stamp, values = raw_payload(key, data)
         assert values == payload(key, decoded), (key, msg)
         assert stamp == (1_234_567_891_011 if KEYS[key][0] else None)
-    js = JointState(position=[1.0, 2.0], velocity=[3.0, 4.0])
-    assert raw_payload("js", serialize(js)) is None  # the general decoder's
+    for names in ([], ["joint1"], ["joint1", "j2"], ["abc", "defgh", "i"]):
+        js = JointState(name=names, position=[1.0, 2.0, 9.0][:max(2, len(names))],
+                        velocity=[3.0, 4.0], effort=[5.0, 6.0])
+        js.header.stamp, js.header.frame_id = st, "base"[:len(names)]
+        stamp, values = raw_payload("js", serialize(js))
+        assert (stamp, values) == (1_234_567_891_011, (1.0, 2.0, 3.0, 4.0)), names
+    assert raw_payload("F", b"\x01\x00" + serialize(wrench(st, "", (0.0, 0.0)))[2:]) is None

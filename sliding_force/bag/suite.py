@@ -176,19 +176,30 @@ def _string_end(data: bytes, pos: int) -> int:
 
 
 def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] | None:
-    """(header stamp in ns or None, payload) read straight from little-endian CDR for the
-    wrench, vector and Float64MultiArray topics of the suite (1–5 µs instead of 50–110 µs
-    for ``deserialize_message``); None for the others (joint states) or another encoding.
+    """(header stamp in ns or None, payload) of a suite message read straight from
+    little-endian CDR (1–5 µs instead of 50–110 µs for ``deserialize_message``); None for
+    another encoding.
     ``test_run_stream.py`` checks it against ``payload(deserialize_message(...))``."""
     if data[:2] != b"\x00\x01":
         return None
     stamped = KEYS[key][0]
     if stamped:
-        if key == "js":
-            return None
         sec, nsec, _ = _HEAD.unpack_from(data, 4)
-        pos = _align8(_string_end(data, 12))  # frame_id; then force / vector x, y
-        return sec * 1_000_000_000 + nsec, _XY.unpack_from(data, pos)
+        pos = _string_end(data, 12)  # frame_id
+        if key != "js":  # then force / vector x, y
+            return sec * 1_000_000_000 + nsec, _XY.unpack_from(data, _align8(pos))
+        pos = 4 + ((pos - 4 + 3) & ~3)  # align 4
+        (names,) = _U32.unpack_from(data, pos)
+        pos += 4
+        for _ in range(names):
+            pos = 4 + ((_string_end(data, pos) - 4 + 3) & ~3)  # name; align 4
+        values = []
+        for _ in range(2):  # position[:2], velocity[:2]
+            (n,) = _U32.unpack_from(data, pos)
+            start = _align8(pos + 4)
+            values += struct.unpack_from(f"<{min(n, 2)}d", data, start)
+            pos = start + 8 * n
+        return sec * 1_000_000_000 + nsec, tuple(values)
     pos, (dims,) = 8, _U32.unpack_from(data, 4)  # MultiArrayLayout.dim[]
     for _ in range(dims):
         pos = _string_end(data, pos)  # label
