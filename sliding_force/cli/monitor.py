@@ -46,8 +46,10 @@ TOPICS: dict[str, tuple[type, str, bool]] = {
     for topic, (type_name, key, stamped, _) in SUITE.items()
 }
 # What summary() needs (true force, final K̂_e and D_k) plus the efforts (loop closed): the
-# set listened to unless recording or ``full`` (then every suite topic, and loop_metrics too).
+# set listened to unless recording or ``full``; assembled: these, with loop_metrics' columns
+# (ẋ_e, true K_e) when recording, every topic with ``full`` (light on a realtime loop).
 ESSENTIAL = ("F", "tau", "Khat", "Dk")
+LOOP_METRICS = ("dxe", "K")
 MAX_PENDING = 5000  # samples waiting for their other halves (RowAssembler bound; QoS depth)
 FLUSH_ROWS = 200  # complete rows handed to the summary at a time
 EXTRA_RECORDED: dict[str, type] = {
@@ -71,30 +73,35 @@ class Monitor(Node):
         self.full = full
         listen = full or recorder is not None
         self.topics = {t: v for t, v in TOPICS.items() if listen or v[1] in ESSENTIAL}
+        keys = (*ESSENTIAL, *(LOOP_METRICS if recorder is not None else ()))
+        assembled = {t: v for t, v in self.topics.items() if full or v[1] in keys}
         self.received: dict[str, int] = {key: 0 for _, key, _ in self.topics.values()}
-        self.assembler = RowAssembler((v[1] for v in self.topics.values()), MAX_PENDING)
-        self.check = [COLUMNS.index(c) for t in self.topics for c in SUITE[t][3]]
+        self.assembler = RowAssembler((v[1] for v in assembled.values()), MAX_PENDING)
+        self.check = [COLUMNS.index(c) for t in assembled for c in SUITE[t][3]]
         self.stream = SummaryStream(scenario)
         self.kept: list[np.ndarray] = []
         self.incomplete = 0
         self.max_held = 0  # the largest the assembler's buffer got (rows and messages)
         self.subs = []
         for topic, (cls, key, stamped) in self.topics.items():
+            decode = cls if topic in assembled else None
             self.subs.append(self.create_subscription(
-                cls, topic, self._handler(topic, key, stamped, cls), QOS, raw=True))
+                cls, topic, self._handler(topic, key, stamped, decode), QOS, raw=True))
         if recorder is not None:
             for topic, cls in EXTRA_RECORDED.items():
                 self.create_subscription(cls, topic, self._record_only(topic), QOS, raw=True)
 
     def _handler(self, topic: str, key: str, stamped: bool,
-                 cls: type) -> Callable[[bytes], None]:
-        """Raw (CDR) callbacks: recorded and assembled as received."""
+                 cls: type | None) -> Callable[[bytes], None]:
+        """Raw (CDR) callbacks: recorded as received; assembled if ``cls`` is given."""
         rows = self.assembler
 
         def cb(data: bytes) -> None:
             self.received[key] += 1
             if self.recorder is not None:
                 self.recorder.write(topic, data, time.time_ns())
+            if cls is None:
+                return
             got = raw_payload(key, data)
             if got is None:  # not little-endian CDR: the general decoder
                 msg = deserialize_message(data, cls)
@@ -102,7 +109,8 @@ class Monitor(Node):
                 got = (None if s is None else s.sec * 1_000_000_000 + s.nanosec,
                        payload(key, msg))
             rows.add(key, *got)
-            self.max_held = max(self.max_held, rows.held())
+            if key == rows.base:  # once a sample
+                self.max_held = max(self.max_held, rows.held())
             if len(rows.ready) >= FLUSH_ROWS:
                 self._flush(rows.take())
 

@@ -34,7 +34,7 @@ from sliding_force.core.scenario import (
     validate_values,
 )
 from sliding_force.core.schema import CONTROLLER, PLANT
-from sliding_force.core.simulation import SimResult
+from sliding_force.core.simulation import SimResult, summary
 from sliding_force.nodes.export import params_yaml
 from sliding_force.nodes.params import NODE_BY_NAME
 
@@ -160,10 +160,13 @@ def main(args: argparse.Namespace) -> int:
         session = Session(scenario, pfile, node_values["mode"], record=args.record,
                           composed=args.composed)
         code, result = session.run()
-    if session.metrics is not None:
-        _print_metrics(session.metrics, scenario.claims, args.json)
+    if result is not None:
+        # the metrics streamed during the run (its result keeps no series); a stand-in
+        # session without them gives its result's series
+        summ = getattr(session, "metrics", None) or summary(result)
+        _print_metrics(summ, scenario.claims, args.json)
         if code == 0:
-            code = verdict(session.metrics, scenario.claims)
+            code = verdict(summ, scenario.claims)
     return code
 
 
