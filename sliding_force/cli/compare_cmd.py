@@ -102,10 +102,24 @@ def _fmt(v: Any, spec: str = ".3g") -> str:
     return "-" if v is None else format(v, spec)
 
 
-def table(labels: list[str], summaries: list[dict[str, Any]]) -> str:
-    """One row per run: divergence, per-axis metrics (x/y), stiffness error, wall time."""
+def _claims_missed(s: dict[str, Any], claims: dict[str, Any]) -> str:
+    """The claims a run does not meet, short names; "all met" or "-" without claims.
+    D_k_final is shown in its own column, not judged (the paper gives no tolerance)."""
+    met = check_claims(s, {k: v for k, v in claims.items() if k != "D_k_final"})
+    if not met:
+        return "-"
+    missed = [k.removesuffix("_pct").removesuffix("_s") for k, v in met.items() if v is False]
+    return ", ".join(missed) if missed else "all met"
+
+
+def table(labels: list[str], summaries: list[dict[str, Any]],
+          claims: dict[str, Any] | None = None) -> str:
+    """One row per run: divergence, per-axis metrics (x/y), stiffness error, final D_k
+    diagonal, wall time and, with ``claims``, the claims not met."""
     head = ("run", "diverged", "sse % x/y", "settle s x/y", "overshoot % x/y",
-            "chatter N x/y", "K err %", "wall s")
+            "chatter N x/y", "K err %", "D_k x/y", "wall s")
+    if claims is not None:
+        head = (*head, "claims not met")
     rows = [head]
     for label, s in zip(labels, summaries, strict=True):
         ax = s["axes"]
@@ -114,11 +128,18 @@ def table(labels: list[str], summaries: list[dict[str, Any]]) -> str:
             return f"{_fmt(ax[0][key])}/{_fmt(ax[1][key])}"
 
         div = f"yes @ {s['diverged_at_s']:.4g} s" if s["diverged"] else "no"
-        rows.append((label, div, pair("steady_state_error_pct"), pair("settling_time_s"),
-                     pair("overshoot_pct"), pair("chattering_pp_N"),
-                     _fmt(s["stiffness_error_pct"]), f"{s['wall_time_s']:.2f}"))
+        dk = s.get("uncertainty_bound") if s.get("estimator_enabled") else None
+        row = (label, div, pair("steady_state_error_pct"), pair("settling_time_s"),
+               pair("overshoot_pct"), pair("chattering_pp_N"),
+               _fmt(s["stiffness_error_pct"]),
+               f"{_fmt(dk[0][0])}/{_fmt(dk[1][1])}" if dk else "-",
+               f"{s['wall_time_s']:.2f}")
+        if claims is not None:
+            row = (*row, _claims_missed(s, claims))
+        rows.append(row)
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in rows]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip()
+             for r in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 
@@ -192,7 +213,7 @@ def main(args: argparse.Namespace) -> int:
         print(json.dumps(summaries, indent=2, default=float))
     else:
         print(f"{scenario.name}: {len(runs)} runs")
-        print(table(labels, summaries))
+        print(table(labels, summaries, scenario.claims))
         for label, s in zip(labels, summaries, strict=True):
             if s["diverged"]:
                 print(f"  {label}: {s['divergence_reason']}")
