@@ -177,24 +177,19 @@ def main(argv: list[str] | None = None) -> int:
                     help="the K̂_e and D_k claims on paper_example1_ideal.yaml instead")
     args = ap.parse_args(argv)
     if args.estimator:
-        jobs = [("paper_example1_ideal", label, ov, args.duration, args.max_wall)
-                for label, ov in ESTIMATOR]
-        with ProcessPoolExecutor(max(1, args.workers), mp_context=get_context("spawn")) as pool:
-            results = list(pool.map(run_one, jobs))
-        print(f"\n### paper_example1_ideal, continuous: the estimator claims\n\n{EST_HEAD}")
-        for s in results:
-            print(est_row(s))
-        return 0
-    names = [f"paper_example{e.strip()}_ideal" for e in args.examples.split(",") if e.strip()]
-    jobs = [(n, label, ov, args.duration, args.max_wall) for n in names
-            for label, ov in settings()]
+        names, rows, fmt = ["paper_example1_ideal"], list(ESTIMATOR), est_row
+        title, head = "the estimator claims", EST_HEAD
+    else:
+        names = [f"paper_example{e.strip()}_ideal" for e in args.examples.split(",") if e]
+        rows, fmt, title, head = settings(), row, "one setting changed", HEAD
+    jobs = [(n, label, ov, args.duration, args.max_wall) for n in names for label, ov in rows]
     with ProcessPoolExecutor(max(1, args.workers), mp_context=get_context("spawn")) as pool:
-        results = list(pool.map(run_one, jobs))
-    for n in names:
-        print(f"\n### {n}.yaml, continuous: one setting changed\n\n{HEAD}")
-        for s in results:
-            if s["scenario"] == n:
-                print(row(s))
+        current = None
+        for s in pool.map(run_one, jobs):  # in order: one table per example
+            if s["scenario"] != current:
+                current = s["scenario"]
+                print(f"\n### {current}.yaml, continuous: {title}\n\n{head}")
+            print(fmt(s), flush=True)
     return 0
 
 
