@@ -40,8 +40,8 @@ def _force_claims(name: str, duration: float | None) -> dict:
 
 
 def test_example2_ideal_meets_its_force_claims_in_continuous_time() -> None:
-    """3 s instead of 10: settling is 0.78 s, the last second (2–3 s) is steady
-    (measured over 10 s: 7·10⁻⁵ % on both axes, docs/continuous.md)."""
+    """3 s instead of 10 (about 0.5 s of CPU): settling is 0.78 s, and over the last second
+    (2–3 s) the error is 10⁻³ % (7·10⁻⁵ % over 10 s, docs/reproduction.md)."""
     r = _force_claims("paper_example2_ideal", 3.0)
     assert max(r["errors"]) < 0.2
     assert r["met"] == {"steady_state_error_pct": True, "settling_time_s": True}
