@@ -30,8 +30,8 @@ controller:
   Lambda: [1.5, 1.5]               # published
   G: [[35.0, 0.0], [0.0, 35.0]]    # published
   delta: 1.0e-3                    # chosen: "a very small positive number"
-  switching: saturation            # ideal: eq. 15's sgn(s_i) -> sat(s_i/phi_i); with sgn the run
-  phi: [1.0e-3, 1.0e-3]            #   ends at 13 ms; ideal: 1e-4 runs on 1e-16 s steps, 1e-5 stalls
+  switching: saturation            # ideal: eq. 15's sgn(s_i) -> sat(s_i/phi_i); sgn ends the run
+  phi: [1.0e-3, 1.0e-3]            #   at 13 ms; ideal: 1e-4 runs on 1e-16 s steps, 1e-5 splits x/y
   bound: elementwise               # eq. 16 (identical to the paper's for diagonal matrices)
   absorption: paper                # ideal: eq. 18 as printed, ||w|| (bounded); ||w||^2 pulls w to 0
                                    #   in finite time (ERRATA 2)

@@ -33,8 +33,8 @@ controller:
   Lambda: [5.0, 5.0]               # published
   G: [[35.0, 0.0], [0.0, 35.0]]    # published
   delta: 1.0e-3                    # chosen
-  switching: saturation            # ideal: eq. 15's sgn(s_i) -> sat(s_i/phi_i); with sgn the run
-  phi: [1.0e-3, 1.0e-3]            #   ends at 3 ms; ideal: 1e-4 and 1e-5 run on 1e-16 s steps
+  switching: saturation            # ideal: eq. 15's sgn(s_i) -> sat(s_i/phi_i); sgn ends the run
+  phi: [1.0e-3, 1.0e-3]            #   at 3 ms; ideal: 1e-4 and 1e-5 run on 1e-16 s steps
   bound: elementwise               # a true bound for mixed signs (ERRATA 3)
   absorption: paper                # ideal: eq. 18 as printed, ||w|| (bounded); ||w||^2 pulls w to 0
                                    #   in finite time (ERRATA 2)
