@@ -10,6 +10,7 @@ import pytest
 from helpers import SCENARIOS
 from sliding_force.analysis.report import check_claims
 from sliding_force.cli import compare_cmd
+from sliding_force.cli.exits import NOT_MET
 from sliding_force.core.continuous import simulate_continuous
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import summary
@@ -64,7 +65,7 @@ def test_compare_table_names_the_claims_each_run_misses(capsys: pytest.CaptureFi
     compare_cmd.add_parser(parser.add_subparsers(dest="command"))
     args = parser.parse_args(["compare", str(SCENARIOS / "paper_example1_ideal.yaml"),
                               "--rates", "1000", "--duration", "0.5", "--no-plot"])
-    assert compare_cmd.main(args) == 0
+    assert compare_cmd.main(args) == NOT_MET
     lines = capsys.readouterr().out.splitlines()
     assert "D_k x/y" in lines[1] and lines[1].rstrip().endswith("claims not met")
     row = next(line for line in lines if line.startswith("1000 Hz"))
