@@ -2,8 +2,10 @@
 
 Cells are the spec's map axes (default stiffness × damping). Where the sweep has other
 dimensions, a cell shows the worst value over them (largest error, settling time and
-chattering; least stable). Metrics take the worse of the two axes. A random sample is
-drawn as a scatter instead. Dark cells: diverged (and, for settling, not settled).
+chattering; least stable; smallest margin). Metrics take the worse of the two axes. With a
+``margin:`` section two more maps show |log10| of the factor the key survives (down, up).
+A random sample is drawn as a scatter instead. Dark cells: diverged (and, for settling,
+not settled).
 """
 
 from __future__ import annotations
@@ -25,12 +27,17 @@ METRICS: dict[str, tuple[str, str]] = {
     "stability": ("stability", "class"),
 }
 FLOOR = {"steady_state_error": 1e-6, "chattering": 1e-6}
+MARGINS = ("margin_down", "margin_up")   # shown when the spec has a margin: section
+LEAST_IS_WORST = ("stability", *MARGINS)
 
 
 def _value(metric: str, r: dict[str, Any]) -> float:
     """The worse axis; NaN where it does not exist (diverged, not settled)."""
     if metric == "stability":
         return float(STABILITY.index(r["stability"]))
+    if metric in MARGINS:
+        v = _num(r.get(metric))
+        return abs(math.log10(v)) if v > 0 else math.nan
     cols = {"steady_state_error": ("sse_x_pct", "sse_y_pct"),
             "settling_time": ("settling_x_s", "settling_y_s"),
             "chattering": ("chattering_x_N", "chattering_y_N")}[metric]
@@ -46,7 +53,7 @@ def _value(metric: str, r: dict[str, Any]) -> float:
 def _worse(metric: str, a: float, b: float) -> float:
     if math.isnan(a) or math.isnan(b):
         return math.nan if metric != "stability" else min(x for x in (a, b) if not math.isnan(x))
-    return min(a, b) if metric == "stability" else max(a, b)
+    return min(a, b) if metric in LEAST_IS_WORST else max(a, b)
 
 
 def _num(v: Any) -> float:
@@ -77,7 +84,13 @@ def write_maps(spec: SweepSpec, rows: list[dict[str, Any]], out: str | Path,
     n = len(labels)
     cols = min(n, 4)
     nrows = math.ceil(n / cols)
-    for metric, (title, scale) in METRICS.items():
+    metrics = dict(METRICS)
+    if spec.margin:
+        for m, way in zip(MARGINS, ("down", "up"), strict=True):
+            if any(r.get(m) not in (None, "") for r in rows):
+                metrics[m] = (f"margin: {spec.margin.key} scaled {way} by 10^x before "
+                              "divergence", "log")
+    for metric, (title, scale) in metrics.items():
         fig, axs = plt.subplots(nrows, cols, figsize=(3.6 * cols + 0.8, 3.0 * nrows + 0.6),
                                 squeeze=False, sharex=True, sharey=True)
         if scale == "class":

@@ -1,31 +1,32 @@
-"""Run a sweep on all cores, resumably.
+"""Run a sweep on all cores or a Dask cluster, resumably.
 
 Each point is one ``simulation.simulate`` run of its scenario (the same code path as
-``sliding-force simulate``), summarised by ``simulation.summary``. Points go to worker
-processes in batches (fewer, larger tasks: less pickling and scheduling per point); every
-finished point is appended at once to ``OUT/points.jsonl`` keyed by its hash
-(``spec.point_key``), so an interrupted sweep restarted with the same ``--out`` computes only
-the points that are missing. At the end ``OUT/results.csv`` holds every point of the spec in
-spec order and ``OUT/maps/`` the PNG maps.
+``sliding-force simulate``), summarised by ``simulation.summary``. Points go to a backend
+(local processes, or a Dask cluster: backends.py) in batches (fewer, larger tasks: less
+pickling and scheduling per point); every finished point is appended at once to
+``OUT/points.jsonl`` keyed by its hash (``spec.point_key``), so an interrupted sweep
+restarted with the same ``--out`` computes only the points that are missing. At the end
+``OUT/results.csv`` holds every point of the spec in spec order and ``OUT/maps/`` the maps.
 """
 
 from __future__ import annotations
 
 import csv
 import json
-import multiprocessing as mp
 import os
-import sys
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TextIO
 
-from sliding_force.core.scenario import build_scenario
+from sliding_force.core.scenario import ScenarioError, build_scenario, validate_values
 from sliding_force.core.simulation import simulate, summary
 
-from .spec import SweepSpec, display
+from .backends import Backend, LocalBackend
+from .margin import bisect_factors, bracket_ends, scaled
+from .progress import EventLog, Progress
+from .spec import Margin, SweepSpec, display
 
 POINTS_FILE = "points.jsonl"
 RESULTS_FILE = "results.csv"
@@ -35,6 +36,7 @@ METRIC_COLUMNS = (
     "overshoot_x_pct", "overshoot_y_pct", "chattering_x_N", "chattering_y_N",
     "stiffness_error_pct", "sim_time_s", "wall_time_s",
 )
+MARGIN_COLUMNS = ("margin_down", "margin_up")
 STABILITY = ("diverged", "oscillating", "settled")
 
 
@@ -69,61 +71,40 @@ def evaluate(values: dict[str, Any], duration: float, window: float) -> dict[str
 
 
 Task = tuple[str, dict[str, Any]]
+Job = tuple[list[Task], float, float, Margin | None]
 
 
-def run_batch(batch: list[Task], duration: float, window: float) -> list[dict[str, Any]]:
-    """Worker entry: evaluate a batch of (key, values) points."""
-    return [{"key": key, **evaluate(values, duration, window)} for key, values in batch]
+def point_margin(values: dict[str, Any], margin: Margin, duration: float) -> dict[str, Any]:
+    """margin_down / margin_up: the factors on ``margin.key`` the point survives (margin.py)."""
+    ends, names = bracket_ends(margin.bracket)
+
+    def stable(factors: list[float]) -> list[bool]:
+        out = []
+        for f in factors:
+            try:
+                v = validate_values({**values, margin.key: scaled(margin.key, values[margin.key],
+                                                                  f)}, "margin")
+                out.append(not simulate(build_scenario(v), duration=duration).diverged)
+            except (ScenarioError, ValueError):   # scaled out of its valid range
+                out.append(False)
+        return out
+
+    found = bisect_factors(ends, margin.steps, stable)
+    return dict(zip(names, found, strict=True))
 
 
-def _run_batch_args(args: tuple[list[Task], float, float]) -> list[dict[str, Any]]:
-    return run_batch(*args)
-
-
-class Progress:
-    """A one-line progress bar with rate and ETA on ``stream`` (stderr)."""
-
-    def __init__(self, total: int, done: int, stream: TextIO | None = None,
-                 width: int = 30) -> None:
-        self.total, self.done, self.start_done = total, done, done
-        self.stream = stream if stream is not None else sys.stderr
-        self.width, self.t0 = width, time.perf_counter()
-        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
-        self._last = 0.0
-        self._shown = -1
-
-    def update(self, n: int = 1, force: bool = False) -> None:
-        self.done += n
-        now = time.perf_counter()
-        if self.done == self._shown or (
-                not force and not self.tty and now - self._last < 2.0 and self.done < self.total):
-            return
-        self._last, self._shown = now, self.done
-        el = now - self.t0
-        new = self.done - self.start_done
-        rate = new / el if el > 0 else 0.0
-        left = self.total - self.done
-        eta = left / rate if rate > 0 else float("nan")
-        frac = self.done / self.total if self.total else 1.0
-        fill = int(round(self.width * frac))
-        bar = "#" * fill + "." * (self.width - fill)
-        eta_s = _hms(eta) if eta == eta else "--:--"
-        line = (f"[{bar}] {self.done}/{self.total} {100 * frac:3.0f}%  elapsed {_hms(el)}  "
-                f"ETA {eta_s}  {rate:.2f} pt/s")
-        self.stream.write(("\r" + line) if self.tty else (line + "\n"))
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.tty:
-            self.stream.write("\n")
-            self.stream.flush()
-
-
-def _hms(s: float) -> str:
-    s = int(round(s))
-    if s >= 3600:
-        return f"{s // 3600}:{s // 60 % 60:02d}:{s % 60:02d}"
-    return f"{s // 60}:{s % 60:02d}"
+def run_batch(job: Job) -> list[dict[str, Any]]:
+    """Worker entry: evaluate a batch of (key, values) points (and their margins)."""
+    batch, duration, window, margin = job
+    rows = []
+    for key, values in batch:
+        row = {"key": key, **evaluate(values, duration, window)}
+        if margin is not None:
+            row.update({"margin_down": None, "margin_up": None})
+            if not row["diverged"]:
+                row.update(point_margin(values, margin, duration))
+        rows.append(row)
+    return rows
 
 
 def read_done(path: Path) -> dict[str, dict[str, Any]]:
@@ -141,8 +122,9 @@ def read_done(path: Path) -> dict[str, dict[str, Any]]:
     return done
 
 
-def _batches(tasks: list[Task], workers: int, batch_size: int | None) -> list[list[Task]]:
-    if batch_size is None:  # ~4 tasks per worker, at most 64 points (≈1 s compiled) each
+def batches(tasks: list[Any], workers: int, batch_size: int | None) -> list[list[Any]]:
+    """Tasks of ``batch_size`` points (default ~4 tasks per worker, at most 64 points)."""
+    if batch_size is None:
         batch_size = max(1, min(64, len(tasks) // (4 * max(1, workers))))
     return [tasks[i:i + batch_size] for i in range(0, len(tasks), batch_size)]
 
@@ -162,73 +144,107 @@ class SweepOutcome:
         return self.simulated_s / self.wall_s if self.wall_s > 0 else 0.0
 
 
+class PointStore:
+    """``points.jsonl``: finished points by key, appended (and flushed) one line each."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.done = read_done(path)
+        torn = False
+        if path.exists() and path.stat().st_size:
+            with path.open("rb") as fh:
+                fh.seek(-1, os.SEEK_END)
+                torn = fh.read(1) != b"\n"
+        self._fh = path.open("a")
+        if torn:
+            self._fh.write("\n")
+
+    def add(self, row: dict[str, Any]) -> bool:
+        """Record a finished point; False (and nothing written) if its key is already in."""
+        if row["key"] in self.done:
+            return False
+        self._fh.write(json.dumps(row) + "\n")
+        self._fh.flush()
+        self.done[row["key"]] = row
+        return True
+
+    def close(self) -> None:
+        self._fh.close()
+
+
+def compute(tasks: list[Task], store: PointStore, backend: Backend, duration: float,
+            window: float, margin: Margin | None = None, batch_size: int | None = None,
+            on_row: Callable[[dict[str, Any]], None] | None = None,
+            annotate: Callable[[dict[str, Any]], dict[str, Any]] | None = None) -> float:
+    """Run the tasks whose keys ``store`` lacks on ``backend``; returns simulated seconds.
+
+    Each row is recorded once even if the engine runs a task twice (a resubmitted task).
+    """
+    todo = [t for t in {k: (k, v) for k, v in tasks}.values() if t[0] not in store.done]
+    jobs = [(b, duration, window, margin)
+            for b in batches(todo, backend.workers, batch_size)]
+    simulated = 0.0
+    for rows in backend.map(run_batch, jobs):
+        for row in rows:
+            if store.add(annotate(row) if annotate else row):
+                simulated += row["sim_time_s"]
+                if on_row:
+                    on_row(row)
+    return simulated
+
+
 def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None,
               progress: bool = True, batch_size: int | None = None, maps: bool = True,
               stream: TextIO | None = None,
-              on_result: Callable[[dict[str, Any]], None] | None = None) -> SweepOutcome:
+              on_result: Callable[[dict[str, Any]], None] | None = None,
+              backend: Backend | None = None, log: EventLog | None = None) -> SweepOutcome:
     """Run the points of ``spec`` that ``out``/points.jsonl lacks; write the table and maps.
 
-    workers: processes (default os.cpu_count()); 1 runs in this process. batch_size: points
-    per worker task (each point is one compiled ``simulate``).
+    backend: where points run (default ``LocalBackend(workers)``: processes, os.cpu_count()
+    of them; 1 runs in this process). batch_size: points per task (each point is one
+    compiled ``simulate``). log: JSON-line events (start, point, done).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    workers = max(1, workers or os.cpu_count() or 1)
-    points_path = out / POINTS_FILE
-    done = read_done(points_path)
+    own = backend is None
+    backend = backend or LocalBackend(workers)
+    log = log or EventLog(None)
+    store = PointStore(out / POINTS_FILE)
     by_key = {p.key: p for p in spec.points}
-    todo = [p for p in spec.points if p.key not in done]
-    todo = list({p.key: p for p in todo}.values())     # identical points run once
+    todo = [p for p in by_key.values() if p.key not in store.done]
     skipped = len(by_key) - len(todo)
-    bar = Progress(len(by_key), skipped, stream) if progress else None
-    tasks: list[Task] = [(p.key, p.values) for p in todo]
+    log("start", spec=spec.name, points=len(by_key), todo=len(todo), backend=backend.description,
+        dashboard=backend.dashboard, out=str(out))
+    bar = Progress(len(by_key), skipped, show=progress, stream=stream,
+                   dashboard=backend.dashboard)
+
+    def annotate(row: dict[str, Any]) -> dict[str, Any]:
+        p = by_key[row["key"]]
+        return {"key": p.key, "controller": p.controller,
+                "swept": {k: _jsonable(v) for k, v in p.swept.items()}, **row}
+
+    def on_row(row: dict[str, Any]) -> None:
+        p = by_key[row["key"]]
+        log("point", key=p.key, index=p.index, stability=row["stability"],
+            wall_s=round(row["wall_time_s"], 4))
+        if on_result:
+            on_result(row)
+        bar.update()
+
     t0 = time.perf_counter()
-    simulated = 0.0
-    if points_path.exists() and points_path.stat().st_size:
-        with points_path.open("rb") as fh:
-            fh.seek(-1, os.SEEK_END)
-            torn = fh.read(1) != b"\n"
-    else:
-        torn = False
-    with points_path.open("a") as fh:
-        if torn:
-            fh.write("\n")
-
-        def record(rows: Iterable[dict[str, Any]]) -> None:
-            nonlocal simulated
-            for row in rows:
-                p = by_key[row["key"]]
-                full = {"key": p.key, "controller": p.controller,
-                        "swept": {k: _jsonable(v) for k, v in p.swept.items()}, **row}
-                fh.write(json.dumps(full) + "\n")
-                fh.flush()
-                done[p.key] = full
-                simulated += row["sim_time_s"]
-                if on_result:
-                    on_result(full)
-                if bar:
-                    bar.update()
-
-        batches = _batches(tasks, workers, batch_size)
-        if workers == 1 or len(batches) <= 1:
-            for b in batches:
-                record(run_batch(b, spec.duration, spec.window))
-        else:
-            # Never plain fork: a parent with threads (rclpy, DDS) can leave a lock held in
-            # the child, which then hangs (seen in the test suite). The fork server is a
-            # fresh single-threaded process that forks the workers.
-            methods = mp.get_all_start_methods()
-            ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
-            with ctx.Pool(min(workers, len(batches))) as pool:
-                args = [(b, spec.duration, spec.window) for b in batches]
-                for rows in pool.imap_unordered(_run_batch_args, args):
-                    record(rows)
-    wall = time.perf_counter() - t0
-    if bar:
-        bar.update(0, force=True)
+    try:
+        simulated = compute([(p.key, p.values) for p in todo], store, backend, spec.duration,
+                            spec.window, spec.margin, batch_size, on_row, annotate)
+    finally:
+        store.close()
         bar.close()
-    rows = [table_row(spec, p, done[p.key]) for p in spec.points]
-    outputs = {"points": str(points_path), "results": str(write_table(spec, rows, out))}
+        if own:
+            backend.close()
+    wall = time.perf_counter() - t0
+    log("done", computed=len(todo), skipped=skipped, wall_s=round(wall, 3),
+        simulated_s=simulated)
+    rows = [table_row(spec, p, store.done[p.key]) for p in spec.points]
+    outputs = {"points": str(store.path), "results": str(write_table(spec, rows, out))}
     if maps:
         from .maps import write_maps
 
@@ -247,14 +263,19 @@ def table_row(spec: SweepSpec, point: Any, result: dict[str, Any]) -> dict[str, 
     row: dict[str, Any] = {"index": point.index, "key": point.key, "controller": point.controller}
     for name in spec.swept_names:
         row[name] = display(point.swept[name]) if name in point.swept else ""
-    for c in METRIC_COLUMNS:
+    for c in metric_columns(spec):
         row[c] = result.get(c)
     return row
 
 
+def metric_columns(spec: SweepSpec) -> tuple[str, ...]:
+    """The result columns; with a ``margin:`` section, margin_down and margin_up too."""
+    return METRIC_COLUMNS + (MARGIN_COLUMNS if spec.margin else ())
+
+
 def write_table(spec: SweepSpec, rows: list[dict[str, Any]], out: Path) -> Path:
     path = out / RESULTS_FILE
-    cols = ["index", "key", "controller", *spec.swept_names, *METRIC_COLUMNS]
+    cols = ["index", "key", "controller", *spec.swept_names, *metric_columns(spec)]
     with path.open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=cols)
         w.writeheader()

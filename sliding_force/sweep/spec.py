@@ -20,6 +20,10 @@ A spec is YAML (docs/robustness.md shows the ones used there)::
         sensor.noise_std: {uniform: [0.0, 0.1]}
         controller.type: {choice: [sliding, pi]}
     maps: {x: environment.stiffness, y: environment.damping}
+    margin:                                    # optional: per point, the margin to divergence
+      key: controller.delta                    # a float, vec2 or mat2 scenario name
+      bracket: [0.01, 100.0]                   # factors on the point's value (around 1)
+      steps: 6                                 # bisections per direction (sweep/margin.py)
 
 Every dotted name is a scenario name of ``core.schema.SPECS`` and every value is checked
 against its spec (a scalar for a matrix means a·I). Every point is built as a scenario
@@ -49,7 +53,8 @@ from sliding_force.core.scenario import (
 from sliding_force.core.schema import BY_NAME
 
 TOP_KEYS = ("base", "duration", "window", "fixed", "controllers", "grid", "random", "maps",
-            "name", "description")
+            "margin", "name", "description")
+MARGIN_KEYS = ("key", "bracket", "steps")
 RANDOM_KEYS = ("n", "seed", "params")
 AXIS_FORMS = ("log", "linear", "values")
 DISTRIBUTIONS = ("log_uniform", "uniform", "choice")
@@ -71,6 +76,18 @@ class Point:
 
 
 @dataclass(frozen=True)
+class Margin:
+    """Margin to divergence of ``key``: factors searched toward the bracket's ends."""
+
+    key: str
+    bracket: tuple[float, float]
+    steps: int = 6
+
+    def doc(self) -> dict[str, Any]:
+        return {"key": self.key, "bracket": list(self.bracket), "steps": self.steps}
+
+
+@dataclass(frozen=True)
 class SweepSpec:
     path: Path
     name: str
@@ -83,6 +100,7 @@ class SweepSpec:
     map_x: str
     map_y: str
     points: tuple[Point, ...]
+    margin: Margin | None = None
 
     @property
     def swept_names(self) -> list[str]:
@@ -102,10 +120,13 @@ def _canon(v: Any) -> Any:
     return v
 
 
-def point_key(values: dict[str, Any], duration: float, window: float) -> str:
+def point_key(values: dict[str, Any], duration: float, window: float,
+              margin: Margin | None = None) -> str:
     """Stable 16-hex-digit hash of everything that determines a point's result."""
-    doc = {"values": {k: _canon(values[k]) for k in sorted(values)},
-           "duration": float(duration), "window": float(window)}
+    doc: dict[str, Any] = {"values": {k: _canon(values[k]) for k in sorted(values)},
+                           "duration": float(duration), "window": float(window)}
+    if margin is not None:
+        doc["margin"] = margin.doc()
     text = json.dumps(doc, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -194,9 +215,8 @@ def _overrides(where: str, key: str, body: Any) -> dict[str, Any]:
     return {_check_name(where, n, key): _check_value(where, n, v, key) for n, v in body.items()}
 
 
-def load_spec(path: str | Path) -> SweepSpec:
-    """Read and validate a sweep spec; every point is built (and so checked) here."""
-    path = Path(path)
+def read_doc(path: Path) -> dict[str, Any]:
+    """A spec file's top-level mapping; errors name the file."""
     where = str(path)
     try:
         doc = read_yaml(path.read_text())
@@ -206,6 +226,38 @@ def load_spec(path: str | Path) -> SweepSpec:
         raise SweepSpecError(f"{where}: not valid YAML: {exc}") from None
     if not isinstance(doc, dict):
         raise SweepSpecError(f"{where}: expected a mapping at the top level")
+    return doc
+
+
+def load_spec(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep spec; every point is built (and so checked) here."""
+    path = Path(path)
+    return spec_from_doc(read_doc(path), path)
+
+
+def _margin(where: str, body: Any) -> Margin:
+    body = _mapping(where, "margin", body)
+    for key in body:
+        if key not in MARGIN_KEYS:
+            raise _err(where, f"margin.{key}", f"unknown key (known: {', '.join(MARGIN_KEYS)})")
+    name = _check_name(where, body.get("key"), "margin.key")
+    if BY_NAME[name].kind not in ("float", "vec2", "mat2"):
+        raise _err(where, "margin.key", f"{name} is not numeric")
+    br = body.get("bracket")
+    if not (isinstance(br, list) and len(br) == 2):
+        raise _err(where, "margin.bracket", "expected [lo, hi] factors around 1")
+    lo, hi = (_number(where, "margin.bracket", v, positive=True) for v in br)
+    if not lo <= 1.0 <= hi or lo == hi:
+        raise _err(where, "margin.bracket", f"expected lo <= 1 <= hi, got {br}")
+    steps = body.get("steps", 6)
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 0 <= steps <= 30:
+        raise _err(where, "margin.steps", f"expected an integer 0..30, got {steps!r}")
+    return Margin(name, (lo, hi), steps)
+
+
+def spec_from_doc(doc: dict[str, Any], path: Path) -> SweepSpec:
+    """A validated spec from its mapping; ``path`` names it and anchors ``base``."""
+    where = str(path)
     for key in doc:
         if key not in TOP_KEYS:
             raise _err(where, str(key), f"unknown key (known: {', '.join(TOP_KEYS)})")
@@ -273,6 +325,7 @@ def load_spec(path: str | Path) -> SweepSpec:
             raise _err(where, f"maps.{key}", "unknown key (known: x, y)")
     map_x = _check_name(where, maps.get("x", "environment.stiffness"), "maps")
     map_y = _check_name(where, maps.get("y", "environment.damping"), "maps")
+    margin = _margin(where, doc["margin"]) if "margin" in doc else None
     points: list[Point] = []
     for label, ctrl in controllers.items():
         for s in samples:
@@ -285,9 +338,9 @@ def load_spec(path: str | Path) -> SweepSpec:
                 raise SweepSpecError(str(exc)) from None
             points.append(Point(len(points), label or str(values["controller.type"]), dict(s),
                                 values,
-                                point_key(values, duration, window)))
+                                point_key(values, duration, window, margin)))
     return SweepSpec(path, str(doc.get("name", path.stem)), base, duration, window, controllers,
-                     axes, "random" in doc, map_x, map_y, tuple(points))
+                     axes, "random" in doc, map_x, map_y, tuple(points), margin)
 
 
 def _product(axes: list[list[Any]]) -> list[tuple[Any, ...]]:

@@ -1,0 +1,140 @@
+"""Where sweep and tune tasks run: local worker processes, or a Dask cluster.
+
+A backend maps a top-level function over task arguments and yields the results as they
+finish (any order). Each task carries a batch of points, so the per-task cost of the
+engine (pickling, scheduling, a round trip) is paid once per batch.
+
+- ``LocalBackend(n)``: n processes of a fork-server pool (no Dask); n = 1 runs in this
+  process.
+- ``DaskBackend("local[:N]")``: a ``dask.distributed.LocalCluster`` of N single-threaded
+  worker processes on 127.0.0.1; ``DaskBackend("tcp://HOST:PORT")``: a running scheduler
+  (``dask scheduler`` / ``dask worker``, or dask-jobqueue; docs/sweeps.md). A worker that
+  dies loses its running tasks; the scheduler resubmits them to the others, and the
+  caller records each result once (by point key), so every point ends up once.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing as mp
+import os
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any
+
+
+class LocalBackend:
+    """Worker processes on this machine (the default)."""
+
+    def __init__(self, workers: int | None = None) -> None:
+        self.workers = max(1, workers or os.cpu_count() or 1)
+        self.dashboard: str | None = None
+        self._pool: Any = None
+
+    @property
+    def description(self) -> str:
+        return f"{self.workers} local worker process{'es' if self.workers > 1 else ''}"
+
+    def map(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        items = list(items)
+        if self.workers == 1 or len(items) <= 1:
+            yield from (fn(x) for x in items)
+            return
+        if self._pool is None:
+            # Never plain fork: a parent with threads (rclpy, DDS) can leave a lock held in
+            # the child, which then hangs. The fork server is a fresh single-threaded
+            # process that forks the workers.
+            methods = mp.get_all_start_methods()
+            ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+            self._pool = ctx.Pool(self.workers)
+        yield from self._pool.imap_unordered(fn, items)
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.terminate()
+            self._pool.join()
+            self._pool = None
+
+    def __enter__(self) -> LocalBackend:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def parse_dask(address: str) -> tuple[str, int | None]:
+    """``local``, ``local:N`` or ``tcp://HOST:PORT`` -> (kind or address, N)."""
+    if address == "local" or address.startswith("local:"):
+        n_text = address[6:]
+        if n_text and not (n_text.isdigit() and int(n_text) >= 1):
+            raise ValueError(f"--dask {address}: expected local or local:N with N >= 1")
+        return "local", int(n_text) if n_text else None
+    if address.startswith(("tcp://", "tls://")) and ":" in address.split("://", 1)[1]:
+        return address, None
+    raise ValueError(f"--dask {address}: expected local, local:N or tcp://HOST:PORT")
+
+
+class DaskBackend:
+    """A Dask cluster: a LocalCluster this object starts, or a running scheduler."""
+
+    def __init__(self, address: str, connect_timeout: float = 30.0) -> None:
+        from dask.distributed import Client, LocalCluster
+
+        kind, n = parse_dask(address)
+        self.cluster: Any = None
+        if kind == "local":
+            n = n or os.cpu_count() or 1
+            try:
+                import bokeh  # noqa: F401  (the dashboard needs it; optional)
+                dash: str | None = "127.0.0.1:0"
+            except ImportError:
+                dash = None
+            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                        host="127.0.0.1", scheduler_port=0,
+                                        dashboard_address=dash, silence_logs=logging.ERROR)
+            self.client = Client(self.cluster)
+        else:
+            self.client = Client(address, timeout=connect_timeout)
+        self.address = self.client.scheduler.address
+        self.dashboard = self.client.dashboard_link if self._has_dashboard() else None
+
+    def _has_dashboard(self) -> bool:
+        info = self.client.scheduler_info()
+        return bool(info.get("services", {}).get("dashboard"))
+
+    @property
+    def workers(self) -> int:
+        return len(self.client.scheduler_info()["workers"])
+
+    @property
+    def description(self) -> str:
+        where = "LocalCluster" if self.cluster is not None else "scheduler"
+        return f"Dask {where} {self.address}, {self.workers} workers"
+
+    def map(self, fn: Callable[[Any], Any], items: Iterable[Any]) -> Iterator[Any]:
+        from dask.distributed import as_completed
+
+        futures = self.client.map(fn, list(items), pure=False)
+        try:
+            for fut in as_completed(futures):
+                yield fut.result()
+        finally:
+            self.client.cancel(futures)
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+    def __enter__(self) -> DaskBackend:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+Backend = LocalBackend | DaskBackend
+
+
+def make_backend(workers: int | None = None, dask: str | None = None) -> Backend:
+    """The backend the command line asks for (Dask only when ``dask`` is given)."""
+    return DaskBackend(dask) if dask else LocalBackend(workers)
