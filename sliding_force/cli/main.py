@@ -19,7 +19,7 @@ from typing import NoReturn
 from sliding_force.cli.exits import BAD_INPUT, ERROR, INTERRUPTED, OK, UsageError
 
 COMMANDS = ("simulate", "demo", "run", "param", "record", "bag", "replay", "plot", "compare",
-            "sweep")
+            "sweep", "tune")
 
 
 class Parser(argparse.ArgumentParser):

@@ -1,0 +1,80 @@
+"""`sliding-force tune SPEC.yaml [--workers N | --dask ADDR] [--out DIR]`: worst-case tuning.
+
+Searches the spec's parameters within their bounds (CMA-ES) for the design whose worst cost
+over the scenario set is least; writes OUT/tuned.yaml, OUT/report.md (and .json),
+OUT/convergence.png, then runs the tuned scenario through the two ROS nodes in lockstep.
+Rerunning with the same --out goes on from the last finished generation (docs/sweeps.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from sliding_force.cli.sweep_cmd import add_backend_args, check_backend_args
+from sliding_force.sweep import SweepSpecError
+from sliding_force.sweep.backends import make_backend
+from sliding_force.sweep.progress import EventLog
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    p = sub.add_parser("tune", help="tune gains for the worst case over a scenario set")
+    p.add_argument("spec", help="tune spec YAML (see sliding_force/tune/spec.py)")
+    p.add_argument("--out", help="output folder (default out/tune_<spec name>); reuse it "
+                   "to resume")
+    p.add_argument("--generations", type=int, help="override the spec's optimizer.generations")
+    p.add_argument("--no-validate", action="store_true", help="skip the lockstep ROS run")
+    add_backend_args(p)
+    return p
+
+
+def main(args: argparse.Namespace) -> int:
+    from sliding_force.tune import load_tune_spec, tune
+    from sliding_force.tune.report import (
+        convergence_plot,
+        validate_lockstep,
+        write_report,
+        write_tuned_yaml,
+    )
+
+    try:
+        spec = load_tune_spec(args.spec)
+    except SweepSpecError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    reason = check_backend_args(args)
+    if args.generations is not None and args.generations < 1:
+        reason = "--generations must be >= 1"
+    if reason:
+        print(f"error: {reason}", file=sys.stderr)
+        return 2
+    out = Path(args.out) if args.out else Path("out") / f"tune_{spec.name}"
+    log = EventLog(args.log_json)
+    with make_backend(args.workers, args.dask) as backend:
+        print(f"{spec.name}: {len(spec.params)} parameters over {len(spec.scenarios)} "
+              f"scenarios x {spec.duration:g} s on {backend.description}, out {out}",
+              file=sys.stderr)
+        try:
+            res = tune(spec, out, backend, args.generations, progress=not args.quiet, log=log,
+                       batch_size=args.batch)
+        except ValueError as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+    tuned = write_tuned_yaml(res)
+    validation = None
+    if not args.no_validate:
+        validation = validate_lockstep(tuned, spec.duration)
+        log("validation", **validation)
+    report, _ = write_report(res, validation)
+    plot = convergence_plot(res)
+    log.close()
+    print(f"worst-case cost: tuned {res.best.worst:.4g}, hand {res.hand.worst:.4g}; "
+          f"{res.evaluations} evaluations in {res.wall_s:.1f} s")
+    for name, path in (("tuned", tuned), ("report", report), ("plot", plot)):
+        print(f"{name}: {path}")
+    if validation is not None and not (validation["exit_code"] == 0 and validation.get("equal")):
+        print("error: the lockstep validation run failed or differs from simulate "
+              f"(see {report})", file=sys.stderr)
+        return 1
+    return 0
