@@ -94,11 +94,12 @@ def test_bad_tune_spec_names_the_file_and_the_key(tmp_path: Path, edit: str, key
     assert str(p) in str(exc.value) and key in str(exc.value)
 
 
-def test_cli_tune_writes_a_loadable_tuned_scenario_and_validates_it_in_lockstep(
+def test_cli_tune_on_dask_writes_a_loadable_tuned_scenario_and_validates_it_in_lockstep(
         spec_file: Path, tmp_path: Path, capsys):
     out = tmp_path / "out"
-    code = cli_main(["tune", str(spec_file), "--out", str(out), "--workers", "2",
-                     "--generations", "1", "--quiet"])
+    log = tmp_path / "events.jsonl"
+    code = cli_main(["tune", str(spec_file), "--out", str(out), "--dask", "local:2",
+                     "--generations", "1", "--quiet", "--log-json", str(log)])
     assert code == 0, capsys.readouterr().err
     text = (out / "tuned.yaml").read_text()
     assert "# tuned (hand 300" in text and "# Tuned: controller.delta, estimator.gamma" in text
@@ -111,3 +112,5 @@ def test_cli_tune_writes_a_loadable_tuned_scenario_and_validates_it_in_lockstep(
     assert v["exit_code"] == 0 and v["equal"] is True
     assert (out / "convergence.png").stat().st_size > 0
     assert "margin down" in (out / "report.md").read_text()
+    events = [json.loads(x)["event"] for x in log.read_text().splitlines()]
+    assert events == ["start", "generation", "done", "validation"]

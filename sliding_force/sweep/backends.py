@@ -77,6 +77,7 @@ class DaskBackend:
     """A Dask cluster: a LocalCluster this object starts, or a running scheduler."""
 
     def __init__(self, address: str, connect_timeout: float = 30.0) -> None:
+        import dask
         from dask.distributed import Client, LocalCluster
 
         kind, n = parse_dask(address)
@@ -88,9 +89,14 @@ class DaskBackend:
                 dash: str | None = "127.0.0.1:0"
             except ImportError:
                 dash = None
-            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                        host="127.0.0.1", scheduler_port=0,
-                                        dashboard_address=dash, silence_logs=logging.ERROR)
+            # The workers' statistical profiler samples every thread each 10 ms and costs
+            # compute time (docs/benchmarks.md, "Sweeps on Dask"); the nannies pass this
+            # configuration to the worker processes.
+            with dask.config.set({"distributed.worker.profile.enabled": False}):
+                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                            host="127.0.0.1", scheduler_port=0,
+                                            dashboard_address=dash,
+                                            silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
         else:
             self.client = Client(address, timeout=connect_timeout)
