@@ -6,8 +6,8 @@
 1. The same sweep (bench/sweep_speed.py's: three controllers over stiffness × damping) on 2
    plain worker processes and on ``--dask local:2``: the rows must agree but for wall times;
    the throughput ratio (cluster start-up excluded, and included).
-2. Per-task overhead on the LocalCluster: 1,000 empty tasks, and the sweep with 1 point per
-   task against the default batches.
+2. Per-task overhead on the LocalCluster: 1,000 empty tasks, and a 256-point sweep with 1
+   point per task against the default batches.
 3. A scheduler and 2 workers started as separate processes (``dask scheduler``,
    ``dask worker``) on 127.0.0.1, the sweep through
    ``sliding-force sweep --dask tcp://127.0.0.1:PORT``; its rows against the plain run's.
@@ -83,19 +83,25 @@ def main() -> None:
             t1 = time.perf_counter()
             b.client.gather(b.client.map(_noop, range(1000), pure=False))
             noop = (time.perf_counter() - t1) / 1000
-            one = run_sweep(spec, tmp_p / "dask_b1", progress=False, maps=False, backend=b,
+            (tmp_p / "small").mkdir()
+            small = load_spec(make_spec(tmp_p / "small", 256, args.duration))
+            m = len(small.points)
+            dflt = run_sweep(small, tmp_p / "small_auto", progress=False, maps=False,
+                             backend=b)
+            one = run_sweep(small, tmp_p / "small_b1", progress=False, maps=False, backend=b,
                             batch_size=1)
-            n_default = len(batches(list(range(n)), 2, None))
-            per_task = (one.wall_s - res.wall_s) / (n - n_default)
+            n_default = len(batches(list(range(m)), 2, None))
+            per_task = (one.wall_s - dflt.wall_s) / (m - n_default)
             print(f"per-task overhead: {1e3 * noop:.2f} ms per empty task (1,000 tasks); "
-                  f"{1e3 * per_task:.2f} ms per extra task from {n_default} tasks to {n} "
-                  f"(1 point per task: {one.wall_s:.1f} s)")
+                  f"{1e3 * per_task:.2f} ms per extra task ({m} points: {dflt.wall_s:.1f} s in "
+                  f"{n_default} tasks, {one.wall_s:.1f} s in {m})")
         per_point = res.wall_s * 2 / n        # worker-seconds per point
         print(f"per worker: {n / res.wall_s / 2:.1f} points/s, "
               f"{res.throughput / 2:.0f} sim s per wall s")
         if not args.skip_tcp:
             port = _free_port()
-            env = dict(os.environ, PYTHONUNBUFFERED="1")
+            env = dict(os.environ, PYTHONUNBUFFERED="1",
+                       DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED="False")
             procs = [subprocess.Popen([BIN / "dask", "scheduler", "--host", "127.0.0.1",
                                        "--port", str(port), "--no-dashboard"], env=env,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
