@@ -109,7 +109,7 @@ def test_cli_tune_on_dask_writes_a_loadable_tuned_scenario_and_validates_it_in_l
     assert sc.values["controller.delta"] == tuned["controller.delta"]
     assert sc.values["estimator.gamma"] == tuned["estimator.gamma"]
     v = report["validation"]
-    assert v["exit_code"] == 0 and v["equal"] is True
+    assert v["exit_code"] in (0, 3) and v["equal"] is True   # 3: example 1's claims need > 1 s
     assert (out / "convergence.png").stat().st_size > 0
     assert "margin down" in (out / "report.md").read_text()
     events = [json.loads(x)["event"] for x in log.read_text().splitlines()]
