@@ -183,6 +183,8 @@ def test_simulate_flags_are_validated_like_the_scenario(tmp_path: Path, capsys, 
     ["compare", str(EXAMPLE1), "--duration", "-1"], ["replay", "x", "--rate", "nan"],
     ["replay", "x", "--wait", "-1"], ["record", "x", "--duration", "0"],
     ["sweep", "x", "--workers", "0"], ["sweep", "x", "--batch", "1.5"],
+    ["sweep", "x", "--dask", "local:0"], ["tune", "x", "--generations", "0"],
+    ["tune", "x", "--dask", "udp://h:1"],
 ])
 def test_every_command_validates_its_flags(capsys, argv: list[str]) -> None:
     assert cli(argv) == 2

@@ -114,3 +114,12 @@ def test_cli_tune_on_dask_writes_a_loadable_tuned_scenario_and_validates_it_in_l
     assert "margin down" in (out / "report.md").read_text()
     events = [json.loads(x)["event"] for x in log.read_text().splitlines()]
     assert events == ["start", "generation", "done", "validation"]
+
+
+def test_cli_tune_refuses_a_folder_that_is_not_a_tunes(spec_file: Path, tmp_path: Path, capsys):
+    out = tmp_path / "theirs"
+    out.mkdir()
+    (out / "report.md").write_text("the user's own notes\n")
+    assert cli_main(["tune", str(spec_file), "--out", str(out), "--quiet"]) == 2
+    assert "is not a tune output folder" in capsys.readouterr().err
+    assert [x.name for x in out.iterdir()] == ["report.md"]

@@ -4,6 +4,9 @@ Searches the spec's parameters within their bounds (CMA-ES) for the design whose
 over the scenario set is least; writes OUT/tuned.yaml, OUT/report.md (and .json),
 OUT/convergence.png, then runs the tuned scenario through the two ROS nodes in lockstep.
 Rerunning with the same --out goes on from the last finished generation (docs/sweeps.md).
+An existing, non-empty --out that is not a tune folder is refused. Exit 0 when the tune and
+its validation completed, 1 when the lockstep run failed or differs from ``simulate``, 2
+for bad input.
 """
 
 from __future__ import annotations
@@ -12,10 +15,12 @@ import argparse
 import sys
 from pathlib import Path
 
-from sliding_force.cli.sweep_cmd import add_backend_args, check_backend_args
-from sliding_force.sweep import SweepSpecError
+from sliding_force.cli.exits import BAD_INPUT, ERROR, NOT_MET, OK, UsageError
+from sliding_force.cli.flags import number_flag
+from sliding_force.cli.sweep_cmd import add_backend_args
 from sliding_force.sweep.backends import make_backend
 from sliding_force.sweep.progress import EventLog
+from sliding_force.sweep.runner import POINTS_FILE
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -23,7 +28,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("spec", help="tune spec YAML (see sliding_force/tune/spec.py)")
     p.add_argument("--out", help="output folder (default out/tune_<spec name>); reuse it "
                    "to resume")
-    p.add_argument("--generations", type=int, help="override the spec's optimizer.generations")
+    p.add_argument("--generations", type=number_flag("int", min=1),
+                   help="override the spec's optimizer.generations")
     p.add_argument("--no-validate", action="store_true", help="skip the lockstep ROS run")
     add_backend_args(p)
     return p
@@ -37,19 +43,15 @@ def main(args: argparse.Namespace) -> int:
         write_report,
         write_tuned_yaml,
     )
+    from sliding_force.tune.runner import STATE_FILE
 
-    try:
-        spec = load_tune_spec(args.spec)
-    except SweepSpecError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    reason = check_backend_args(args)
-    if args.generations is not None and args.generations < 1:
-        reason = "--generations must be >= 1"
-    if reason:
-        print(f"error: {reason}", file=sys.stderr)
-        return 2
+    spec = load_tune_spec(args.spec)   # a SweepSpecError is bad input (cli/main.py)
     out = Path(args.out) if args.out else Path("out") / f"tune_{spec.name}"
+    if out.exists() and (not out.is_dir() or (
+            any(out.iterdir()) and not (out / STATE_FILE).exists()
+            and not (out / POINTS_FILE).exists())):
+        raise UsageError(f"{out} exists and is not a tune output folder (no {STATE_FILE}); "
+                         "refusing to write into it (choose another --out)")
     log = EventLog(args.log_json)
     with make_backend(args.workers, args.dask) as backend:
         print(f"{spec.name}: {len(spec.params)} parameters over {len(spec.scenarios)} "
@@ -58,9 +60,9 @@ def main(args: argparse.Namespace) -> int:
         try:
             res = tune(spec, out, backend, args.generations, progress=not args.quiet, log=log,
                        batch_size=args.batch)
-        except ValueError as exc:
+        except ValueError as exc:   # an --out holding another spec's tune
             print(f"error: {exc}", file=sys.stderr)
-            return 2
+            return BAD_INPUT
     tuned = write_tuned_yaml(res)
     validation = None
     if not args.no_validate:
@@ -73,8 +75,11 @@ def main(args: argparse.Namespace) -> int:
           f"{res.evaluations} evaluations in {res.wall_s:.1f} s")
     for name, path in (("tuned", tuned), ("report", report), ("plot", plot)):
         print(f"{name}: {path}")
-    if validation is not None and not (validation["exit_code"] == 0 and validation.get("equal")):
+    # run exits 3 when the scenario's claims are not met over the tune's duration: still a
+    # completed run; what validates the design is that it ran and equals simulate
+    if validation is not None and not (validation["exit_code"] in (OK, NOT_MET)
+                                       and validation.get("equal")):
         print("error: the lockstep validation run failed or differs from simulate "
               f"(see {report})", file=sys.stderr)
-        return 1
-    return 0
+        return ERROR
+    return OK
