@@ -102,14 +102,17 @@ def main() -> None:
             port = _free_port()
             env = dict(os.environ, PYTHONUNBUFFERED="1",
                        DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED="False")
+            # every listening port on loopback, the HTTP (dashboard) servers included
             procs = [subprocess.Popen([BIN / "dask", "scheduler", "--host", "127.0.0.1",
-                                       "--port", str(port), "--no-dashboard"], env=env,
+                                       "--port", str(port), "--no-dashboard",
+                                       "--dashboard-address", "127.0.0.1:0"], env=env,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
             time.sleep(2.0)
             for _ in range(2):
                 procs.append(subprocess.Popen(
                     [BIN / "dask", "worker", f"tcp://127.0.0.1:{port}", "--host", "127.0.0.1",
-                     "--nworkers", "1", "--nthreads", "1", "--no-dashboard"], env=env,
+                     "--nworkers", "1", "--nthreads", "1", "--no-dashboard",
+                     "--dashboard-address", "127.0.0.1:0"], env=env,
                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
             try:
                 t2 = time.perf_counter()

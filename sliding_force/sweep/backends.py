@@ -7,10 +7,11 @@ engine (pickling, scheduling, a round trip) is paid once per batch.
 - ``LocalBackend(n)``: n processes of a fork-server pool (no Dask); n = 1 runs in this
   process.
 - ``DaskBackend("local[:N]")``: a ``dask.distributed.LocalCluster`` of N single-threaded
-  worker processes on 127.0.0.1; ``DaskBackend("tcp://HOST:PORT")``: a running scheduler
-  (``dask scheduler`` / ``dask worker``, or dask-jobqueue; docs/sweeps.md). A worker that
-  dies loses its running tasks; the scheduler resubmits them to the others, and the
-  caller records each result once (by point key), so every point ends up once.
+  worker processes, every port (scheduler, workers, their HTTP servers) on 127.0.0.1;
+  ``DaskBackend("tcp://HOST:PORT")``: a running scheduler (``dask scheduler`` /
+  ``dask worker``, or dask-jobqueue; docs/sweeps.md). A worker that dies loses its running
+  tasks; the scheduler resubmits them to the others, and the caller records each result
+  once (by point key), so every point ends up once.
 """
 
 from __future__ import annotations
@@ -82,20 +83,22 @@ class DaskBackend:
 
         kind, n = parse_dask(address)
         self.cluster: Any = None
+        self._bokeh = True   # a remote scheduler says itself whether it serves a dashboard
         if kind == "local":
             n = n or os.cpu_count() or 1
             try:
                 import bokeh  # noqa: F401  (the dashboard needs it; optional)
-                dash: str | None = "127.0.0.1:0"
+                self._bokeh = True
             except ImportError:
-                dash = None
+                self._bokeh = False
             # The workers' statistical profiler samples every thread each 10 ms and costs
             # compute time (docs/benchmarks.md, "Sweeps on Dask"); the nannies pass this
             # configuration to the worker processes.
             with dask.config.set({"distributed.worker.profile.enabled": False}):
                 self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                             host="127.0.0.1", scheduler_port=0,
-                                            dashboard_address=dash,
+                                            dashboard_address="127.0.0.1:0",
+                                            worker_dashboard_address="127.0.0.1:0",
                                             silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
         else:
@@ -105,7 +108,7 @@ class DaskBackend:
 
     def _has_dashboard(self) -> bool:
         info = self.client.scheduler_info()
-        return bool(info.get("services", {}).get("dashboard"))
+        return self._bokeh and bool(info.get("services", {}).get("dashboard"))
 
     @property
     def workers(self) -> int:
