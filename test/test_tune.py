@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -123,3 +126,29 @@ def test_cli_tune_refuses_a_folder_that_is_not_a_tunes(spec_file: Path, tmp_path
     assert cli_main(["tune", str(spec_file), "--out", str(out), "--quiet"]) == 2
     assert "is not a tune output folder" in capsys.readouterr().err
     assert [x.name for x in out.iterdir()] == ["report.md"]
+
+
+def test_a_tune_killed_mid_run_goes_on_from_its_last_generation(spec_file: Path,
+                                                               tmp_path: Path):
+    spec = load_tune_spec(spec_file)
+    with LocalBackend(1) as b:
+        ref = tune(spec, tmp_path / "ref", b, generations=6, progress=False)
+    out = tmp_path / "killed"
+    proc = subprocess.Popen([sys.executable, "-m", "sliding_force.cli.main", "tune",
+                             str(spec_file), "--out", str(out), "--workers", "1",
+                             "--generations", "6", "--no-validate", "--quiet"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    hist = out / "history.jsonl"
+    deadline = time.monotonic() + 120
+    while proc.poll() is None and time.monotonic() < deadline and not (
+            hist.exists() and hist.read_text().count("\n") >= 1):
+        time.sleep(0.01)
+    proc.kill()
+    proc.wait()
+    done_at_kill = hist.read_text().count("\n")
+    assert 1 <= done_at_kill < 6, "the tune was not killed between generations 1 and 6"
+    assert cli_main(["tune", str(spec_file), "--out", str(out), "--workers", "1",
+                     "--generations", "6", "--no-validate", "--quiet"]) == 0
+    assert _history(out) == _history(tmp_path / "ref")
+    report = json.loads((out / "report.json").read_text())
+    assert {p["name"]: p["tuned"] for p in report["params"]} == ref.best.design
