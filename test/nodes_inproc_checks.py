@@ -183,7 +183,7 @@ def test_plant_rejects_bad_effort_commands(monkeypatch, tmp_path):
         node._on_effort(Float64MultiArray(data=[1.0, 2.0]))
         for bad in ([1.0], [1.0, 2.0, 3.0], [float("nan"), 0.0], [0.0, float("inf")]):
             node._on_effort(Float64MultiArray(data=bad))
-        assert node.tau == (1.0, 2.0) and node.rejected == 4 and node.efforts == 1
+        assert node.tau == (1.0, 2.0) and node.rejected == 4 and node.handshake.efforts == 1
         node.destroy_node()
     finally:
         rclpy.try_shutdown()

@@ -1,5 +1,6 @@
 """A subscriber process for the fault tests: prints, as one JSON object on stdout, the
-sample index and force of every /joint_states and /ft_sensor/wrench message it received.
+sample index and force of every joint_states and ft_sensor/wrench message it received
+(lockstep QoS: reliable, transient-local).
 
 Usage: python test/stamp_listener.py LAST_K TIMEOUT_S
 It stops once the plant's ground truth reached sample LAST_K (then 1 s more to drain), or
@@ -40,9 +41,9 @@ def main() -> None:
     def on_gt(m: WrenchStamped) -> None:
         got["gt"].append(sample_index(m.header.stamp, 1000.0))
 
-    node.create_subscription(JointState, "/joint_states", on_js, QOS)
-    node.create_subscription(WrenchStamped, "/ft_sensor/wrench", on_w, QOS)
-    node.create_subscription(WrenchStamped, "/plant_sim/ground_truth/wrench", on_gt, QOS)
+    node.create_subscription(JointState, "joint_states", on_js, QOS)
+    node.create_subscription(WrenchStamped, "ft_sensor/wrench", on_w, QOS)
+    node.create_subscription(WrenchStamped, "plant_sim/ground_truth/wrench", on_gt, QOS)
     print("listening", file=sys.stderr, flush=True)
     end = time.monotonic() + timeout
     done_at = None

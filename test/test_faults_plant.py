@@ -34,6 +34,7 @@ from ros_helpers import (
     start_cli,
     wait_for_line,
 )
+from sliding_force.cli.launcher import SUMMARY
 from sliding_force.core.scenario import build_scenario, load_scenario, read_yaml
 from sliding_force.nodes.export import params_yaml
 
@@ -60,6 +61,11 @@ def _node(name: str, pfile: Path, domain: int) -> subprocess.Popen:
                              "--params-file", str(pfile)], env=ros_env(domain),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             cwd=ROOT, start_new_session=True)
+
+
+def _summary(out: str) -> dict:
+    """The plant's end-of-run summary, logged as `[INFO] [...] [plant_sim]: summary: {...}`."""
+    return json.loads(next(m[1] for m in map(SUMMARY.search, out.splitlines()) if m))
 
 
 def _stop(procs: list[subprocess.Popen]) -> None:

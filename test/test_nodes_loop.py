@@ -23,6 +23,7 @@ def test_run_json_matches_simulate_metrics():
     r = cli(d, "run", "--scenario", str(EXAMPLE1), "--duration", "2", "--json")
     assert r.returncode == 3, r.stderr  # 2 s are too short for example 1's claims (exit 3)
     assert "loop closed" in r.stderr
+    assert "[ERROR]" not in r.stderr  # the end of a run is no fault (the controller idles)
     got = json.loads(r.stdout)
     assert got["claims_met"]["steady_state_error_pct"] is False
     want = summary(simulate(load_scenario(EXAMPLE1), duration=2.0))

@@ -37,6 +37,28 @@ def test_launch_file_compiles(tmp_path):
                        cfile=str(tmp_path / "launch.pyc"), doraise=True)
 
 
+def test_launch_file_defaults_match_example1():
+    """The launch file's default mode is config/example1.yaml's (what `ros2 run` uses), and it
+    ends with the plant (OnProcessExit → Shutdown); launch_ros is not installable here, so the
+    file is read, not run."""
+    import ast
+
+    import yaml
+
+    tree = ast.parse((ROOT / "launch" / "sliding_force.launch.py").read_text())
+    args = {}
+    for call in ast.walk(tree):
+        if isinstance(call, ast.Call) and getattr(call.func, "id", "") == "DeclareLaunchArgument":
+            kw = {k.arg: k.value for k in call.keywords}
+            args[call.args[0].value] = kw
+    assert set(args) >= {"mode", "params_file", "namespace"}
+    assert all("description" in kw for kw in args.values())
+    doc = yaml.safe_load((ROOT / "config" / "example1.yaml").read_text())
+    assert args["mode"]["default_value"].value == doc["/**/plant_sim"]["ros__parameters"]["mode"]
+    names = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
+    assert {"OnProcessExit", "Shutdown", "EmitEvent"} <= names
+
+
 def test_colcon_build_installs_an_ament_python_package(tmp_path):
     if not COLCON.exists():
         pytest.skip("colcon not installed in this environment")
@@ -67,5 +89,7 @@ def test_colcon_build_installs_an_ament_python_package(tmp_path):
                 "share/sliding_force/package.xml", "share/sliding_force/config/example1.yaml",
                 "share/sliding_force/config/example2.yaml",
                 "share/sliding_force/config/scenarios/example1.yaml",
+                *(f"share/sliding_force/config/sweeps/{f.name}"
+                  for f in sorted((ROOT / "config" / "sweeps").glob("*.yaml"))),
                 "share/sliding_force/launch/sliding_force.launch.py"):
         assert (inst / rel).exists(), rel

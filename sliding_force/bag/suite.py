@@ -60,6 +60,13 @@ SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
 FRAME = "ft_sensor"
 
 
+def in_namespace(topic: str, namespace: str = "/") -> str:
+    """A suite topic (as in SUITE, root namespace) as the nodes resolve it in ``namespace``:
+    ``/joint_states`` in ``arm1`` is ``/arm1/joint_states`` (`run --namespace`)."""
+    ns = namespace.strip("/")
+    return f"/{ns}{topic}" if ns else topic
+
+
 # What summary()'s metrics read: SUITE keys (any one will do) and what is lost without them.
 NEEDS: tuple[tuple[tuple[str, ...], str], ...] = (
     (("F", "Fm"), "force metrics"),

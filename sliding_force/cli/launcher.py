@@ -18,7 +18,9 @@ import sys
 import threading
 from collections.abc import Callable
 
-SUMMARY = re.compile(r"^(\w+) summary: (\{.*\})\s*$")
+LOG_FORMAT = "[{severity}] [{time}] [{name}]: {message}"  # rcutils' default
+# the INFO line each node logs at shutdown: "[INFO] [<time>] [<node>]: summary: {json}"
+SUMMARY = re.compile(r"\[([\w.]+)\]: summary: (\{.*\})\s*$")
 DIVERGED = re.compile(r"model diverged at t=([-+0-9.eE]+) s: (.*?); state")
 MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
            "sliding_force_controller": "sliding_force.nodes.controller_node",
@@ -31,6 +33,7 @@ def ros_env(base: dict[str, str] | None = None) -> dict[str, str]:
     env = dict(os.environ if base is None else base)
     env.setdefault("AMENT_PREFIX_PATH", sys.prefix)
     env["PYTHONUNBUFFERED"] = "1"
+    env["RCUTILS_CONSOLE_OUTPUT_FORMAT"] = LOG_FORMAT  # what SUMMARY and the echo read
     return env
 
 
@@ -68,10 +71,10 @@ class NodeProcess:
         assert self.proc.stdout is not None
         for line in self.proc.stdout:
             line = line.rstrip("\n")
-            m = SUMMARY.match(line)
+            m = SUMMARY.search(line)
             if m:
                 try:
-                    self.summaries[m.group(1)] = json.loads(m.group(2))
+                    self.summaries[m.group(1).rsplit(".", 1)[-1]] = json.loads(m.group(2))
                 except json.JSONDecodeError:
                     pass
                 continue

@@ -5,7 +5,10 @@ The rows are assembled as from a bag (``bag.suite.RowAssembler``): stamped messa
 the unstamped Float64MultiArray ones (efforts, K̂_e, D_k, true K_e) by arrival order, which is
 the sample order because ``run`` starts the plant only after this node is connected. Complete
 rows go to a ``SummaryStream`` every ``FLUSH_ROWS`` rows; only with ``full`` (tests) are they
-also kept. So the process's memory does not grow with the run's length.
+also kept. So the process's memory does not grow with the run's length. Its QoS follows the
+suite's (docs/nodes.md): lockstep reliable and transient-local, so every sample is kept;
+realtime best effort, which every publisher of a sensor stream offers. With ``namespace`` it
+listens to the suite there (`run --namespace`).
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from sliding_force.bag.suite import (
     SCENARIO_TOPIC,
     SUITE,
     RowAssembler,
+    in_namespace,
     payload,
     raw_payload,
     scenario_message,
@@ -35,10 +39,14 @@ from sliding_force.core.scenario import Scenario
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.core.simulation import COLUMNS, SummaryStream
 
-# transient-local: receive the history a node published before this reader was matched
-QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
-                 reliability=ReliabilityPolicy.RELIABLE,
-                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# lockstep: reliable, transient-local (the history a node published before this reader was
+# matched); realtime: best effort, volatile (what the sensor-data profile offers)
+QOS = {"lockstep": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
+                              reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.TRANSIENT_LOCAL),
+       "realtime": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
+                              reliability=ReliabilityPolicy.BEST_EFFORT,
+                              durability=DurabilityPolicy.VOLATILE)}
 P, C = f"/{PLANT}", f"/{CONTROLLER}"
 # topic -> (type, key in the store, stamped): the suite's topics, as the bags hold them
 TOPICS: dict[str, tuple[type, str, bool]] = {
@@ -52,10 +60,11 @@ ESSENTIAL = ("F", "tau", "Khat", "Dk")
 LOOP_METRICS = ("dxe", "K")
 MAX_PENDING = 5000  # samples waiting for their other halves (RowAssembler bound; QoS depth)
 FLUSH_ROWS = 200  # complete rows handed to the summary at a time
-EXTRA_RECORDED: dict[str, type] = {
-    f"{C}/state/force_rate": Vector3Stamped,
-    f"{P}/deadline_misses": UInt64,
-    f"{C}/reference": WrenchStamped,
+# topic -> (type, a sensor-like stream of the suite: else anyone may publish it, so best effort)
+EXTRA_RECORDED: dict[str, tuple[type, bool]] = {
+    f"{C}/state/force_rate": (Vector3Stamped, True),
+    f"{P}/deadline_misses": (UInt64, False),
+    f"{C}/reference": (WrenchStamped, False),
 }
 
 
@@ -67,7 +76,8 @@ class Monitor(Node):
     """Records what it receives and folds it into ``stream`` (the metrics); with ``full`` it
     also keeps the time series (``finish``)."""
 
-    def __init__(self, scenario: Scenario, recorder: Any = None, full: bool = False) -> None:
+    def __init__(self, scenario: Scenario, recorder: Any = None, full: bool = False,
+                 mode: str = "lockstep", namespace: str = "/") -> None:
         super().__init__(f"sliding_force_run_{os.getpid()}")
         self.recorder = recorder
         self.full = full
@@ -83,13 +93,17 @@ class Monitor(Node):
         self.incomplete = 0
         self.max_held = 0  # the largest the assembler's buffer got (rows and messages)
         self.subs = []
+        qos = QOS[mode]
         for topic, (cls, key, stamped) in self.topics.items():
             decode = cls if topic in assembled else None
+            name = in_namespace(topic, namespace)
             self.subs.append(self.create_subscription(
-                cls, topic, self._handler(topic, key, stamped, decode), QOS, raw=True))
+                cls, name, self._handler(name, key, stamped, decode), qos, raw=True))
         if recorder is not None:
-            for topic, cls in EXTRA_RECORDED.items():
-                self.create_subscription(cls, topic, self._record_only(topic), QOS, raw=True)
+            for topic, (cls, suite) in EXTRA_RECORDED.items():
+                name = in_namespace(topic, namespace)
+                self.create_subscription(cls, name, self._record_only(name),
+                                         qos if suite else QOS["realtime"], raw=True)
 
     def _handler(self, topic: str, key: str, stamped: bool,
                  cls: type | None) -> Callable[[bytes], None]:
@@ -147,18 +161,19 @@ class Monitor(Node):
         return np.concatenate([np.empty((0, len(COLUMNS))), *self.kept])
 
 
-def open_recorder(path: str, scenario: Scenario) -> Any:
-    """A BagWriter with every suite topic added and the scenario written, so that `plot`
-    gives the same metrics from the bag; None if bag writing is unavailable."""
+def open_recorder(path: str, scenario: Scenario, namespace: str = "/") -> Any:
+    """A BagWriter with every suite topic (in ``namespace``) added and the scenario written,
+    so that `plot` gives the same metrics from the bag; None if bag writing is unavailable."""
     try:
         from sliding_force.bag.writer import BagWriter
     except ImportError:
         return None
     writer = BagWriter(path)
-    writer.add_topic(SCENARIO_TOPIC, "std_msgs/msg/String")
-    writer.write(SCENARIO_TOPIC, scenario_message(scenario), time.time_ns())
+    scenario_topic = in_namespace(SCENARIO_TOPIC, namespace)
+    writer.add_topic(scenario_topic, "std_msgs/msg/String")
+    writer.write(scenario_topic, scenario_message(scenario), time.time_ns())
     for topic, (cls, _, _) in TOPICS.items():
-        writer.add_topic(topic, type_name(cls))
-    for topic, cls in EXTRA_RECORDED.items():
-        writer.add_topic(topic, type_name(cls))
+        writer.add_topic(in_namespace(topic, namespace), type_name(cls))
+    for topic, (cls, _) in EXTRA_RECORDED.items():
+        writer.add_topic(in_namespace(topic, namespace), type_name(cls))
     return writer

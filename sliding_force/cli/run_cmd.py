@@ -57,6 +57,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--composed", action="store_true", help="both nodes in one process on one "
                    "executor (sliding_force_composed) instead of two processes")
     p.add_argument("--record", metavar="BAG", help="record every suite topic into this bag")
+    p.add_argument("--namespace", metavar="NS", default="/", help="run the suite in this ROS "
+                   "namespace (topics, nodes, and /clock remapped into it), so suites run side "
+                   "by side in one domain")
     p.add_argument("--json", action="store_true", help="print one JSON object instead")
     return p
 
@@ -84,7 +87,8 @@ def read_param_files(paths: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
             raise ScenarioError(f"{path}: expected `node_name: ros__parameters:` mappings")
         for node, body in doc.items():
             params = (body or {}).get("ros__parameters") if isinstance(body, dict) else None
-            if node.lstrip("/") not in (PLANT, CONTROLLER, "**") or not isinstance(params, dict):
+            name = node.removeprefix("/**/").lstrip("/")
+            if name not in (PLANT, CONTROLLER, "**") or not isinstance(params, dict):
                 raise ScenarioError(f"{path}: {node}: expected {PLANT} or {CONTROLLER} with "
                                     "ros__parameters")
             flat.update(_flatten(params))
@@ -158,7 +162,7 @@ def main(args: argparse.Namespace) -> int:
         pfile = Path(tmp) / "params.yaml"
         pfile.write_text(params_yaml(scenario, node_values={**node_values, "paused": True}))
         session = Session(scenario, pfile, node_values["mode"], record=args.record,
-                          composed=args.composed)
+                          composed=args.composed, namespace=args.namespace)
         code, result = session.run()
     if result is not None:
         # the metrics streamed during the run (its result keeps no series); a stand-in

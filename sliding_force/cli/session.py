@@ -14,13 +14,14 @@ from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.signals import SignalHandlerOptions
 
+from sliding_force.bag.suite import in_namespace
 from sliding_force.cli.launcher import NodeProcess, ros_env
 from sliding_force.cli.monitor import Monitor, open_recorder
 from sliding_force.core.scenario import Scenario
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.core.simulation import SimResult
 
-STARTUP_TIMEOUT = 30.0  # s of wall time for the processes to start and the loop to close
+STARTUP_TIMEOUT = 60.0  # s of wall time for the processes to start and the loop to close
 DRAIN_TIMEOUT = 2.0  # s to receive the last samples after the plant finished
 GRACE_S = 0.3  # s between a node's death and stopping the others (their watchdogs act)
 
@@ -31,10 +32,11 @@ def _err(msg: str) -> None:
 
 class Session:
     def __init__(self, scenario: Scenario, params_file: Path, mode: str,
-                 record: str | None = None, full: bool = False, composed: bool = False
-                 ) -> None:
+                 record: str | None = None, full: bool = False, composed: bool = False,
+                 namespace: str = "/") -> None:
         self.scenario, self.params_file, self.mode, self.record = (
             scenario, params_file, mode, record)
+        self.namespace = "/" + namespace.strip("/")
         self.full = full  # monitor every column (not only what summary() needs)
         self.composed = composed  # both nodes in one process (nodes/composed.py)
         self.nodes: dict[str, NodeProcess] = {}
@@ -53,15 +55,18 @@ class Session:
         result = None
         try:
             if self.record:
-                recorder = open_recorder(self.record, self.scenario)
+                recorder = open_recorder(self.record, self.scenario, self.namespace)
                 _err(f"run: recording to {self.record}" if recorder else
                      "run: recording unavailable (sliding_force.bag.writer not importable)")
-            monitor = Monitor(self.scenario, recorder, self.full)
+            monitor = Monitor(self.scenario, recorder, self.full, self.mode, self.namespace)
             from sliding_force.nodes.runtime import make_executor
 
             executor = make_executor("events")
             executor.add_node(monitor)
             args = ["--params-file", str(self.params_file)]
+            if self.namespace != "/":
+                # /clock stays global by convention: a lockstep suite keeps its own
+                args += ["-r", f"__ns:={self.namespace}", "-r", "/clock:=clock"]
             if self.composed:
                 proc = NodeProcess("sliding_force_composed", args, echo=self._echo)
                 self.nodes = {CONTROLLER: proc, PLANT: proc}
@@ -116,7 +121,7 @@ class Session:
         T_end = self.scenario.duration
         t0 = time.monotonic()
         unpaused = closed = False
-        client = AsyncParameterClient(monitor, PLANT)
+        client = AsyncParameterClient(monitor, in_namespace(f"/{PLANT}", self.namespace))
         future = None
         connected_at = None
         last_progress = 0.0

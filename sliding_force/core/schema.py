@@ -340,6 +340,34 @@ SPECS: tuple[ParamSpec, ...] = (
        "saturating: slope, plateau, coupling)", nodes=(PLANT,), min=1.0e-3, max=1.0e3),
 )
 
+# Node-level parameters (not part of a scenario): timing, executor, start and end of a run.
+NODE_SPECS: tuple[ParamSpec, ...] = (
+    ParamSpec("mode", "str", "realtime", "", "timing: realtime (wall-clock 1 kHz timer in the "
+              "plant) or lockstep (plant publishes /clock, advances when the effort arrived)",
+              choices=("realtime", "lockstep"), read_only=True),
+    ParamSpec("executor", "str", "events", "", "rclpy executor: events (EventsExecutor driven "
+              "by spin_once) or single (SingleThreadedExecutor)",
+              choices=("events", "single"), read_only=True),
+    ParamSpec("thread_priority", "int", 0, "", "SCHED_FIFO priority of every thread of the "
+              "node's process (ros2_control's thread_priority; 0: off, the normal scheduler). "
+              "Not permitted: one warning and the node runs on", min=0, max=99, read_only=True),
+    ParamSpec("cpu_affinity", "intlist", (), "", "CPU indices the node's process runs on "
+              "(every thread; []: off, any CPU). CPUs this machine lacks: one warning, not "
+              "applied", min=0, read_only=True),
+    ParamSpec("deadline_periods", "int", 1, "periods", "realtime: sample k's effort is on time "
+              "if it arrives before tick k + deadline_periods (1: within the period; 2: a "
+              "declared one-period actuation delay)", min=1, max=10, read_only=True,
+              nodes=(PLANT,)),
+    ParamSpec("paused", "bool", False, "", "hold the model (no integration, no samples); the "
+              "loop starts when this is false and the controller is connected", nodes=(PLANT,)),
+    ParamSpec("reference_timeout_periods", "int", 100, "periods", "a ~/reference message "
+              "overrides the profile until this many samples pass without a new one",
+              min=1, nodes=(CONTROLLER,)),
+    ParamSpec("exit_when_plant_done", "bool", False, "", "exit (code 0) once the plant said "
+              "the run is over (plant_sim/done) and the controller went idle; else stay idle",
+              nodes=(CONTROLLER,)),
+)
+
 BY_NAME: dict[str, ParamSpec] = {s.name: s for s in SPECS}
 SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(s.section for s in SPECS))
 

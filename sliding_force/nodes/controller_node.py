@@ -1,17 +1,20 @@
 """``sliding_force_controller``: the sliding-mode force law of ``core.law`` as a ROS 2 node.
 
-Subscribes ``/joint_states`` and ``/ft_sensor/wrench``; when both carry the same stamp (one
-sample), runs ``controller.update`` once and publishes ``/effort_controller/commands``
+Subscribes ``joint_states`` and ``ft_sensor/wrench``; when both carry the same stamp (one
+sample), runs ``controller.update`` once and publishes ``effort_controller/commands``
 (Float64MultiArray, N·m per joint) and its state on ``~/state/...`` (see docs/nodes.md).
 The model time of a sample is its stamp; the period is ``simulation.control_rate``.
 ``~/reference`` (WrenchStamped, force.x/y in N) overrides the reference profile until
 ``reference_timeout_periods`` samples pass without a new message.
 
 Fail-safe (docs/reliability.md): a sample with a non-finite or impossible value is dropped
-and counted; a watchdog on a steady clock sends the safe effort (``safety.safe_mode``) when an
-input has not been refreshed for ``safety.timeout_periods`` periods, publishes
-``/diagnostics``, and hands back to the law, blended, when data returns. The effort always
-passes the saturation and rate limit last (core/safety.py).
+and counted; a watchdog on a steady clock (started by the first input) sends the safe effort
+(``safety.safe_mode``) when an input has not been refreshed for ``safety.timeout_periods``
+periods, publishes ``/diagnostics``, and hands back to the law, blended, when data returns
+(the state machine is ``core.failsafe.FailSafe``). The effort always passes the saturation
+and rate limit last (core/safety.py). When the plant's latched ``plant_sim/done`` says the
+run is over and its last sample was answered, the controller goes idle: zero effort once,
+no watchdog; it exits if ``exit_when_plant_done``.
 """
 
 from __future__ import annotations
@@ -27,17 +30,20 @@ from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Float64MultiArray, UInt64
 
 from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
+from sliding_force.core.failsafe import FailSafe
 from sliding_force.core.law import Reference, Sample
-from sliding_force.core.safety import SafeEffort, Watchdog, input_problem
+from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
 from sliding_force.nodes import params, runtime
 from sliding_force.nodes.stats import Histogram, percentiles
 
-LOCKSTEP_WATCHDOG_S = 3.0  # s of wall time without samples before a lockstep controller goes safe
+# Initial values of the estimator state and the derivative filter: fixed at start
+# (SlidingForceController.set_params keeps the running state), so a live set is refused.
+RESTART_ONLY = ("controller.K_e_hat", "controller.D_k", "controller.force_rate_cutoff_hz")
 
 
 class ControllerNode(Node):
@@ -45,6 +51,12 @@ class ControllerNode(Node):
 
     def __init__(self) -> None:
         super().__init__(CONTROLLER)
+        try:
+            self._setup()
+        except ValueError as exc:  # a parameter or a combination of them: one FATAL line
+            raise runtime.fatal(self, exc) from None
+
+    def _setup(self) -> None:
         self.specs = params.node_specs(CONTROLLER)
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
         self.scenario = self._scenario(self.values)
@@ -65,17 +77,16 @@ class ControllerNode(Node):
         self.samples = 0
         self.skipped = 0  # samples that never arrived complete
         self.dropped = 0  # samples refused by the input guard
-        self.safe_events = 0
-        self._safe_since: float | None = None  # steady time we went safe (s)
-        self._last_tau: tuple[float, float] = (0.0, 0.0)
-        self._resume_left = 0.0  # s of blend from the safe effort back to the law
-        self._resume_from: tuple[float, float] = (0.0, 0.0)
-        self._why_safe = ""
+        self.finished: int | None = None
+        self.idle = False  # the plant said the run is over; nothing more is sent
+        self._done_at: int | None = None  # the plant's last sample, once it said so
+        self.failsafe = FailSafe(self.scenario.safety, self.scenario.period,
+                                 self.mode == "realtime", time.monotonic)
         self.compute = Histogram()  # bounded: constant memory over any run length
         self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
-                                                runtime.PUB_QOS)
+                                                runtime.command_qos(self.mode))
         self._effort_msg = Float64MultiArray(data=[0.0, 0.0])  # reused by _send
-        st, q = "~/state/", runtime.PUB_QOS
+        st, q = "~/state/", runtime.sensor_qos(self.mode)
         self.pub_s = self.create_publisher(Vector3Stamped, st + "sliding_surface", q)
         self.pub_fd = self.create_publisher(Vector3Stamped, st + "desired_force", q)
         self.pub_dfs = self.create_publisher(Vector3Stamped, st + "force_rate", q)
@@ -84,23 +95,20 @@ class ControllerNode(Node):
         self.pub_dk = self.create_publisher(Float64MultiArray, st + "uncertainty_bound", q)
         self._state_listeners = runtime.Listeners([self.pub_s, self.pub_fd, self.pub_dfs,
                                                    self.pub_err, self.pub_khat, self.pub_dk])
-        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
-        self._install_safety(self.scenario)
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        # In lockstep the samples come as fast as the machine allows, not every period of
-        # wall time, and model time stops when the plant does: the watchdog then counts
-        # 0.1 s ticks and waits at least LOCKSTEP_WATCHDOG_S, so a slow machine or the
-        # plant's normal exit at the end of a run is no fault.
-        tick = self.scenario.period if self.mode == "realtime" else 0.1
-        self.create_timer(tick, self._on_watchdog, clock=steady)
-        self.create_timer(1.0, self._publish_diagnostics, clock=steady)
-        self._tick = tick
-        sq = runtime.QOS
+        self.pub_diag = self.create_publisher(DiagnosticArray, runtime.DIAGNOSTICS, 10)
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._watchdog = None  # created by the first input: no 1 kHz timer while nothing runs
+        self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
+        sq = runtime.sensor_sub_qos(self.mode)
         self.create_subscription(JointState, runtime.JOINT_STATES, self._on_joint_states, sq)
         self.create_subscription(WrenchStamped, runtime.WRENCH, self._on_wrench, sq)
-        self.create_subscription(WrenchStamped, "~/reference", self._on_reference, sq)
+        self.create_subscription(WrenchStamped, "~/reference", self._on_reference,
+                                 runtime.SENSOR_SUB_QOS)
+        self.create_subscription(UInt64, runtime.PLANT_DONE, self._on_plant_done,
+                                 runtime.LATCHED_QOS)
         self.get_logger().info(f"mode={self.mode} executor={self.executor_kind}; waiting for "
-                               f"{runtime.JOINT_STATES} and {runtime.WRENCH}")
+                               f"{self.resolve_topic_name(runtime.JOINT_STATES)} and "
+                               f"{self.resolve_topic_name(runtime.WRENCH)}")
 
     @staticmethod
     def _scenario(values: dict[str, Any]) -> sc_mod.Scenario:
@@ -119,7 +127,7 @@ class ControllerNode(Node):
         def install() -> None:
             self.ctrl.set_params(scen.law_params)  # the selected law's parameters, blended
             self.ctrl.set_safety(scen.safety)
-            self._install_safety(scen)
+            self.failsafe.set_params(scen.safety)
             self.reference = scen.reference
             self.scenario = scen
 
@@ -143,7 +151,7 @@ class ControllerNode(Node):
         if why:
             self._drop(why)
             return
-        self.wd_js.fresh()
+        self._fresh("joint_states")
         k = runtime.sample_index(msg.header.stamp, self.scenario.control_rate)
         F = self._wrench.pop(k, None)
         if F is None:
@@ -158,7 +166,7 @@ class ControllerNode(Node):
         if why:
             self._drop(why)
             return
-        self.wd_wrench.fresh()
+        self._fresh("wrench")
         k = runtime.sample_index(msg.header.stamp, self.scenario.control_rate)
         half = self._js.pop(k, None)
         if half is None:
@@ -173,6 +181,18 @@ class ControllerNode(Node):
         self._override = Reference((msg.wrench.force.x, msg.wrench.force.y))
         self._override_left = self.values["reference_timeout_periods"]
 
+    def _on_plant_done(self, msg: UInt64) -> None:
+        """The plant's run is over after sample ``msg.data``: idle once it is answered."""
+        self._done_at = int(msg.data)
+        if self._last_k >= self._done_at:
+            self._go_idle()
+
+    def _fresh(self, name: str) -> None:
+        self.failsafe.fresh(name)
+        if self._watchdog is None and not self.idle:
+            self._watchdog = self.create_timer(self.failsafe.tick_s, self._on_watchdog,
+                                               clock=self._steady)
+
     # -- samples ---------------------------------------------------------------------------
     def _complete(self, k: int, q: tuple[float, float], dq: tuple[float, float],
                   F: tuple[float, float]) -> None:
@@ -181,8 +201,10 @@ class ControllerNode(Node):
         the newest half completes a sample, so at most one runs per message."""
         if self._js or self._wrench:
             self._drop_upto(k)
-        if k > self._last_k:
+        if k > self._last_k and not self.idle:
             self._step(k, q, dq, F)
+            if self._done_at is not None and k >= self._done_at:
+                self._go_idle()
 
     def _prune(self) -> None:
         if len(self._js) + len(self._wrench) > 100:  # a half that never completes
@@ -205,11 +227,13 @@ class ControllerNode(Node):
         self._last_k = k
         t = k * self.scenario.period
         c0 = time.perf_counter()
-        if self._safe_since is not None:
-            self._leave_safe()
+        if self.failsafe.safe:
+            why = self.failsafe.resume()
+            self.get_logger().info(f"inputs fresh again after {why}: resuming")
+            self._publish_diagnostics()
         ref = self._reference(t + self.ctrl.lead_time)  # when the effort acts
         out = self.ctrl.update(t, Sample(q, dq, F), ref)
-        tau = self._blend_resume(out.tau)
+        tau = self.failsafe.blend(out.tau)
         if not all(map(math.isfinite, tau)):  # never reaches the actuators
             self._drop("non-finite effort from the law")
             tau = (0.0, 0.0)
@@ -228,18 +252,8 @@ class ControllerNode(Node):
         self.pub_dk.publish(runtime.matrix2(out.D_k))
 
     # -- fail-safe ------------------------------------------------------------------------
-    def _install_safety(self, scen: sc_mod.Scenario) -> None:
-        sf = scen.safety
-        if not hasattr(self, "wd_js"):
-            self.wd_js, self.wd_wrench = Watchdog(sf.timeout_periods), Watchdog(sf.timeout_periods)
-        ticks = sf.timeout_periods
-        if self.mode != "realtime":
-            ticks = max(ticks, round(LOCKSTEP_WATCHDOG_S / 0.1))
-        self.wd_js.timeout = self.wd_wrench.timeout = ticks
-        self.safe_effort = SafeEffort(sf)
-
     def _send(self, tau: tuple[float, float]) -> None:
-        self._last_tau = tau
+        self.failsafe.sent(tau)
         msg = self._effort_msg  # reused: publish() serialises at once
         msg.data[0], msg.data[1] = tau[0], tau[1]
         self.pub_effort.publish(msg)
@@ -250,56 +264,48 @@ class ControllerNode(Node):
                                   throttle_duration_sec=1.0)
 
     def _on_watchdog(self) -> None:
-        """Steady-clock tick: an input not refreshed for timeout_periods ticks → safe."""
-        self.wd_js.tick()
-        self.wd_wrench.tick()
-        stale = [n for n, w in (("joint_states", self.wd_js), ("wrench", self.wd_wrench))
-                 if w.stale]
-        if not stale:
+        """Steady-clock tick: a stale input sends the safe effort (core.failsafe)."""
+        tau, entered = self.failsafe.tick()
+        if tau is None:
             return
-        now = time.monotonic()
-        if self._safe_since is None:
-            self._safe_since = now
-            self._safe_from = self._last_tau
-            self.safe_events += 1
-            self._why_safe = (f"no fresh {' and '.join(stale)} for {self.wd_js.timeout} "
-                              f"watchdog ticks of {self._tick * 1e3:g} ms")
+        if self._done_at is not None:  # the plant ended; its last sample never came
+            self._go_idle()
+            return
+        if entered:
             self.get_logger().error(f"going safe ({self.scenario.safety.safe_mode}): "
-                                    f"{self._why_safe}")
+                                    f"{self.failsafe.why}")
             self._publish_diagnostics()
-        tau = self.safe_effort(self._safe_from, now - self._safe_since)
         self.ctrl.hold(tau)
         self._send(tau)
 
-    def _leave_safe(self) -> None:
-        self.get_logger().info(f"inputs fresh again after {self._why_safe}: resuming")
-        self._safe_since = None
-        self._why_safe = ""
-        self._resume_from = self._last_tau
-        self._resume_left = self.scenario.safety.blend_time
+    def _go_idle(self) -> None:
+        """The run is over: zero effort once, no watchdog; exit if asked."""
+        if self.idle:
+            return
+        self.idle = True
+        if self._watchdog is not None:
+            self._watchdog.cancel()
+        self._send((0.0, 0.0))
+        self.get_logger().info(f"the plant finished after sample {self._done_at}: idle "
+                               f"(zero effort sent) after {self.samples} samples")
         self._publish_diagnostics()
-
-    def _blend_resume(self, tau: tuple[float, float]) -> tuple[float, float]:
-        """From the safe effort back to the law's over blend_time, without a jump."""
-        if self._resume_left <= 0.0:
-            return tau
-        T, B = self.scenario.period, self.scenario.safety.blend_time
-        self._resume_left = max(0.0, self._resume_left - T)
-        w = 1.0 - self._resume_left / B if B > 0 else 1.0
-        a = self._resume_from
-        return (a[0] + w * (tau[0] - a[0]), a[1] + w * (tau[1] - a[1]))
+        if self.values["exit_when_plant_done"]:
+            self.finished = 0
 
     def _publish_diagnostics(self) -> None:
         st = DiagnosticStatus(name=f"{CONTROLLER}: safety", hardware_id=CONTROLLER)
-        if self._safe_since is not None:
-            st.level, st.message = DiagnosticStatus.ERROR, f"safe effort: {self._why_safe}"
+        fs = self.failsafe
+        if fs.safe:
+            st.level, st.message = DiagnosticStatus.ERROR, f"safe effort: {fs.why}"
+        elif self.idle:
+            st.level, st.message = DiagnosticStatus.OK, "idle: the plant finished"
         elif self.dropped:
             st.level, st.message = DiagnosticStatus.WARN, "running; samples were dropped"
         else:
             st.level, st.message = DiagnosticStatus.OK, "running"
         st.values = [KeyValue(key=k, value=str(v)) for k, v in (
-            ("state", "safe" if self._safe_since is not None else "running"),
-            ("dropped_samples", self.dropped), ("safe_events", self.safe_events),
+            ("state", "safe" if fs.safe else "idle" if self.idle else "running"),
+            ("dropped_samples", self.dropped), ("safe_events", fs.safe_events),
             ("skipped_samples", self.skipped), ("samples", self.samples),
             ("safe_mode", self.scenario.safety.safe_mode))]
         arr = DiagnosticArray(status=[st])
@@ -318,14 +324,14 @@ class ControllerNode(Node):
     def on_shutdown(self) -> None:
         # Leave the actuators with no force command rather than the last one (an effort
         # forward controller would hold it forever).
-        if self.samples:
+        if self.samples and not self.idle:
             self._send((0.0, 0.0))
+        if self.samples:
             runtime.flush_publishers(self, 0.2)
         s = {"samples": self.samples, "skipped": self.skipped, "dropped": self.dropped,
-             "safe_events": self.safe_events,
+             "safe_events": self.failsafe.safe_events,
              "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time()}
-        print("sliding_force_controller summary: " + json.dumps(s), file=sys.stderr,
-              flush=True)
+        self.get_logger().info("summary: " + json.dumps(s))  # `run` reads this line
 
 
 def main(args: list[str] | None = None) -> int:

@@ -44,8 +44,9 @@ _Dumper.add_representer(
 
 def params_document(values: dict[str, Any], node_values: dict[str, Any] | None = None
                     ) -> dict[str, Any]:
-    """``{node: {ros__parameters: {...}}}`` for both nodes from validated scenario values;
-    ``node_values`` sets node-level parameters (mode, executor, paused, use_sim_time...)."""
+    """``{/**/node: {ros__parameters: {...}}}`` for both nodes (in any namespace) from validated
+    scenario values; ``node_values`` sets node-level parameters (mode, executor, paused,
+    use_sim_time...)."""
     node_values = node_values or {}
     doc: dict[str, Any] = {}
     for node in NODES:
@@ -60,7 +61,7 @@ def params_document(values: dict[str, Any], node_values: dict[str, Any] | None =
         for k, v in node_values.items():
             if k not in flat and (k == "use_sim_time" or k not in {s.name for s in NODE_SPECS}):
                 flat[k] = v
-        doc[node] = {"ros__parameters": _nest(flat)}
+        doc[f"/**/{node}"] = {"ros__parameters": _nest(flat)}  # in any namespace (__ns)
     return doc
 
 
@@ -83,7 +84,7 @@ def parameters_markdown() -> str:
     lines = [
         "# Node parameters",
         "",
-        "Generated from `sliding_force.core.schema.SPECS` and `sliding_force.nodes.params."
+        "Generated from `sliding_force.core.schema.SPECS` and `sliding_force.core.schema."
         "NODE_SPECS` by `sliding-force param docs -o docs/parameters.md`; do not edit.",
         "",
         "Dotted names are nested YAML under `ros__parameters` (e.g. `controller.Lambda` is "

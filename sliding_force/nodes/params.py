@@ -3,13 +3,14 @@
 Each :class:`ParamSpec` becomes one ROS parameter of the same dotted name (nested YAML under
 ``ros__parameters``). Types: float → double, int → integer, bool, str → string,
 vec2 / mat2 → double array of length 2 / 4 (mat2 row-major), strlist → string array.
-:data:`NODE_SPECS` adds the node-level parameters (timing mode, executor, ...) that are not
-part of a scenario.
+``schema.NODE_SPECS`` adds the node-level parameters (timing mode, executor, ...) that are
+not part of a scenario.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable
 from typing import Any
 
@@ -20,35 +21,13 @@ from rcl_interfaces.msg import (
     ParameterType,
     SetParametersResult,
 )
+from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from sliding_force.core import schema
-from sliding_force.core.schema import CONTROLLER, PLANT, ParamSpec
+from sliding_force.core.schema import NODE_SPECS, ParamSpec
 
-NODE_SPECS: tuple[ParamSpec, ...] = (
-    ParamSpec("mode", "str", "realtime", "", "timing: realtime (wall-clock 1 kHz timer in the "
-              "plant) or lockstep (plant publishes /clock, advances when the effort arrived)",
-              choices=("realtime", "lockstep"), read_only=True),
-    ParamSpec("executor", "str", "events", "", "rclpy executor: events (EventsExecutor driven "
-              "by spin_once) or single (SingleThreadedExecutor)",
-              choices=("events", "single"), read_only=True),
-    ParamSpec("thread_priority", "int", 0, "", "SCHED_FIFO priority of every thread of the "
-              "node's process (ros2_control's thread_priority; 0: off, the normal scheduler). "
-              "Not permitted: one warning and the node runs on", min=0, max=99, read_only=True),
-    ParamSpec("cpu_affinity", "intlist", (), "", "CPU indices the node's process runs on "
-              "(every thread; []: off, any CPU). CPUs this machine lacks: one warning, not "
-              "applied", min=0, read_only=True),
-    ParamSpec("deadline_periods", "int", 1, "periods", "realtime: sample k's effort is on time "
-              "if it arrives before tick k + deadline_periods (1: within the period; 2: a "
-              "declared one-period actuation delay)", min=1, max=10, read_only=True,
-              nodes=(PLANT,)),
-    ParamSpec("paused", "bool", False, "", "hold the model (no integration, no samples); the "
-              "loop starts when this is false and the controller is connected", nodes=(PLANT,)),
-    ParamSpec("reference_timeout_periods", "int", 100, "periods", "a ~/reference message "
-              "overrides the profile until this many samples pass without a new one",
-              min=1, nodes=(CONTROLLER,)),
-)
 NODE_BY_NAME = {s.name: s for s in NODE_SPECS}
 
 ROS_TYPE = {
@@ -117,10 +96,22 @@ def declare_all(node: Node, specs: list[ParamSpec]) -> dict[str, Any]:
     values: dict[str, Any] = {}
     for spec in specs:
         default = to_ros(spec, spec.default)
-        if default == [] and spec.kind == "intlist":
-            _declare_empty_intlist(node, spec)
-        else:
-            node.declare_parameter(spec.name, default, descriptor(spec))
+        try:
+            if default == [] and spec.kind == "intlist":
+                _declare_empty_intlist(node, spec)
+            else:
+                node.declare_parameter(spec.name, default, descriptor(spec))
+        except InvalidParameterTypeException as exc:
+            got = re.search(r"to '(.*)' of type '(\w+)'", str(exc))
+            raise ValueError(
+                f"parameter {spec.name}: expected {TYPE_NAME[spec.kind]}{_range_clause(spec)}"
+                + (f", got {got[2].lower()} {got[1]}" if got else "")
+                + (" (write 250.0 for a double, not 250)" if spec.kind == "float" else "")
+            ) from None
+        except ParameterException as exc:  # rclpy refused the override: outside the range
+            got = re.search(r"value \((.*)\) for parameter", str(exc))
+            raise ValueError(f"parameter {spec.name}: {got[1] if got else 'value'} is out of "
+                             f"range{_range_clause(spec)}") from None
         raw = node.get_parameter(spec.name).value
         try:
             values[spec.name] = spec.validate(from_ros(spec, raw))
@@ -139,6 +130,11 @@ def _declare_empty_intlist(node: Node, spec: ParamSpec) -> None:
     node.declare_parameter(spec.name, Parameter.Type.INTEGER_ARRAY, d)
     if node.get_parameters_by_prefix("")[spec.name].type_ == Parameter.Type.NOT_SET:
         node.set_parameters([Parameter(spec.name, Parameter.Type.INTEGER_ARRAY, [])])
+
+
+def _range_clause(spec: ParamSpec) -> str:
+    rng = spec.range_text()
+    return f" ({rng})" if rng else ""
 
 
 Builder = Callable[[dict[str, Any], set[str]], Callable[[], None]]

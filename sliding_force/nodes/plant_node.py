@@ -1,13 +1,14 @@
 """``plant_sim``: the arm, F/T sensor and environment of a scenario, as a ROS 2 node.
 
 Publishes, once per control period and stamped with the model time of the sample:
-``/joint_states`` (JointState: position rad, velocity rad/s, effort N·m being applied),
-``/ft_sensor/wrench`` (WrenchStamped, frame ``ft_sensor``, measured force N) and the ground
+``joint_states`` (JointState: position rad, velocity rad/s, effort N·m being applied),
+``ft_sensor/wrench`` (WrenchStamped, frame ``ft_sensor``, measured force N) and the ground
 truth ``~/ground_truth/{wrench,deformation,deformation_rate,stiffness}``; in lockstep mode
-also ``/clock``. Subscribes ``/effort_controller/commands`` (Float64MultiArray, N·m per
-joint) and holds the last valid effort. ``fault.*`` parameters inject sensor faults
-(dropout, noise burst, delay, NaN wrench samples) and an environment stiffness step
-(core/faults.py, docs/reliability.md). See docs/nodes.md.
+also ``/clock``; with the last sample (or at divergence) the latched ``~/done`` (UInt64: the
+index of the last sample published). Subscribes ``effort_controller/commands``
+(Float64MultiArray, N·m per joint) and holds the last valid effort. ``fault.*`` parameters
+inject sensor faults (dropout, noise burst, delay, NaN wrench samples) and an environment
+stiffness step (core/faults.py, docs/reliability.md). See docs/nodes.md.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from std_msgs.msg import Float64MultiArray, UInt64
 from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
 from sliding_force.core.faults import FaultInjector, SensorOutput
+from sliding_force.core.lockstep import Handshake
 from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
@@ -36,9 +38,6 @@ from sliding_force.nodes import params, runtime
 from sliding_force.nodes.stats import Deadlines, Histogram, percentiles
 
 EXIT_DIVERGED = 2
-# lockstep: a published sample not answered within this wall time (s), once the loop has
-# closed, is given up: the plant goes on with the held effort (a warning, counted)
-LOCKSTEP_STALL_S = 5.0
 
 
 class PlantNode(Node):
@@ -46,11 +45,18 @@ class PlantNode(Node):
 
     def __init__(self) -> None:
         super().__init__(PLANT)
+        try:
+            self._setup()
+        except ValueError as exc:  # a parameter or a combination of them: one FATAL line
+            raise runtime.fatal(self, exc) from None
+
+    def _setup(self) -> None:
         self.specs = params.node_specs(PLANT)
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
         self.scenario = sc_mod.build_scenario(sc_mod.validate_values(
             {k: v for k, v in self.values.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
         self.plant, _ = simulation.build_loop(self.scenario)
+        runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.faults = FaultInjector(self.scenario.faults, self.scenario.control_rate,
                                     self.scenario.sensor.delay_periods)
         self.mode, self.executor_kind = params.start_validation(
@@ -62,15 +68,10 @@ class PlantNode(Node):
         self.applied = (0.0, 0.0)  # the effort acting over the last period
         self._answers: deque[tuple[int, tuple[float, float]]] = deque()  # (sample, effort)
         self.started = False
-        self.efforts = 0  # valid effort messages received
+        self.handshake = Handshake(time.perf_counter)  # lockstep: which effort answers
         self.deadlines = Deadlines(self.values["deadline_periods"])  # realtime: on time?
-        self.expect_answer = False  # the last sample reached the sensor topics
-        self.replies = 0  # effort messages received, valid or rejected (lockstep matching)
-        self.replied_at = 0  # value of self.replies when the current sample was published
-        self.stalls = 0  # lockstep samples given up after LOCKSTEP_STALL_S
         self.rejected = 0
         self._last_warn = -math.inf
-        self._t_sample = 0.0
         self._t_effort: float | None = None
         self.latency = Histogram()  # s, sample publish -> the effort answering it
         self.jitter = Histogram()  # s, |time between effort arrivals - period|
@@ -83,7 +84,7 @@ class PlantNode(Node):
                               velocity=[0.0, 0.0], effort=[0.0, 0.0])
         self._w = WrenchStamped()
         self._w.header.frame_id = runtime.SENSOR_FRAME
-        q = runtime.PUB_QOS
+        q = runtime.sensor_qos(self.mode)
         self.pub_js = self.create_publisher(JointState, runtime.JOINT_STATES, q)
         self.pub_wrench = self.create_publisher(WrenchStamped, runtime.WRENCH, q)
         gt = "~/ground_truth/"
@@ -94,11 +95,12 @@ class PlantNode(Node):
         self.pub_gt_k = self.create_publisher(Float64MultiArray, gt + "stiffness", q)
         self._gt_listeners = runtime.Listeners([self.pub_gt_wrench, self.pub_gt_xe,
                                                 self.pub_gt_dxe, self.pub_gt_k])
-        self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", q)
-        self.pub_clock = (self.create_publisher(ClockMsg, runtime.CLOCK, q)
+        self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", runtime.COMMAND_QOS)
+        self.pub_done = self.create_publisher(UInt64, "~/done", runtime.LATCHED_QOS)
+        self.pub_clock = (self.create_publisher(ClockMsg, runtime.CLOCK, runtime.CLOCK_QOS)
                           if self.mode == "lockstep" else None)
-        self.create_subscription(Float64MultiArray, runtime.EFFORT, self._on_effort,
-                                 runtime.effort_qos(self.mode))
+        self.sub_effort = self.create_subscription(Float64MultiArray, runtime.EFFORT,
+                                                   self._on_effort, runtime.effort_qos(self.mode))
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self._supervise, clock=self.steady)
         self.tick_timer = None
@@ -132,8 +134,9 @@ class PlantNode(Node):
     # -- callbacks ----------------------------------------------------------------------
     def _on_effort(self, msg: Float64MultiArray) -> None:
         data = msg.data
-        self.replies += 1
-        if len(data) != 2 or not all(math.isfinite(v) for v in data):
+        valid = len(data) == 2 and all(math.isfinite(v) for v in data)
+        self.handshake.reply(valid)
+        if not valid:
             self.rejected += 1
             now = time.monotonic()
             if now - self._last_warn > 1.0:
@@ -153,7 +156,6 @@ class PlantNode(Node):
         self._t_effort = now
         self.tau = (float(data[0]), float(data[1]))
         self._answers.append((self.deadlines.answer_k, self.tau))
-        self.efforts += 1
         if self.mode == "realtime" and self.started and self.tick_timer is None:
             self._start_ticks()  # the first answer arrived: periods start (no cold-start miss)
         elif self._lockstep_answered():
@@ -161,7 +163,7 @@ class PlantNode(Node):
 
     def _lockstep_answered(self) -> bool:
         return (self.mode == "lockstep" and self.started and not self.values["paused"]
-                and self.expect_answer and self.replies > self.replied_at)
+                and self.handshake.answered)
 
     def _start_ticks(self) -> None:
         self.tick_timer = self.create_timer(self.scenario.period, self._tick, clock=self.steady)
@@ -188,13 +190,13 @@ class PlantNode(Node):
             if not self._publish_sample() and self.mode == "lockstep":
                 self._step()
         elif self.mode == "lockstep" and not self.values["paused"]:
-            if not self.expect_answer or self.replies > self.replied_at:
+            hs = self.handshake
+            if hs.ready:
                 self._step()
-            elif self.efforts and time.perf_counter() - self._t_sample > LOCKSTEP_STALL_S:
-                self.stalls += 1
+            elif hs.stalled():
                 self.get_logger().warning(
-                    f"no effort answered sample {self.k} within {LOCKSTEP_STALL_S:g} s; "
-                    f"going on with the held effort ({self.stalls} so far)")
+                    f"no effort answered sample {self.k} within {hs.stall_s:g} s; "
+                    f"going on with the held effort ({hs.stalls} so far)")
                 self._step()
         elif (self.mode == "realtime" and self.tick_timer is None
               and time.perf_counter() - self._wall0 > 1.0):
@@ -203,7 +205,7 @@ class PlantNode(Node):
             self._start_ticks()
 
     def _controller_connected(self) -> bool:
-        return (self.count_publishers(runtime.EFFORT) >= 1
+        return (self.sub_effort.get_publisher_count() >= 1
                 and self.pub_js.get_subscription_count() >= 1
                 and self.pub_wrench.get_subscription_count() >= 1)
 
@@ -244,6 +246,7 @@ class PlantNode(Node):
                 f"dq=({x[2]:.6g}, {x[3]:.6g}) rad/s x_e=({x[4]:.6g}, {x[5]:.6g}) m "
                 f"dx_e=({x[6]:.6g}, {x[7]:.6g}) m/s F=({F[0]:.6g}, {F[1]:.6g}) N")
             self.finished, self._wall_end = EXIT_DIVERGED, time.perf_counter()
+            self._publish_done(self.k - 1)
             return False
         Fm = self.plant.sensor.measure(F, self.k)
         stamp = runtime.stamp_of(self.k, sc.control_rate)
@@ -252,12 +255,12 @@ class PlantNode(Node):
         out, events = self.faults.apply(self.k, (x[0], x[1], x[2], x[3], *self.applied), Fm)
         for line in events:
             self.get_logger().warning(line)
-        self.expect_answer = out is not None
+        self.handshake.published(out is not None)
         if out is not None:
-            self.replied_at = self.replies
-            self._t_sample = time.perf_counter()
-            self.deadlines.published(self.k, self._t_sample)
+            self.deadlines.published(self.k, self.handshake.t_sample)
             self._publish_sensor(out)
+        if self.k >= self.n_samples:  # the last sample: its answer is not integrated
+            self._publish_done(self.k)
         # the controller has its sample: the ground truth follows, if anyone listens
         if not self._gt_listeners:
             return out is not None
@@ -286,6 +289,10 @@ class PlantNode(Node):
         self.pub_wrench.publish(w)
 
     # -- end ------------------------------------------------------------------------------
+    def _publish_done(self, last_k: int) -> None:
+        """Latched: the run is over after sample ``last_k`` (the controller goes idle)."""
+        self.pub_done.publish(UInt64(data=max(0, last_k)))
+
     def summary(self) -> dict[str, Any]:
         T = self.scenario.period
         end = self._wall_end if self._wall_end is not None else time.perf_counter()
@@ -302,14 +309,14 @@ class PlantNode(Node):
             "rejected_commands": self.rejected, "cpu_s": time.process_time(),
             "latency_us": percentiles(self.latency, 1e6),
             "effort_period_jitter_us": percentiles(self.jitter, 1e6),
-            "faults": dict(self.faults.counts), "lockstep_stalls": self.stalls,
+            "faults": dict(self.faults.counts), "lockstep_stalls": self.handshake.stalls,
         }
 
     def on_shutdown(self) -> None:
         if self.finished is not None and not runtime.flush_publishers(self):
             self.get_logger().warning("some subscribers did not acknowledge the last samples")
         s = self.summary()
-        print("plant_sim summary: " + json.dumps(s), file=sys.stderr, flush=True)
+        self.get_logger().info("summary: " + json.dumps(s))  # `run` reads this line
         if self.mode == "realtime" and self.k:
             self.get_logger().info(
                 f"{self.misses} deadline misses in {self.k} periods "

@@ -19,33 +19,77 @@ import rclpy
 from builtin_interfaces.msg import Time
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
 from rclpy.signals import SignalHandlerOptions
 
+from sliding_force.core.schema import PLANT
 from sliding_force.messages import matrix2, vector3  # noqa: F401 - re-exported for the nodes
 
-JOINT_STATES = "/joint_states"
-WRENCH = "/ft_sensor/wrench"
-EFFORT = "/effort_controller/commands"
+# Relative names (ros2_control's convention), so `-r __ns:=/arm1` and remaps move them;
+# /clock and /diagnostics stay global by ROS convention (`run --namespace` and the launch file
+# remap /clock into the namespace for lockstep suites side by side).
+JOINT_STATES = "joint_states"
+WRENCH = "ft_sensor/wrench"
+EFFORT = "effort_controller/commands"
+PLANT_DONE = f"{PLANT}/done"  # the plant's ~/done, as the controller finds it
 CLOCK = "/clock"
+DIAGNOSTICS = "/diagnostics"
 SENSOR_FRAME = "ft_sensor"
 
-# Publishers: reliable, keep-last 1000, transient-local. A reliable writer drops samples a
-# slow reader has not acknowledged once its history is full, so the depth lets a recorder lag
-# up to 1 s; transient-local hands that history to a reader matched late (discovery is not
-# symmetric), so a monitor started with the nodes sees sample 0. Volatile readers (any
-# ordinary subscriber) are compatible and get only new samples.
-PUB_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-# Subscriptions: reliable, volatile (the ros2_control / SystemDefaults convention).
-QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                 reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
-# The plant's effort subscription in lockstep: transient-local, so an effort published before
-# discovery completed both ways still arrives (no deadlock at start).
-QOS_LOCKSTEP_EFFORT = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                                 reliability=ReliabilityPolicy.RELIABLE,
-                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# QoS by convention (docs/nodes.md, "QoS"). Sensor-like streams: the sensor-data profile
+# (best effort, volatile, keep-last 5); their subscriptions are best effort, so reliable and
+# best-effort publishers (a real F/T driver) both connect. Commands: reliable, volatile.
+SENSOR_QOS = qos_profile_sensor_data
+SENSOR_SUB_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                            reliability=ReliabilityPolicy.BEST_EFFORT,
+                            durability=DurabilityPolicy.VOLATILE)
+COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+# Latched: state-like data only (the plant's ~/done).
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Lockstep must lose no sample: every data publisher is reliable, keep-last 1000 (a reliable
+# writer drops what a slow reader has not acknowledged once its history is full, so a recorder
+# may lag up to 1 s) and transient-local (a reader matched late, e.g. `run`'s monitor, still
+# gets sample 0; the effort published before discovery completed both ways still reaches the
+# plant, so the start cannot deadlock). Its subscriptions are reliable.
+LOCKSTEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+LOCKSTEP_SUB_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                              reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.VOLATILE)
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)
+
+
+def sensor_qos(mode: str) -> QoSProfile:
+    """Publishers of sensor-like streams (joint states, wrench, state, ground truth)."""
+    return LOCKSTEP_QOS if mode == "lockstep" else SENSOR_QOS
+
+
+def sensor_sub_qos(mode: str) -> QoSProfile:
+    """Subscriptions to sensor-like streams."""
+    return LOCKSTEP_SUB_QOS if mode == "lockstep" else SENSOR_SUB_QOS
+
+
+def command_qos(mode: str) -> QoSProfile:
+    """The effort publisher."""
+    return LOCKSTEP_QOS if mode == "lockstep" else COMMAND_QOS
+
+
+def effort_qos(mode: str) -> QoSProfile:
+    """The plant's effort subscription: transient-local in lockstep (see LOCKSTEP_QOS)."""
+    return LOCKSTEP_QOS if mode == "lockstep" else COMMAND_QOS
 
 
 class Listeners:
@@ -67,11 +111,6 @@ class Listeners:
         return self._any
 
 
-def effort_qos(mode: str) -> QoSProfile:
-    """QoS of the plant's /effort_controller/commands subscription."""
-    return QOS_LOCKSTEP_EFFORT if mode == "lockstep" else QOS
-
-
 def stamp_of(k: int, rate: float) -> Time:
     """Model time of sample ``k`` at ``rate`` Hz as a ROS stamp (integer nanoseconds)."""
     ns = round(k * 1.0e9 / rate)
@@ -89,8 +128,15 @@ def sample_index(stamp: Time, rate: float) -> int:
     return round((stamp.sec + stamp.nanosec * 1.0e-9) * rate)
 
 
+class StartupError(Exception):
+    """A node could not start; the reason is already logged as FATAL by the node's logger."""
 
 
+def fatal(node: Node, exc: Exception) -> StartupError:
+    """Log ``exc`` as the one FATAL line of a failed start (it reaches /rosout too) and return
+    the StartupError to raise from the constructor."""
+    node.get_logger().fatal(str(exc))
+    return StartupError(str(exc))
 
 
 def flush_publishers(node: Node, budget: float = 5.0) -> bool:
@@ -198,7 +244,8 @@ def run_nodes(factories: Sequence[Callable[[], Node]], args: list[str] | None = 
     never raises inside a callback (the EventsExecutor would print that as a traceback).
     A node may define ``executor_kind`` (str, the first node's is used), ``finished`` (exit
     code or None), ``values`` (its parameters: ``thread_priority``, ``cpu_affinity``) and
-    ``on_shutdown()`` (prints its summary; called in order).
+    ``on_shutdown()`` (logs its summary; called in order). A constructor that cannot start
+    raises :class:`StartupError` (see :func:`fatal`): exit code 1, no traceback.
     """
     args = sys.argv if args is None else args
     stop: list[int] = []
@@ -215,8 +262,7 @@ def run_nodes(factories: Sequence[Callable[[], Node]], args: list[str] | None = 
         try:
             for factory in factories:
                 nodes.append(factory())
-        except ValueError as exc:
-            print(f"[FATAL] {exc}", file=sys.stderr, flush=True)
+        except StartupError:
             for node in nodes:
                 node.destroy_node()
             return 1

@@ -3,6 +3,8 @@ wall time (a test tool, so it paces itself with sleep), with a gap and bad sampl
 asked, and prints what came back (efforts, diagnostics) as one JSON object.
 
     python test/tools/sensor_feed.py --samples 600 --gap-at 300 --gap-ms 100 --nan-at 150
+
+``--best-effort`` publishes with the sensor-data QoS profile, as real F/T drivers do.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import time
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
@@ -46,15 +48,17 @@ def main() -> None:
     ap.add_argument("--nan-at", type=int, default=-1)
     ap.add_argument("--huge-at", type=int, default=-1)
     ap.add_argument("--force", type=float, default=5.0)
+    ap.add_argument("--best-effort", action="store_true", help="sensor-data QoS publishers")
     args = ap.parse_args()
     rclpy.init()
     node = rclpy.create_node("sensor_feed")
     qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
-    pub_js = node.create_publisher(JointState, "/joint_states", qos)
-    pub_w = node.create_publisher(WrenchStamped, "/ft_sensor/wrench", qos)
+    sensor_qos = qos_profile_sensor_data if args.best_effort else qos
+    pub_js = node.create_publisher(JointState, "joint_states", sensor_qos)
+    pub_w = node.create_publisher(WrenchStamped, "ft_sensor/wrench", sensor_qos)
     efforts: list[list[float]] = []
     diags: list[list] = []
-    node.create_subscription(Float64MultiArray, "/effort_controller/commands",
+    node.create_subscription(Float64MultiArray, "effort_controller/commands",
                              lambda m: efforts.append([time.monotonic(), *m.data]), qos)
     node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diags.append(
         [time.monotonic(), int.from_bytes(m.status[0].level, "little") if isinstance(
