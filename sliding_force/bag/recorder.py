@@ -1,7 +1,10 @@
 """A recorder node: what `ros2 bag record` does, into our rosbag2 MCAP writer.
 
-Subscriptions are raw (CDR bytes straight into the bag, no deserialisation), reliable with
-a deep history so a 1 kHz suite is kept whole. The log time is the node clock (wall time,
+Subscriptions are raw (CDR bytes straight into the bag, no deserialisation) with a deep
+history, and adapt to the publishers as `ros2 bag record` does: reliable if every publisher
+is (a lockstep suite is kept whole), else best effort (the sensor-data profile of a realtime
+suite); transient-local if every publisher is (their history is recorded too). Topics given
+relative are resolved as a node resolves them. The log time is the node clock (wall time,
 or /clock with use_sim_time); the chunk in progress is flushed once a second so a killed
 recorder loses at most about a second (the rest is recovered by `bag repair`).
 """
@@ -20,6 +23,20 @@ from .writer import BagWriter
 
 QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                  reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+
+def adapted_qos(publishers: list) -> QoSProfile:
+    """QOS, made best effort / transient-local to match every publisher (TopicEndpointInfo)."""
+    def every(policy: str, value: object) -> bool:
+        return all(getattr(p.qos_profile, policy) == value for p in publishers)
+
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=QOS.depth,
+        reliability=(ReliabilityPolicy.RELIABLE if every("reliability", ReliabilityPolicy.RELIABLE)
+                     else ReliabilityPolicy.BEST_EFFORT),
+        durability=(DurabilityPolicy.TRANSIENT_LOCAL
+                    if every("durability", DurabilityPolicy.TRANSIENT_LOCAL)
+                    else DurabilityPolicy.VOLATILE))
 SKIP = ("/rosout", "/parameter_events")
 
 
@@ -30,7 +47,7 @@ class Recorder(Node):
                  duration: float | None = None, chunk_size: int = 1 << 20) -> None:
         super().__init__("sliding_force_recorder")
         self.writer = BagWriter(path, chunk_size=chunk_size)
-        self.wanted = list(topics) if topics else None
+        self.wanted = [self.resolve_topic_name(t) for t in topics] if topics else None
         self.counts: dict[str, int] = {}
         self.finished: int | None = None
         self.executor_kind = "events"
@@ -52,6 +69,9 @@ class Recorder(Node):
                 continue
             if self.wanted is None and (name in SKIP or "/_" in name):
                 continue
+            publishers = self.get_publishers_info_by_topic(name)
+            if not publishers:  # seen through a subscriber only: wait for a publisher's QoS
+                continue
             type_name = types[0]
             try:
                 cls = message_class(type_name)
@@ -61,8 +81,8 @@ class Recorder(Node):
                 continue
             self.writer.add_topic(name, type_name)
             self.counts[name] = 0
-            self._subs[name] = self.create_subscription(cls, name, self._callback(name), QOS,
-                                                        raw=True)
+            self._subs[name] = self.create_subscription(
+                cls, name, self._callback(name), adapted_qos(publishers), raw=True)
             self.get_logger().info(f"recording {name} ({type_name})")
 
     def _callback(self, topic: str):
