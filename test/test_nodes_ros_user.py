@@ -14,6 +14,8 @@ from pathlib import Path
 import pytest
 
 from ros_helpers import DDS_TIMING, EXAMPLE1, ROOT, next_domain, ros_env, start_cli, wait_for_line
+from sliding_force.bag import read_messages
+from sliding_force.bag.suite import load_run
 from sliding_force.core.scenario import build_scenario, load_scenario
 from sliding_force.core.simulation import simulate, summary
 from sliding_force.nodes.export import params_yaml
@@ -43,22 +45,29 @@ def _stop(proc: subprocess.Popen) -> str:
     return out
 
 
-def test_two_namespaced_lockstep_suites_share_a_domain_without_cross_talk():
+def test_two_namespaced_lockstep_suites_share_a_domain_without_cross_talk(tmp_path: Path):
+    """Side by side in one domain; arm1 records with `run --record`, arm2 is recorded by
+    `sliding-force record` (adaptive QoS): both keep every lockstep sample."""
     d = next_domain()
     probe = subprocess.Popen([sys.executable, str(ROOT / "test" / "tools" / "topics.py")],
                              env=ros_env(d), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              text=True, cwd=ROOT)
+    rec = start_cli(d, "record", str(tmp_path / "arm2"), "--topics", "/arm2/joint_states",
+                    "/arm2/effort_controller/commands")
     runs: dict[str, subprocess.Popen] = {}
     try:
         wait_for_line(probe.stderr, "watching", 30)
         runs = {ns: start_cli(d, "run", "--scenario", str(EXAMPLE1), "--duration", "1.0",
-                              "--mode", "lockstep", "--namespace", ns, "--json")
+                              "--mode", "lockstep", "--namespace", ns, "--json",
+                              *(("--record", str(tmp_path / "arm1")) if ns == "arm1" else ()))
                 for ns in ("arm1", "arm2")}
         results = {ns: run.communicate(timeout=120) for ns, run in runs.items()}
-        probe.send_signal(2)
+        for p in (probe, rec):
+            p.send_signal(2)
         topics = json.loads(probe.communicate(timeout=20)[0])
+        rec.communicate(timeout=20)
     finally:
-        for p in (probe, *runs.values()):
+        for p in (probe, rec, *runs.values()):
             if p.poll() is None:
                 p.kill()
     for ns in runs:
@@ -79,6 +88,13 @@ def test_two_namespaced_lockstep_suites_share_a_domain_without_cross_talk():
         for g, w in zip(got["axes"], want["axes"], strict=True):
             assert g["steady_state_error_pct"] == pytest.approx(w["steady_state_error_pct"],
                                                                 rel=1e-12)
+    rows, scenario = load_run(tmp_path / "arm1", namespace="arm1")
+    assert scenario is not None and rows.shape[0] == 1001
+    counts = {}
+    for m in read_messages(tmp_path / "arm2", decode=False):
+        counts[m.topic] = counts.get(m.topic, 0) + 1
+    assert counts["/arm2/joint_states"] == 1001
+    assert counts["/arm2/effort_controller/commands"] >= 1001
 
 
 def test_a_best_effort_sensor_closes_the_loop_with_the_controller():
