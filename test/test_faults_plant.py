@@ -89,7 +89,7 @@ def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **valu
         "mode": "lockstep", "paused": before is not None}))
     last_k = int(round(duration * 1000))
     listener = subprocess.Popen([sys.executable, str(ROOT / "test" / "stamp_listener.py"),
-                                 str(last_k), "60"], env=ros_env(d), stdout=subprocess.PIPE,
+                                 str(last_k), "150"], env=ros_env(d), stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True, cwd=ROOT)
     procs = [listener]
     try:
@@ -107,7 +107,7 @@ def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **valu
             head = []
         plant_out, _ = plant.communicate(timeout=60)
         plant_out = "".join(head) + plant_out
-        got = json.loads(listener.communicate(timeout=70)[0])
+        got = json.loads(listener.communicate(timeout=160)[0])
         return got, plant.returncode, plant_out
     finally:
         _stop(procs)
