@@ -15,7 +15,6 @@ import pytest
 
 from ros_helpers import DDS_TIMING, EXAMPLE1, ROOT, next_domain, ros_env, start_cli, wait_for_line
 from sliding_force.bag import read_messages
-from sliding_force.bag.suite import load_run
 from sliding_force.core.scenario import build_scenario, load_scenario
 from sliding_force.core.simulation import simulate, summary
 from sliding_force.nodes.export import params_yaml
@@ -88,13 +87,12 @@ def test_two_namespaced_lockstep_suites_share_a_domain_without_cross_talk(tmp_pa
         for g, w in zip(got["axes"], want["axes"], strict=True):
             assert g["steady_state_error_pct"] == pytest.approx(w["steady_state_error_pct"],
                                                                 rel=1e-12)
-    rows, scenario = load_run(tmp_path / "arm1", namespace="arm1")
-    assert scenario is not None and rows.shape[0] == 1001
-    counts = {}
-    for m in read_messages(tmp_path / "arm2", decode=False):
-        counts[m.topic] = counts.get(m.topic, 0) + 1
-    assert counts["/arm2/joint_states"] == 1001
-    assert counts["/arm2/effort_controller/commands"] >= 1001
+    for ns in runs:
+        counts: dict[str, int] = {}
+        for m in read_messages(tmp_path / ns, decode=False):
+            counts[m.topic] = counts.get(m.topic, 0) + 1
+        assert counts[f"/{ns}/joint_states"] == 1001, counts
+        assert counts[f"/{ns}/effort_controller/commands"] >= 1001, counts
 
 
 def test_a_best_effort_sensor_closes_the_loop_with_the_controller():

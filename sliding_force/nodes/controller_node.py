@@ -61,6 +61,7 @@ class ControllerNode(Node):
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
         self.scenario = self._scenario(self.values)
         _, self.ctrl = simulation.build_loop(self.scenario)
+        runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.reference = self.scenario.reference
         self.mode, self.executor_kind = params.start_validation(
             self, self.specs, self.values, self._rebuild)

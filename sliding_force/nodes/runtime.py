@@ -14,6 +14,7 @@ import signal
 import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
+from typing import Any
 
 import rclpy
 from builtin_interfaces.msg import Time
@@ -28,6 +29,8 @@ from rclpy.qos import (
 )
 from rclpy.signals import SignalHandlerOptions
 
+from sliding_force.core import simulation
+from sliding_force.core.law import Sample
 from sliding_force.core.schema import PLANT
 from sliding_force.messages import matrix2, vector3  # noqa: F401 - re-exported for the nodes
 
@@ -126,6 +129,16 @@ def set_stamp(stamp: Time, k: int, rate: float) -> None:
 def sample_index(stamp: Time, rate: float) -> int:
     """Inverse of :func:`stamp_of`."""
     return round((stamp.sec + stamp.nanosec * 1.0e-9) * rate)
+
+
+def warm_up(scenario: Any) -> None:
+    """One throwaway period of the compiled loop (law and plant), so the first real sample
+    does not pay for loading or compiling the kernel (~1 s on a loaded box: a realtime run's
+    first periods, or a sensor's first samples, would be lost to it)."""
+    plant, ctrl = simulation.build_loop(scenario)
+    x = plant.initial_state()
+    ctrl.update(0.0, Sample((x[0], x[1]), (x[2], x[3]), (0.0, 0.0)), scenario.reference(0.0))
+    plant.advance(x, (0.0, 0.0), scenario.period, min(scenario.integration_step, scenario.period))
 
 
 class StartupError(Exception):
