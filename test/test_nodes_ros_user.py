@@ -79,7 +79,7 @@ def test_two_namespaced_lockstep_suites_share_a_domain_without_cross_talk(tmp_pa
     want = summary(simulate(load_scenario(EXAMPLE1), duration=1.0))
     for ns, run in runs.items():
         out, err = results[ns]
-        assert run.returncode == 0, err
+        assert run.returncode == 3, err  # 1 s is too short for example 1's claims (exit 3)
         got = json.loads(out)
         assert got["ros"]["incomplete_samples"] == 0
         # each monitor saw its own suite only: one message per sample (+ the idle zero effort)

@@ -58,7 +58,7 @@ def main() -> None:
     pub_w = node.create_publisher(WrenchStamped, "ft_sensor/wrench", sensor_qos)
     efforts: list[list[float]] = []
     diags: list[list] = []
-    node.create_subscription(Float64MultiArray, "effort_controller/commands",
+    sub_eff = node.create_subscription(Float64MultiArray, "effort_controller/commands",
                              lambda m: efforts.append([time.monotonic(), *m.data]), qos)
     node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diags.append(
         [time.monotonic(), int.from_bytes(m.status[0].level, "little") if isinstance(
@@ -66,7 +66,8 @@ def main() -> None:
          {kv.key: kv.value for kv in m.status[0].values}]), 10)
     deadline = time.monotonic() + 20.0
     while time.monotonic() < deadline and (pub_js.get_subscription_count() == 0
-                                           or pub_w.get_subscription_count() == 0):
+                                           or pub_w.get_subscription_count() == 0
+                                           or sub_eff.get_publisher_count() == 0):
         rclpy.spin_once(node, timeout_sec=0.05)
     time.sleep(0.5)
     pose = static_pose(args.force)
