@@ -49,7 +49,7 @@ SENSOR_FRAME = "ft_sensor"
 # (best effort, volatile, keep-last 5); their subscriptions are best effort, so reliable and
 # best-effort publishers (a real F/T driver) both connect. Commands: reliable, volatile.
 SENSOR_QOS = qos_profile_sensor_data
-SENSOR_SUB_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+SENSOR_SUB_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                             reliability=ReliabilityPolicy.BEST_EFFORT,
                             durability=DurabilityPolicy.VOLATILE)
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
