@@ -1,5 +1,5 @@
 # Node parameters for scenario 'example1_real_sensor' (generated from config/scenarios/example1_real_sensor.yaml by `sliding-force param export`; do not edit)
-plant_sim:
+/**/plant_sim:
   ros__parameters:
     arm:
       lengths: [1.0, 1.0]
@@ -55,7 +55,7 @@ plant_sim:
     cpu_affinity: []
     deadline_periods: 1
     paused: false
-sliding_force_controller:
+/**/sliding_force_controller:
   ros__parameters:
     arm:
       lengths: [1.0, 1.0]
@@ -142,3 +142,4 @@ sliding_force_controller:
     thread_priority: 0
     cpu_affinity: []
     reference_timeout_periods: 100
+    exit_when_plant_done: false
