@@ -18,13 +18,15 @@ import pytest
 from ros_helpers import DDS_TIMING, EXAMPLE1, cli, next_domain
 from sliding_force.bag.suite import load_run
 from sliding_force.core.scenario import load_scenario, read_yaml
-from sliding_force.core.simulation import COLUMNS, simulate
+from sliding_force.core.simulation import COLUMNS, simulate, summary
 
 pytestmark = DDS_TIMING
 RTOL = 1e-12
 DURATION = 0.6
 
+REAL_SENSOR = EXAMPLE1.parent / "example1_real_sensor.yaml"
 CASES = {
+    "real_sensor": {},  # the observer, predictor and filtered estimator; one sample of delay
     "law_options": {
         "controller": {"switching": "sign", "bound": "paper", "absorption": "paper",
                        "force_rate_cutoff_hz": 200.0},
@@ -51,7 +53,8 @@ CASES = {
 
 
 def _scenario_file(tmp_path: Path, name: str) -> Path:
-    doc = read_yaml(EXAMPLE1.read_text())
+    base = REAL_SENSOR if name == "real_sensor" else EXAMPLE1
+    doc = read_yaml(base.read_text())
     doc.pop("claims", None)
     for section, values in CASES[name].items():
         doc.setdefault(section, {}).update(values)
@@ -67,10 +70,15 @@ def test_lockstep_equals_simulate(tmp_path, name):
     path = _scenario_file(tmp_path, name)
     bag = tmp_path / "bag"
     r = cli(next_domain(), "run", "--scenario", str(path), "--mode", "lockstep",
-            "--duration", str(DURATION), "--record", str(bag), timeout=120)
-    assert r.returncode == 0, r.stderr
+            "--duration", str(DURATION), "--record", str(bag), "--json", timeout=120)
+    assert r.returncode in (0, 3), r.stderr   # 3: 0.6 s is too short for the claims
     rows, _ = load_run(bag)
     want = simulate(load_scenario(path), duration=DURATION)
+    # the metrics run streams as it goes equal those of the headless series
+    got, ref = json.loads(r.stdout), summary(want)
+    for g, w in zip(got["axes"], ref["axes"], strict=True):
+        for key in ("steady_state_error_pct", "chattering_pp_N", "overshoot_pct"):
+            assert g[key] == pytest.approx(w[key], rel=RTOL, abs=1e-12), (name, key)
     assert not want.diverged and rows.shape == want.data.shape
     for col in ("F_x", "F_y", "xe_x", "xe_y", "dxe_x", "dxe_y"):
         i = COLUMNS.index(col)
@@ -79,4 +87,5 @@ def test_lockstep_equals_simulate(tmp_path, name):
     if want.scenario.controller_type == "sliding":
         for col in ("Khat_11", "Khat_12", "Khat_22", "Dk_11", "Dk_22"):
             i = COLUMNS.index(col)
-            assert rows[-1, i] == pytest.approx(want.data[-1, i], rel=RTOL), (name, col)
+            last = rows[np.isfinite(rows[:, i]), i][-1]  # an unanswered last sample has none
+            assert last == pytest.approx(want.data[-1, i], rel=RTOL), (name, col)

@@ -88,6 +88,7 @@ class Monitor(Node):
         self.received: dict[str, int] = {key: 0 for _, key, _ in self.topics.values()}
         self.assembler = RowAssembler((v[1] for v in assembled.values()), MAX_PENDING)
         self.check = [COLUMNS.index(c) for t in assembled for c in SUITE[t][3]]
+        self.force_cols = [COLUMNS.index("F_x"), COLUMNS.index("F_y")]
         self.stream = SummaryStream(scenario)
         self.kept: list[np.ndarray] = []
         self.incomplete = 0
@@ -133,7 +134,9 @@ class Monitor(Node):
     def _flush(self, rows: np.ndarray) -> None:
         complete = ~np.isnan(rows[:, self.check]).any(axis=1)
         self.incomplete += int(np.count_nonzero(~complete))
-        self.stream.add(rows[complete])
+        # the force metrics need only the true force: a sample the controller never answered
+        # (sensor delay filling, dropout, the last one) still counts, as in ``simulate``
+        self.stream.add(rows[~np.isnan(rows[:, self.force_cols]).any(axis=1)])
         if self.full:
             self.kept.append(rows[complete])
 

@@ -174,6 +174,7 @@ class SummaryStream:
                                 initial=ref.initial[i]) for i in range(2)]
         self.cols = [COLUMNS.index(f"F_{ax}") for ax in "xy"]
         self.last: np.ndarray | None = None
+        self.t_end = 0.0
         self.rows = 0
 
     def add(self, rows: np.ndarray) -> SummaryStream:
@@ -181,7 +182,13 @@ class SummaryStream:
         if len(rows):
             for axis, c in zip(self.axes, self.cols, strict=True):
                 axis.add(rows[:, 0], rows[:, c])
-            self.last = np.array(rows[-1])
+            # the final estimates: the newest row that has them (an unanswered sample has none)
+            has = rows[np.isfinite(rows[:, COLUMNS.index("Khat_11")])]
+            if len(has):
+                self.last = np.array(has[-1])
+            elif self.last is None:
+                self.last = np.array(rows[-1])
+            self.t_end = float(rows[-1, 0])
             self.rows += len(rows)
             tail = np.concatenate((self.tail, rows))
             self.tail = tail[tail_mask(tail[:, 0], self.window)]
@@ -217,7 +224,7 @@ class SummaryStream:
         return {
             "scenario": sc.name,
             **({} if sliding else {"controller_type": sc.controller_type}),
-            "duration_s": float(last[0]) if last is not None else 0.0,
+            "duration_s": self.t_end,
             "control_rate_hz": sc.control_rate,
             "diverged": result.diverged,
             "diverged_at_s": result.diverged_at,
