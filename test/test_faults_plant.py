@@ -65,7 +65,8 @@ def _node(name: str, pfile: Path, domain: int) -> subprocess.Popen:
 
 def _summary(out: str) -> dict:
     """The plant's end-of-run summary, logged as `[INFO] [...] [plant_sim]: summary: {...}`."""
-    return json.loads(next(m[1] for m in map(SUMMARY.search, out.splitlines()) if m))
+    return json.loads(next(m[2] for m in map(SUMMARY.search, out.splitlines())
+                           if m and m[1] == "plant_sim"))
 
 
 def _stop(procs: list[subprocess.Popen]) -> None:
@@ -120,10 +121,6 @@ def nan_then_dropout(tmp_path_factory) -> tuple[dict, int, str]:
     return _lockstep_with_listener(
         tmp_path_factory.mktemp("faults"), 1.5, **{
             "fault.nan_time": 0.5, "fault.dropout_start": 1.0, "fault.dropout_duration": 0.1})
-
-
-def _summary(out: str) -> dict:
-    return json.loads(out.split("plant_sim summary: ", 1)[1].splitlines()[0])
 
 
 def test_dropout_100ms_publishes_nothing_in_the_window(nan_then_dropout):
