@@ -121,11 +121,15 @@ def test_live_gain_change_is_blended_without_a_jump() -> None:
 
 
 def test_derivative_uses_the_stamps_across_a_lost_sample() -> None:
-    from sliding_force.core.derivative import Differentiator
+    """kernel/law.py's backward difference (Ḟ_s, ẍ_e) divides by the time between stamps."""
+    import numpy as np
 
-    d = Differentiator(1e-3)
-    d.update((0.0, 0.0), 0.0)
-    assert d.update((1e-3, 2e-3), 1e-3) == pytest.approx((1.0, 2.0))
+    from sliding_force.core.kernel.law import differentiate
+
+    state = np.zeros(6)  # last (2), last t, has-last, rate (2)
+    differentiate(state, 0, 0.0, 0.0, 0.0, 1e-3, 1.0)
+    assert differentiate(state, 0, 1e-3, 2e-3, 1e-3, 1e-3, 1.0) == pytest.approx((1.0, 2.0))
     # sample at 2 ms lost: the slope over 2 ms, not twice the slope
-    assert d.update((3e-3, 6e-3), 3e-3) == pytest.approx((1.0, 2.0))
-    assert Differentiator(1e-3).update((1.0, 1.0)) == (0.0, 0.0)  # first sample: no rate
+    assert differentiate(state, 0, 3e-3, 6e-3, 3e-3, 1e-3, 1.0) == pytest.approx((1.0, 2.0))
+    # the first sample has no rate
+    assert differentiate(np.zeros(6), 0, 1.0, 1.0, 0.0, 1e-3, 1.0) == (0.0, 0.0)

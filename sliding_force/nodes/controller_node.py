@@ -221,7 +221,7 @@ class ControllerNode(Node):
         """One sample: read -> core -> write."""
         if k != self._last_k + 1 and self._last_k >= 0:
             # samples lost: the law's derivatives use the stamps, so the next Ḟ_s is the
-            # slope over the gap (core/derivative.py)
+            # slope over the gap (kernel/law.py, differentiate)
             self.skipped += k - self._last_k - 1
             self.get_logger().warning(f"samples {self._last_k + 1}..{k - 1} never arrived",
                                       throttle_duration_sec=1.0)
