@@ -49,30 +49,28 @@ SENSOR_FRAME = "ft_sensor"
 # (best effort, volatile, keep-last 5); their subscriptions are best effort, so reliable and
 # best-effort publishers (a real F/T driver) both connect. Commands: reliable, volatile.
 SENSOR_QOS = qos_profile_sensor_data
-SENSOR_SUB_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
-                            reliability=ReliabilityPolicy.BEST_EFFORT,
-                            durability=DurabilityPolicy.VOLATILE)
-COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.VOLATILE)
+
+
+def _profile(depth: int, reliable: bool, latched: bool) -> QoSProfile:
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=(ReliabilityPolicy.RELIABLE if reliable
+                                   else ReliabilityPolicy.BEST_EFFORT),
+                      durability=(DurabilityPolicy.TRANSIENT_LOCAL if latched
+                                  else DurabilityPolicy.VOLATILE))
+
+
+SENSOR_SUB_QOS = _profile(100, reliable=False, latched=False)
+COMMAND_QOS = _profile(10, reliable=True, latched=False)
 # Latched: state-like data only (the plant's ~/done).
-LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+LATCHED_QOS = _profile(1, reliable=True, latched=True)
 # Lockstep must lose no sample: every data publisher is reliable, keep-last 1000 (a reliable
 # writer drops what a slow reader has not acknowledged once its history is full, so a recorder
 # may lag up to 1 s) and transient-local (a reader matched late, e.g. `run`'s monitor, still
 # gets sample 0; the effort published before discovery completed both ways still reaches the
 # plant, so the start cannot deadlock). Its subscriptions are reliable.
-LOCKSTEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                          reliability=ReliabilityPolicy.RELIABLE,
-                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-LOCKSTEP_SUB_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                              reliability=ReliabilityPolicy.RELIABLE,
-                              durability=DurabilityPolicy.VOLATILE)
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                       reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
+LOCKSTEP_QOS = _profile(1000, reliable=True, latched=True)
+LOCKSTEP_SUB_QOS = _profile(1000, reliable=True, latched=False)
+CLOCK_QOS = COMMAND_QOS
 
 
 def sensor_qos(mode: str) -> QoSProfile:
