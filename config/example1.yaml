@@ -53,7 +53,7 @@
     executor: events
     thread_priority: 0
     cpu_affinity: []
-    deadline_periods: 1
+    deadline_periods: 0
     paused: false
 /**/sliding_force_controller:
   ros__parameters:

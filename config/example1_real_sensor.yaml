@@ -28,7 +28,7 @@
     simulation:
       control_rate: 1000.0
       integration_step: 0.0005
-      actuation_delay_periods: 0
+      actuation_delay_periods: 1
       duration: 10.0
     limits:
       max_joint_speed: 50.0
@@ -53,7 +53,7 @@
     executor: events
     thread_priority: 0
     cpu_affinity: []
-    deadline_periods: 1
+    deadline_periods: 0
     paused: false
 /**/sliding_force_controller:
   ros__parameters:
@@ -90,7 +90,7 @@
       force_noise: 0.0501
       force_drift: 3.0e-05
       accel_noise: 0.0
-      delay_periods: 1
+      delay_periods: 2
       damping: 63.0
     estimator:
       enabled: true
@@ -126,7 +126,7 @@
       frequency_hz: 0.5
     simulation:
       control_rate: 1000.0
-      actuation_delay_periods: 0
+      actuation_delay_periods: 1
     safety:
       max_effort: [1000000.0, 1000000.0]
       max_effort_rate: [1000000.0, 1000000.0]

@@ -56,6 +56,25 @@ def test_goes_safe_after_timeout_ticks_then_holds_and_decays():
     assert not entered and tau == pytest.approx((4.0 / math.e, -2.0 / math.e))
 
 
+def test_a_late_tick_is_a_stall_of_this_process_not_stale_inputs():
+    """After the process itself was not running for 30 ms its inputs may wait unread: the
+    stall is counted and the inputs' ages restart; inputs that stay silent afterwards still
+    send it safe after the timeout."""
+    clock = FakeClock()
+    fs = _running(SafetyParams(timeout_periods=20), clock)
+    for _ in range(19):
+        clock.t += T
+        assert fs.tick() == (None, False)
+    clock.t += 30 * T  # one tick, 30 periods after the last
+    assert fs.tick() == (None, False) and fs.stalls == 1 and not fs.safe
+    for _ in range(19):
+        clock.t += T
+        assert fs.tick() == (None, False)
+    clock.t += T
+    tau, entered = fs.tick()
+    assert entered and tau == (4.0, -2.0) and fs.stalls == 1
+
+
 def test_zero_mode_sends_zero_at_once():
     clock = FakeClock()
     fs = _running(SafetyParams(timeout_periods=1, safe_mode="zero"), clock)

@@ -59,8 +59,9 @@ def test_scheduling_parameters_are_validated():
         with pytest.raises(ValueError):
             cpus.validate(bad)
     assert NODE_BY_NAME["deadline_periods"].validate(2) == 2
+    assert NODE_BY_NAME["deadline_periods"].validate(0) == 0  # the declared timing
     with pytest.raises(ValueError):
-        NODE_BY_NAME["deadline_periods"].validate(0)
+        NODE_BY_NAME["deadline_periods"].validate(-1)
 
 
 def test_apply_scheduling_sets_every_thread_or_warns_once():

@@ -82,13 +82,13 @@ def test_1khz_examples_meet_the_accuracy_goal(name: str) -> None:
         assert s["stiffness_error_pct"] < 0.01
 
 
-REAL_SENSOR_DELAYS = [{}, {"sensor.delay_periods": 2, "observer.delay_periods": 2},
-                      {"sensor.delay_periods": 2, "simulation.actuation_delay_periods": 1,
-                       "observer.delay_periods": 3}]
+# as shipped: one sample of sensor delay and a declared one-period actuation delay
+REAL_SENSOR_DELAYS = [{}, {"simulation.actuation_delay_periods": 0, "observer.delay_periods": 1},
+                      {"sensor.delay_periods": 2, "observer.delay_periods": 3}]
 
 
 @pytest.mark.parametrize("name", ["example1_real_sensor", "example2_real_sensor"])
-@pytest.mark.parametrize("delay", REAL_SENSOR_DELAYS, ids=["d1", "d2", "d2+a1"])
+@pytest.mark.parametrize("delay", REAL_SENSOR_DELAYS, ids=["d1+a1", "d1", "d2+a1"])
 @pytest.mark.parametrize("seed", [1, 2])
 def test_real_sensor_designs_meet_their_goals(name: str, delay: dict, seed: int) -> None:
     """Issue 11's goals on the true force with 0.05 N noise, 0.01 N quantum and 1–3 periods

@@ -1,6 +1,6 @@
 # Example 2 (section 4.2: saturating, coupled, damped environment; the published estimates) on
 # a realistic wrist sensor: 0.05 N of white noise, 0.01 N quantisation and one sample of
-# transport delay, at 1 kHz. The changes for the real sensor are marked "real sensor" and
+# transport delay, at 1 kHz, with a digital loop's one-period actuation delay declared. The changes for the real sensor are marked "real sensor" and
 # measured in docs/real_sensor.md; the 1 kHz changes as in example2.yaml.
 name: example2_real_sensor
 description: Section 4.2's plant and estimates, a noisy, quantised, delayed sensor, at 1 kHz.
@@ -45,7 +45,7 @@ observer:
   enabled: true                    # real sensor: contact Kalman filter, model-based signals
   force_noise: 0.0501              # real sensor: sqrt(0.05^2 + 0.01^2/12) N
   force_drift: 3.0e-5              # real sensor: environment-force random walk (N^2/s)
-  delay_periods: 1                 # real sensor: predict across the sensor's delay
+  delay_periods: 2                 # real sensor: predict across the loop's delay (sensor 1 + actuation 1)
   damping: 63.0                    # real sensor: damps the environment mode (N s/m)
 estimator:
   enabled: true                    # 1 kHz: adapts K_e_hat to the secant stiffness
@@ -66,6 +66,7 @@ reference:
 simulation:
   control_rate: 1000.0
   integration_step: 5.0e-4
+  actuation_delay_periods: 1       # real arm: the effort of sample k acts from tick k+1 (a digital loop's period)
   duration: 10.0
 claims:
   source: "real-sensor goals at 1 kHz (issue 11)"

@@ -183,9 +183,13 @@ def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
     res = SimResult(scenario, data, div is not None, div[0] if div else None,
                     div[1] if div else "", float(ps.get("wall_time_s") or 0.0))
     keys = ("mode", "executor", "deadline_misses", "deadline_periods", "deadline_met_pct",
-            "latency_us", "effort_period_jitter_us", "realtime_factor", "rejected_commands")
+            "latency_us", "effort_period_jitter_us", "realtime_factor", "rejected_commands",
+            "gc_pause_us")
+    cs = nodes[CONTROLLER].summaries.get(CONTROLLER) or {}
     layout = "composed" if nodes[CONTROLLER] is plant else "processes"
     res.extra["ros"] = {k: ps.get(k) for k in keys} | {
+        "controller": {k: cs.get(k) for k in ("samples", "skipped", "dropped", "safe_events",
+                                              "watchdog_stalls", "gc_pause_us")},
         "incomplete_samples": missing, "received": received or {}, "layout": layout,
         "buffered_max": buffered_max}  # most samples + messages run held at once
     return res

@@ -63,6 +63,9 @@ class Session:
 
             executor = make_executor("events")
             executor.add_node(monitor)
+            from sliding_force.nodes import heap
+
+            heap.freeze()  # no long collector pauses in the process that takes the metrics
             args = ["--params-file", str(self.params_file)]
             if self.namespace != "/":
                 # /clock stays global by convention: a lockstep suite keeps its own

@@ -3,6 +3,10 @@
 running → (an input not refreshed for ``ticks`` watchdog ticks) → safe: the safe effort of
 ``core.safety.SafeEffort`` from the last effort sent → (both inputs fresh at a sample) →
 running, the law's effort blended in from the safe one over ``safety.blend_time``.
+A tick that comes more than ``STALL_TICKS`` tick periods after the previous one means this
+process itself was not running (a collector pause, the scheduler): its inputs may be queued
+unread, so the stall is counted (``stalls``) and the inputs' ages restart instead of sending
+the safe effort.
 The node feeds it inputs and ticks and sends what it returns; time since going safe comes
 from an injected clock (s, monotonic), so tests drive it with a fake one.
 """
@@ -17,6 +21,7 @@ from .safety import SafeEffort, SafetyParams, Watchdog
 INPUTS = ("joint_states", "wrench")
 LOCKSTEP_TICK_S = 0.1  # s per watchdog tick in lockstep (model time runs at machine speed)
 LOCKSTEP_TIMEOUT_S = 3.0  # s of wall time without samples before a lockstep controller goes safe
+STALL_TICKS = 5  # a tick this many tick periods late: the process stalled, not its inputs
 
 
 def watchdog_timing(params: SafetyParams, period: float, realtime: bool) -> tuple[float, int]:
@@ -42,6 +47,8 @@ class FailSafe:
         self.safe_since: float | None = None  # clock() when we went safe
         self.safe_from: Vec2 = (0.0, 0.0)
         self.safe_events = 0
+        self.stalls = 0  # ticks that came late: this process was not running
+        self._last_tick: float | None = None
         self.why = ""  # why we are safe ('' while running)
         self._resume_left = 0.0  # s of blend left
         self._resume_from: Vec2 = (0.0, 0.0)
@@ -69,12 +76,21 @@ class FailSafe:
     def tick(self) -> tuple[Vec2 | None, bool]:
         """One watchdog tick: (safe effort to send or None while running, True if we went
         safe at this tick: the node logs ``why`` and publishes diagnostics)."""
+        now = self.clock()
+        late = (self._last_tick is not None
+                and now - self._last_tick > STALL_TICKS * self.tick_s)
+        self._last_tick = now
+        if late and not self.safe:
+            self.stalls += 1
+            for dog in self.dogs.values():
+                if dog.ever:
+                    dog.fresh()
+            return None, False
         for dog in self.dogs.values():
             dog.tick()
         stale = [name for name, dog in self.dogs.items() if dog.stale]
         if not stale:
             return None, False
-        now = self.clock()
         entered = self.safe_since is None
         if entered:
             self.safe_since = now

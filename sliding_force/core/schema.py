@@ -354,9 +354,10 @@ NODE_SPECS: tuple[ParamSpec, ...] = (
     ParamSpec("cpu_affinity", "intlist", (), "", "CPU indices the node's process runs on "
               "(every thread; []: off, any CPU). CPUs this machine lacks: one warning, not "
               "applied", min=0, read_only=True),
-    ParamSpec("deadline_periods", "int", 1, "periods", "realtime: sample k's effort is on time "
-              "if it arrives before tick k + deadline_periods (1: within the period; 2: a "
-              "declared one-period actuation delay)", min=1, max=10, read_only=True,
+    ParamSpec("deadline_periods", "int", 0, "periods", "realtime: sample k's effort is on time "
+              "if it arrives before tick k + deadline_periods (0: the loop's declared timing, "
+              "simulation.actuation_delay_periods + 1; 1: within the period)", min=0, max=10,
+              read_only=True,
               nodes=(PLANT,)),
     ParamSpec("paused", "bool", False, "", "hold the model (no integration, no samples); the "
               "loop starts when this is false and the controller is connected", nodes=(PLANT,)),

@@ -38,7 +38,7 @@ from sliding_force.core.failsafe import FailSafe
 from sliding_force.core.law import Reference, Sample
 from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
-from sliding_force.nodes import params, runtime
+from sliding_force.nodes import heap, params, runtime
 from sliding_force.nodes.stats import Histogram, percentiles
 
 # Initial values of the estimator state and the derivative filter: fixed at start
@@ -308,6 +308,7 @@ class ControllerNode(Node):
             ("state", "safe" if fs.safe else "idle" if self.idle else "running"),
             ("dropped_samples", self.dropped), ("safe_events", fs.safe_events),
             ("skipped_samples", self.skipped), ("samples", self.samples),
+            ("watchdog_stalls", fs.stalls),
             ("safe_mode", self.scenario.safety.safe_mode))]
         arr = DiagnosticArray(status=[st])
         arr.header.stamp = self.get_clock().now().to_msg()
@@ -330,8 +331,9 @@ class ControllerNode(Node):
         if self.samples:
             runtime.flush_publishers(self, 0.2)
         s = {"samples": self.samples, "skipped": self.skipped, "dropped": self.dropped,
-             "safe_events": self.failsafe.safe_events,
-             "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time()}
+             "safe_events": self.failsafe.safe_events, "watchdog_stalls": self.failsafe.stalls,
+             "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time(),
+             "gc_pause_us": percentiles(heap.PAUSES.hist, 1e6)}
         self.get_logger().info("summary: " + json.dumps(s))  # `run` reads this line
 
 

@@ -34,7 +34,7 @@ from sliding_force.core.lockstep import Handshake
 from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
-from sliding_force.nodes import params, runtime
+from sliding_force.nodes import heap, params, runtime
 from sliding_force.nodes.stats import Deadlines, Histogram, percentiles
 
 EXIT_DIVERGED = 2
@@ -69,7 +69,8 @@ class PlantNode(Node):
         self._answers: deque[tuple[int, tuple[float, float]]] = deque()  # (sample, effort)
         self.started = False
         self.handshake = Handshake(time.perf_counter)  # lockstep: which effort answers
-        self.deadlines = Deadlines(self.values["deadline_periods"])  # realtime: on time?
+        self.deadlines = Deadlines(self.values["deadline_periods"]  # realtime: on time?
+                                   or self.scenario.actuation_delay + 1)
         self.rejected = 0
         self._last_warn = -math.inf
         self._t_effort: float | None = None
@@ -187,8 +188,8 @@ class PlantNode(Node):
             self.started = True
             self._wall0 = time.perf_counter()
             self.get_logger().info("controller connected: loop closed")
-            if not self._publish_sample() and self.mode == "lockstep":
-                self._step()
+            if not self._publish_sample():  # the sensor's delay line fills: nothing to answer
+                self._step(until_published=True)
         elif self.mode == "lockstep" and not self.values["paused"]:
             hs = self.handshake
             if hs.ready:
@@ -210,11 +211,13 @@ class PlantNode(Node):
                 and self.pub_wrench.get_subscription_count() >= 1)
 
     # -- one sample -----------------------------------------------------------------------
-    def _step(self) -> None:
+    def _step(self, until_published: bool = False) -> None:
         """The effort answering sample k is held over [t_k, t_k+1]; then publish k+1.
 
-        Lockstep: a sample that did not reach the sensor topics (dropout, delay filling)
-        expects no answer, so the plant goes on at once with the held effort."""
+        Lockstep (and, with ``until_published``, a realtime start whose first samples are
+        still in the sensor's delay line): a sample that did not reach the sensor topics
+        (dropout, delay filling) expects no answer, so the plant goes on at once with the
+        held effort."""
         while self.finished is None:
             if self.k >= self.n_samples:
                 self.finished, self._wall_end = 0, time.perf_counter()
@@ -229,8 +232,8 @@ class PlantNode(Node):
                                         min(sc.integration_step, sc.period),
                                         self.faults.stiffness_factor(self.k))
             self.k += 1
-            if (self._publish_sample() or self.mode != "lockstep"
-                    or self.values["paused"]):
+            if (self._publish_sample() or self.values["paused"]
+                    or (self.mode != "lockstep" and not until_published)):
                 return
 
     def _publish_sample(self) -> bool:
@@ -310,6 +313,7 @@ class PlantNode(Node):
             "latency_us": percentiles(self.latency, 1e6),
             "effort_period_jitter_us": percentiles(self.jitter, 1e6),
             "faults": dict(self.faults.counts), "lockstep_stalls": self.handshake.stalls,
+            "gc_pause_us": percentiles(heap.PAUSES.hist, 1e6),
         }
 
     def on_shutdown(self) -> None:

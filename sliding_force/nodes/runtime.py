@@ -33,6 +33,7 @@ from sliding_force.core import simulation
 from sliding_force.core.law import Sample
 from sliding_force.core.schema import PLANT
 from sliding_force.messages import matrix2, vector3  # noqa: F401 - re-exported for the nodes
+from sliding_force.nodes import heap
 
 # Relative names (ros2_control's convention), so `-r __ns:=/arm1` and remaps move them;
 # /clock and /diagnostics stay global by ROS convention (`run --namespace` and the launch file
@@ -282,6 +283,7 @@ def run_nodes(factories: Sequence[Callable[[], Node]], args: list[str] | None = 
             executor.add_node(node)
         done, warn = apply_scheduling(*scheduling_of(nodes))
         log = nodes[0].get_logger()
+        log.debug(f"{heap.freeze()} objects frozen out of the collector's reach")
         for line in done:
             log.info(line)
         for line in warn:
