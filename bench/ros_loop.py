@@ -3,11 +3,13 @@ one process on one executor (``sliding_force_composed``); nothing else subscribe
 
     python bench/ros_loop.py [--duration 60] [--lockstep-duration 10]
         [--layout both|processes|composed] [--executor events|single|both]
-        [--deadline-periods 1] [--thread-priority 0] [--cpu-affinity 0,1 | 0/1]
+        [--scenario config/scenarios/example1.yaml] [--deadline-periods 0]
+        [--thread-priority 0] [--cpu-affinity 0,1 | 0/1]
 
 Realtime (wall-clock 1 kHz): efforts on time under the loop's declared timing (the plant's
-``deadline_periods``: sample k answered before tick k + 1, or k + 2 with a declared
-one-period actuation delay), effort period jitter |Δt − T| p50/p99/max, sensor→effort
+``deadline_periods``, by default the scenario's declared timing: sample k answered before
+tick k + 1, or k + 2 when it declares a one-period actuation delay, as the real-sensor
+designs do), effort period jitter |Δt − T| p50/p99/max, sensor→effort
 latency p50/p99 (plant: sample published → the effort answering it), CPU % per process,
 controller compute p50/p99 (law + effort publish). Lockstep: control periods per second and
 the realtime factor. ``--thread-priority`` / ``--cpu-affinity`` set the nodes' scheduling
@@ -42,9 +44,10 @@ NAN = float("nan")
 
 
 def run_once(mode: str, executor: str, duration: float, layout: str = "processes",
-             node_values: dict | None = None, per_node: dict | None = None) -> dict:
+             node_values: dict | None = None, per_node: dict | None = None,
+             scenario: Path = SCENARIO) -> dict:
     """One run; ``per_node`` = {node: {parameter: value}} overrides ``node_values``."""
-    sc = load_scenario(SCENARIO)
+    sc = load_scenario(scenario)
     sc = build_scenario(dict(sc.values, **{"simulation.duration": duration}), sc.name)
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / "p.yaml"
@@ -119,9 +122,9 @@ def main() -> int:
     ap.add_argument("--lockstep-duration", type=float, default=10.0, help="model time (s)")
     ap.add_argument("--layout", choices=("both", "processes", "composed"), default="both")
     ap.add_argument("--executor", choices=("events", "single", "both"), default="events")
-    ap.add_argument("--deadline-periods", type=int, default=1,
-                    help="the plant's deadline_periods: 1, or 2 under a declared one-period "
-                    "actuation delay")
+    ap.add_argument("--scenario", type=Path, default=SCENARIO, help="scenario YAML")
+    ap.add_argument("--deadline-periods", type=int, default=0,
+                    help="the plant's deadline_periods (0: the scenario's declared timing)")
     ap.add_argument("--thread-priority", type=int, default=0, help="SCHED_FIFO priority of "
                     "the nodes (0: off)")
     ap.add_argument("--cpu-affinity", default="", help="CPU indices, e.g. 0,1 (empty: off)")
@@ -145,15 +148,17 @@ def main() -> int:
     print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"load {os.getloadavg()[0]:.2f}, Python {platform.python_version()}, "
           f"RMW {os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp (default)')}; "
-          f"thread_priority {a.thread_priority}, cpu_affinity {cpus}", flush=True)
+          f"thread_priority {a.thread_priority}, cpu_affinity {cpus}; {a.scenario.name}",
+          flush=True)
     results = {}
     for layout in layouts:
         for executor in executors:
-            r = run_once("realtime", executor, a.duration, layout, nv, per_node)
+            r = run_once("realtime", executor, a.duration, layout, nv, per_node, a.scenario)
             print(realtime_line(r, a.duration), flush=True)
             results[(layout, "realtime", executor)] = r
         for executor in executors:
-            r = run_once("lockstep", executor, a.lockstep_duration, layout, nv, per_node)
+            r = run_once("lockstep", executor, a.lockstep_duration, layout, nv, per_node,
+                         a.scenario)
             print(lockstep_line(r, a.lockstep_duration), flush=True)
             results[(layout, "lockstep", executor)] = r
     for layout in layouts:

@@ -80,6 +80,8 @@ def test_lockstep_equals_simulate(tmp_path, name):
         for key in ("steady_state_error_pct", "chattering_pp_N", "overshoot_pct"):
             assert g[key] == pytest.approx(w[key], rel=RTOL, abs=1e-12), (name, key)
     assert not want.diverged and rows.shape == want.data.shape
+    # the normal end is no fault, sensor delay or not: the controller never went safe
+    assert got["ros"]["controller"]["safe_events"] == 0, (name, got["ros"]["controller"])
     for col in ("F_x", "F_y", "xe_x", "xe_y", "dxe_x", "dxe_y"):
         i = COLUMNS.index(col)
         np.testing.assert_allclose(rows[:, i], want.data[:, i], rtol=RTOL, atol=1e-12,

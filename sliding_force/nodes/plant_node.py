@@ -64,6 +64,7 @@ class PlantNode(Node):
         self.finished: int | None = None
         self.x = self.plant.initial_state()
         self.k = 0
+        self._last_out = -1  # index of the newest sample the sensor topics carried
         self.tau = (0.0, 0.0)  # the last valid effort command (N·m)
         self.applied = (0.0, 0.0)  # the effort acting over the last period
         self._answers: deque[tuple[int, tuple[float, float]]] = deque()  # (sample, effort)
@@ -249,7 +250,7 @@ class PlantNode(Node):
                 f"dq=({x[2]:.6g}, {x[3]:.6g}) rad/s x_e=({x[4]:.6g}, {x[5]:.6g}) m "
                 f"dx_e=({x[6]:.6g}, {x[7]:.6g}) m/s F=({F[0]:.6g}, {F[1]:.6g}) N")
             self.finished, self._wall_end = EXIT_DIVERGED, time.perf_counter()
-            self._publish_done(self.k - 1)
+            self._publish_done()
             return False
         Fm = self.plant.sensor.measure(F, self.k)
         stamp = runtime.stamp_of(self.k, sc.control_rate)
@@ -262,8 +263,9 @@ class PlantNode(Node):
         if out is not None:
             self.deadlines.published(self.k, self.handshake.t_sample)
             self._publish_sensor(out)
+            self._last_out = out.k
         if self.k >= self.n_samples:  # the last sample: its answer is not integrated
-            self._publish_done(self.k)
+            self._publish_done()
         # the controller has its sample: the ground truth follows, if anyone listens
         if not self._gt_listeners:
             return out is not None
@@ -292,9 +294,11 @@ class PlantNode(Node):
         self.pub_wrench.publish(w)
 
     # -- end ------------------------------------------------------------------------------
-    def _publish_done(self, last_k: int) -> None:
-        """Latched: the run is over after sample ``last_k`` (the controller goes idle)."""
-        self.pub_done.publish(UInt64(data=max(0, last_k)))
+    def _publish_done(self) -> None:
+        """Latched: the run is over; the data is the index (stamp) of the last sample the
+        sensor topics carried (with a sensor delay, older than the model's last sample):
+        the controller goes idle once it answered that one."""
+        self.pub_done.publish(UInt64(data=max(0, self._last_out)))
 
     def summary(self) -> dict[str, Any]:
         T = self.scenario.period
