@@ -241,16 +241,18 @@ class ControllerNode(Node):
         self._send(tau)
         self.compute.add(time.perf_counter() - c0)
         self.samples += 1
-        if not self._state_listeners:
+        read = self._state_listeners
+        if not read:
             return
         stamp = runtime.stamp_of(k, self.scenario.control_rate)
         frame = runtime.SENSOR_FRAME
-        self.pub_s.publish(runtime.vector3(stamp, frame, out.s))
-        self.pub_fd.publish(runtime.vector3(stamp, frame, out.F_d))
-        self.pub_dfs.publish(runtime.vector3(stamp, frame, out.dF_s))
-        self.pub_err.publish(runtime.vector3(stamp, frame, out.estimator_error))
-        self.pub_khat.publish(runtime.matrix2(out.K_hat))
-        self.pub_dk.publish(runtime.matrix2(out.D_k))
+        for pub, v in ((self.pub_s, out.s), (self.pub_fd, out.F_d), (self.pub_dfs, out.dF_s),
+                       (self.pub_err, out.estimator_error)):
+            if read.read(pub):  # only what someone reads: each publish costs ~20 µs
+                pub.publish(runtime.vector3(stamp, frame, v))
+        for pub, m in ((self.pub_khat, out.K_hat), (self.pub_dk, out.D_k)):
+            if read.read(pub):
+                pub.publish(runtime.matrix2(m))
 
     # -- fail-safe ------------------------------------------------------------------------
     def _send(self, tau: tuple[float, float]) -> None:

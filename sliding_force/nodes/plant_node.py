@@ -267,17 +267,22 @@ class PlantNode(Node):
         if self.k >= self.n_samples:  # the last sample: its answer is not integrated
             self._publish_done()
         # the controller has its sample: the ground truth follows, if anyone listens
-        if not self._gt_listeners:
+        read = self._gt_listeners
+        if not read:
             return out is not None
-        gt = WrenchStamped()
-        gt.header.stamp = stamp
-        gt.header.frame_id = runtime.SENSOR_FRAME
-        gt.wrench.force.x, gt.wrench.force.y = F[0], F[1]
-        self.pub_gt_wrench.publish(gt)
-        self.pub_gt_xe.publish(runtime.vector3(stamp, "environment", (x[4], x[5])))
-        self.pub_gt_dxe.publish(runtime.vector3(stamp, "environment", (x[6], x[7])))
-        self.pub_gt_k.publish(runtime.matrix2(self.plant.stiffness_matrix(
-            x, self.faults.stiffness_factor(self.k))))
+        if read.read(self.pub_gt_wrench):
+            gt = WrenchStamped()
+            gt.header.stamp = stamp
+            gt.header.frame_id = runtime.SENSOR_FRAME
+            gt.wrench.force.x, gt.wrench.force.y = F[0], F[1]
+            self.pub_gt_wrench.publish(gt)
+        if read.read(self.pub_gt_xe):
+            self.pub_gt_xe.publish(runtime.vector3(stamp, "environment", (x[4], x[5])))
+        if read.read(self.pub_gt_dxe):
+            self.pub_gt_dxe.publish(runtime.vector3(stamp, "environment", (x[6], x[7])))
+        if read.read(self.pub_gt_k):
+            self.pub_gt_k.publish(runtime.matrix2(self.plant.stiffness_matrix(
+                x, self.faults.stiffness_factor(self.k))))
         return out is not None
 
     def _publish_sensor(self, out: SensorOutput) -> None:

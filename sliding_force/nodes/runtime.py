@@ -104,13 +104,19 @@ class Listeners:
         self.publishers = publishers
         self.every = every
         self._n = 0
-        self._any = True
+        self._read: set[int] = {id(p) for p in publishers}  # publishers someone reads
 
     def __bool__(self) -> bool:
+        """True if any publisher of the group has a subscriber (re-checked every ``every``
+        calls; :meth:`read` then tells which)."""
         if self._n % self.every == 0:
-            self._any = any(p.get_subscription_count() for p in self.publishers)
+            self._read = {id(p) for p in self.publishers if p.get_subscription_count()}
         self._n += 1
-        return self._any
+        return bool(self._read)
+
+    def read(self, publisher: Any) -> bool:
+        """Whether ``publisher`` had a subscriber at the last re-check."""
+        return id(publisher) in self._read
 
 
 def stamp_of(k: int, rate: float) -> Time:
