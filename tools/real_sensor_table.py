@@ -1,10 +1,10 @@
 """What each change of the real-sensor design buys (docs/real_sensor.md): every row is
 example{1,2}_real_sensor.yaml with one change undone, headless, 10 s, true force.
 
-    .venv/bin/python tools/real_sensor_table.py [--seeds 1 2 3] [--delays 1 2+1]
+    .venv/bin/python tools/real_sensor_table.py [--seeds 1 2 3] [--delays 1+1 1 2+1]
 
 A delay case "d" is a sensor transport delay of d periods, "d+a" adds a declared actuation
-delay of a periods; the observer's prediction horizon is d + a in every row but the one that
+delay of a periods ("1+1" is the designs as shipped: the realtime loop's timing); the observer's prediction horizon is d + a in every row but the one that
 removes it. Figures are the worse axis and the median over the seeds' noise realisations;
 a row that diverges for any seed says so.
 """
@@ -80,7 +80,7 @@ def cell(results: list[dict[str, float] | str]) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    ap.add_argument("--delays", nargs="+", default=["1", "2+1"])
+    ap.add_argument("--delays", nargs="+", default=["1+1", "1", "2+1"])
     args = ap.parse_args()
     print("Cells: steady-state error % / true-force peak-to-peak % of F_d / 2 % settling s / "
           "ẋ_e peak-to-peak mm/s / K̂_e error % (max over the last second; example 1); "
