@@ -22,9 +22,13 @@ import yaml
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 
+from sliding_force.core.arm import Arm
 from sliding_force.core.scenario import Scenario, build_scenario, validate_values
-from sliding_force.core.schema import CONTROLLER, PLANT
+from sliding_force.core.scene import scene
+from sliding_force.core.schema import CONTROLLER, NODE_SPECS, PLANT
 from sliding_force.core.simulation import COLUMNS, SimResult
+from sliding_force.core.urdf import arm_urdf
+from sliding_force.markers import marker_array
 from sliding_force.messages import matrix2, stamp_ns, vector3, wrench
 
 from .errors import BagTruncatedWarning
@@ -58,6 +62,8 @@ SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
                                      ("Dk_11", "Dk_12", "Dk_21", "Dk_22")),
 }
 FRAME = "ft_sensor"
+# what viewers read (not part of the time series): the plant's markers, the arm's URDF
+MARKERS_TOPIC, DESCRIPTION_TOPIC = f"{P}/markers", "/robot_description"
 
 
 def in_namespace(topic: str, namespace: str = "/") -> str:
@@ -74,6 +80,7 @@ NEEDS: tuple[tuple[tuple[str, ...], str], ...] = (
     (("tau",), "effort peak-to-peak"),
     (("Khat",), "K̂_e error"),
 )
+BY_NAME_NODE = {s.name: s for s in NODE_SPECS}
 TOPIC_OF = {key: topic for topic, (_, key, _, _) in SUITE.items()}
 
 
@@ -110,8 +117,9 @@ def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: boo
 
 
 def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 << 20) -> Path:
-    """A headless run as a rosbag2 bag with the nodes' topics, stamped with model time
-    (log time = model time, so `replay --clock` matches the stamps), and its outcome."""
+    """A headless run as a rosbag2 bag with the nodes' topics (the markers and the URDF
+    too), stamped with model time (log time = model time, so `replay --clock` matches the
+    stamps), and its outcome."""
     sc = result.scenario
     names = list(sc.values.get("arm.joint_names", ("joint1", "joint2")))
     outcome = {"diverged_at_s": result.diverged_at, "reason": result.divergence_reason or None}
@@ -119,7 +127,12 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
         bag.add_topic(SCENARIO_TOPIC, "std_msgs/msg/String")
         for topic, (type_name, *_rest) in SUITE.items():
             bag.add_topic(topic, type_name)
+        bag.add_topic(MARKERS_TOPIC, "visualization_msgs/msg/MarkerArray")
+        bag.add_topic(DESCRIPTION_TOPIC, "std_msgs/msg/String")
         bag.write(SCENARIO_TOPIC, scenario_message(sc, outcome), 0)
+        bag.write(DESCRIPTION_TOPIC, String(data=arm_urdf(sc.arm, names)), 0)
+        arm = Arm(sc.arm)
+        every = max(1, round(sc.control_rate / BY_NAME_NODE["viz.rate"].default))
         col = {c: result.col(c) for c in COLUMNS}
         prev_tau = (0.0, 0.0)
         for k in range(len(result.data)):
@@ -156,6 +169,11 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
             bag.write(f"{C}/state/uncertainty_bound",
                       matrix2(v(c) for c in ("Dk_11", "Dk_12", "Dk_21", "Dk_22")), ns)
             prev_tau = tuple(tau)
+            if k % every == 0:  # the plant's markers at its default viz.* values
+                drawn = scene(arm, (v("q_1"), v("q_2")), (v("xe_x"), v("xe_y")),
+                              (v("Fm_x"), v("Fm_y")), (v("Fd_x"), v("Fd_y")))
+                bag.write(MARKERS_TOPIC, marker_array(
+                    drawn, st, BY_NAME_NODE["viz.force_scale"].default), ns)
     return Path(path)
 
 

@@ -23,7 +23,8 @@ from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
-from std_msgs.msg import UInt64
+from std_msgs.msg import String, UInt64
+from visualization_msgs.msg import MarkerArray
 
 from sliding_force.bag.msgdefs import message_class
 from sliding_force.bag.suite import (
@@ -60,12 +61,18 @@ ESSENTIAL = ("F", "tau", "Khat", "Dk")
 LOOP_METRICS = ("dxe", "K")
 MAX_PENDING = 5000  # samples waiting for their other halves (RowAssembler bound; QoS depth)
 FLUSH_ROWS = 200  # complete rows handed to the summary at a time
-# topic -> (type, a sensor-like stream of the suite: else anyone may publish it, so best effort)
-EXTRA_RECORDED: dict[str, tuple[type, bool]] = {
-    f"{C}/state/force_rate": (Vector3Stamped, True),
-    f"{P}/deadline_misses": (UInt64, False),
-    f"{C}/reference": (WrenchStamped, False),
+# topic -> (type, QoS): "suite" a sensor-like stream of the suite (the mode's profile),
+# "any" anyone may publish it (best effort), "latched" state-like (reliable, transient-local)
+EXTRA_RECORDED: dict[str, tuple[type, str]] = {
+    f"{C}/state/force_rate": (Vector3Stamped, "suite"),
+    f"{P}/deadline_misses": (UInt64, "any"),
+    f"{C}/reference": (WrenchStamped, "any"),
+    f"{P}/markers": (MarkerArray, "suite"),
+    "/robot_description": (String, "latched"),
 }
+LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                     reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def type_name(cls: type) -> str:
@@ -101,10 +108,11 @@ class Monitor(Node):
             self.subs.append(self.create_subscription(
                 cls, name, self._handler(name, key, stamped, decode), qos, raw=True))
         if recorder is not None:
-            for topic, (cls, suite) in EXTRA_RECORDED.items():
+            profiles = {"suite": qos, "any": QOS["realtime"], "latched": LATCHED}
+            for topic, (cls, kind) in EXTRA_RECORDED.items():
                 name = in_namespace(topic, namespace)
-                self.create_subscription(cls, name, self._record_only(name),
-                                         qos if suite else QOS["realtime"], raw=True)
+                self.create_subscription(cls, name, self._record_only(name), profiles[kind],
+                                         raw=True)
 
     def _handler(self, topic: str, key: str, stamped: bool,
                  cls: type | None) -> Callable[[bytes], None]:

@@ -93,6 +93,10 @@ class Arm:
         """End-point position in the base frame, m."""
         return karm.fk(self.a, q[0], q[1])
 
+    def elbow(self, q: Vec2) -> Vec2:
+        """Position of joint 2 (the end of link 1) in the base frame, m."""
+        return karm.elbow(self.a, q[0])
+
     def jacobian(self, q: Vec2) -> Mat2:
         """J(q) = ∂fk/∂q."""
         return karm.jacobian(self.a, q[0], q[1])

@@ -361,6 +361,16 @@ NODE_SPECS: tuple[ParamSpec, ...] = (
               nodes=(PLANT,)),
     ParamSpec("paused", "bool", False, "", "hold the model (no integration, no samples); the "
               "loop starts when this is false and the controller is connected", nodes=(PLANT,)),
+    # display only (plant_sim's ~/markers, docs/nodes.md "Seeing the arm"); live-settable
+    ParamSpec("viz.rate", "float", 30.0, "Hz", "model-time rate of ~/markers (every "
+              "round(control_rate / rate) samples), published only while someone subscribes",
+              min=1.0, max=100.0, nodes=(PLANT,)),
+    ParamSpec("viz.force_scale", "float", 0.02, "m/N", "length of the force arrows per newton",
+              min=0.0, exclusive_min=True, max=10.0, nodes=(PLANT,)),
+    ParamSpec("viz.deformation_scale", "float", 1.0, "", "magnification of the displacements "
+              "about the contact point fk(q0) in the markers (end point, sensor deflection, "
+              "environment deformation); 1: true to scale", min=1.0, max=1000.0,
+              nodes=(PLANT,)),
     ParamSpec("reference_timeout_periods", "int", 100, "periods", "a ~/reference message "
               "overrides the profile until this many samples pass without a new one",
               min=1, nodes=(CONTROLLER,)),

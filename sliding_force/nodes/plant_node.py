@@ -5,7 +5,8 @@ Publishes, once per control period and stamped with the model time of the sample
 ``ft_sensor/wrench`` (WrenchStamped, frame ``ft_sensor``, measured force N) and the ground
 truth ``~/ground_truth/{wrench,deformation,deformation_rate,stiffness}``; in lockstep mode
 also ``/clock``; with the last sample (or at divergence) the latched ``~/done`` (UInt64: the
-index of the last sample published). Subscribes ``effort_controller/commands``
+index of the last sample published); ``~/markers`` and the latched ``robot_description``
+for viewers (nodes/viz.py). Subscribes ``effort_controller/commands``
 (Float64MultiArray, N·m per joint) and holds the last valid effort. ``fault.*`` parameters
 inject sensor faults (dropout, noise burst, delay, NaN wrench samples) and an environment
 stiffness step (core/faults.py, docs/reliability.md). See docs/nodes.md.
@@ -36,6 +37,7 @@ from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
 from sliding_force.nodes import heap, params, runtime
 from sliding_force.nodes.stats import Deadlines, Histogram, percentiles
+from sliding_force.nodes.viz import PlantViz
 
 EXIT_DIVERGED = 2
 
@@ -97,6 +99,8 @@ class PlantNode(Node):
         self.pub_gt_k = self.create_publisher(Float64MultiArray, gt + "stiffness", q)
         self._gt_listeners = runtime.Listeners([self.pub_gt_wrench, self.pub_gt_xe,
                                                 self.pub_gt_dxe, self.pub_gt_k])
+        self.viz = PlantViz(self, self.plant.arm, self.values, self.scenario.control_rate,
+                            self.mode)  # ~/markers, robot_description
         self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", runtime.COMMAND_QOS)
         self.pub_done = self.create_publisher(UInt64, "~/done", runtime.LATCHED_QOS)
         self.pub_clock = (self.create_publisher(ClockMsg, runtime.CLOCK, runtime.CLOCK_QOS)
@@ -266,7 +270,8 @@ class PlantNode(Node):
             self._last_out = out.k
         if self.k >= self.n_samples:  # the last sample: its answer is not integrated
             self._publish_done()
-        # the controller has its sample: the ground truth follows, if anyone listens
+        # the controller has its sample: the display and the ground truth follow, if watched
+        self.viz.sample(self.k, x, Fm, stamp)
         read = self._gt_listeners
         if not read:
             return out is not None

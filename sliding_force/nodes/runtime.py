@@ -31,7 +31,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from sliding_force.core import simulation
 from sliding_force.core.law import Sample
-from sliding_force.core.schema import PLANT
+from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.messages import matrix2, vector3  # noqa: F401 - re-exported for the nodes
 from sliding_force.nodes import heap
 
@@ -42,6 +42,8 @@ JOINT_STATES = "joint_states"
 WRENCH = "ft_sensor/wrench"
 EFFORT = "effort_controller/commands"
 PLANT_DONE = f"{PLANT}/done"  # the plant's ~/done, as the controller finds it
+DESIRED_FORCE = f"{CONTROLLER}/state/desired_force"  # the controller's F_d, as the plant finds it
+ROBOT_DESCRIPTION = "robot_description"  # the URDF, latched (robot_state_publisher's name)
 CLOCK = "/clock"
 DIAGNOSTICS = "/diagnostics"
 SENSOR_FRAME = "ft_sensor"
@@ -62,7 +64,7 @@ def _profile(depth: int, reliable: bool, latched: bool) -> QoSProfile:
 
 SENSOR_SUB_QOS = _profile(100, reliable=False, latched=False)
 COMMAND_QOS = _profile(10, reliable=True, latched=False)
-# Latched: state-like data only (the plant's ~/done).
+# Latched: state-like data only (the plant's ~/done, robot_description).
 LATCHED_QOS = _profile(1, reliable=True, latched=True)
 # Lockstep must lose no sample: every data publisher is reliable, keep-last 1000 (a reliable
 # writer drops what a slow reader has not acknowledged once its history is full, so a recorder

@@ -26,10 +26,16 @@ def mm2(a, b) -> tuple[float, float, float, float]:
 
 
 @jit
+def elbow(a, q1: float) -> tuple[float, float]:
+    """Position of joint 2 (the end of link 1) in the base frame, m."""
+    return (a[L1] * math.cos(q1), a[L1] * math.sin(q1))
+
+
+@jit
 def fk(a, q1: float, q2: float) -> tuple[float, float]:
-    """End-point position in the base frame, m."""
-    return (a[L1] * math.cos(q1) + a[L2] * math.cos(q1 + q2),
-            a[L1] * math.sin(q1) + a[L2] * math.sin(q1 + q2))
+    """End-point position in the base frame, m: the elbow plus link 2."""
+    ex, ey = elbow(a, q1)
+    return (ex + a[L2] * math.cos(q1 + q2), ey + a[L2] * math.sin(q1 + q2))
 
 
 @jit
