@@ -11,6 +11,7 @@ from PIL import Image
 from helpers import ROOT, SCENARIOS
 from sliding_force.bag import BagError
 from sliding_force.bag.suite import load_run, write_result_bag
+from sliding_force.cli import outputs
 from sliding_force.cli.main import main as cli
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import COLUMNS, SimResult, simulate, summary
@@ -71,6 +72,30 @@ def test_plot_writes_the_paper_panels_from_the_committed_fixture(tmp_path: Path,
     assert "steady-state error" in text and f"figure: {out}" in text
     assert "INCOMPLETE DATA" in text and " met" not in text
     assert "the samples end at t = 0.3 s, before the scenario's 10 s" in captured.err
+
+
+def test_plot_animate_writes_a_gif_of_the_arm_and_refuses_what_is_not_ours(
+        tmp_path: Path, capsys) -> None:
+    """--animate draws the fixture's 0.3 s at 20 frames per model second (7 frames), marks
+    the GIF as ours (so --force may replace it), and refuses a foreign file or a non-GIF."""
+    gif, fig = tmp_path / "arm.gif", tmp_path / "fig.png"
+    assert cli(["plot", str(FIXTURE), "-o", str(fig), "--animate", str(gif)]) == 3
+    img = Image.open(gif)
+    assert img.n_frames == 7 and b"sliding_force" in img.info["comment"]
+    assert "animation: " in capsys.readouterr().err
+    assert cli(["plot", str(FIXTURE), "-o", str(fig), "--animate", str(gif)]) == 2  # no --force
+    assert outputs.is_ours(gif)  # so --force replaces it
+    foreign = tmp_path / "holiday.gif"
+    foreign.write_bytes(b"GIF89a not ours")
+    assert cli(["plot", str(FIXTURE), "-o", str(fig), "--force",
+                "--animate", str(foreign)]) == 2
+    assert foreign.read_bytes() == b"GIF89a not ours"
+    assert cli(["plot", str(FIXTURE), "-o", str(fig), "--force",
+                "--animate", str(tmp_path / "a.mp4")]) == 2
+    err = capsys.readouterr().err
+    assert "holiday.gif exists and is not a sliding_force output" in err
+    assert "the animation is a GIF" in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["arm.gif", "fig.png", "holiday.gif"]
 
 
 def test_bag_info_lists_topics_and_counts(capsys) -> None:

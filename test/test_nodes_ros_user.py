@@ -9,12 +9,14 @@ import re
 import subprocess
 import sys
 import time
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
 
 from ros_helpers import DDS_TIMING, EXAMPLE1, ROOT, next_domain, ros_env, start_cli, wait_for_line
 from sliding_force.bag import read_messages
+from sliding_force.core.arm import Arm
 from sliding_force.core.scenario import build_scenario, load_scenario
 from sliding_force.core.simulation import simulate, summary
 from sliding_force.nodes.export import params_yaml
@@ -93,6 +95,39 @@ def test_two_namespaced_lockstep_suites_share_a_domain_without_cross_talk(tmp_pa
             counts[m.topic] = counts.get(m.topic, 0) + 1
         assert counts[f"/{ns}/joint_states"] == 1001, counts
         assert counts[f"/{ns}/effort_controller/commands"] >= 1001, counts
+    _check_markers(tmp_path / "arm1", "/arm1")
+
+
+def _check_markers(bag: Path, ns: str) -> None:
+    """The recorded ~/markers put the end point where forward kinematics of the joint state
+    of the same stamp does, at viz.rate (30 Hz: every 33rd sample), with the desired-force
+    arrow once the controller's F_d arrived; robot_description is the scenario's URDF."""
+    arm = Arm(load_scenario(EXAMPLE1).arm)
+    q = {}
+    markers = []
+    for m in read_messages(bag, topics=[f"{ns}/joint_states", f"{ns}/plant_sim/markers",
+                                        f"{ns}/robot_description"]):
+        if m.topic.endswith("joint_states"):
+            st = m.message.header.stamp
+            q[(st.sec, st.nanosec)] = tuple(m.message.position)
+        elif m.topic.endswith("markers"):
+            markers.append(m.message)
+        else:
+            urdf = ET.fromstring(m.message.data)
+    assert len(markers) == 31  # samples 0, 33, ..., 990 of 1001
+    for arr in markers:
+        by_ns = {mk.ns: mk for mk in arr.markers}
+        end = by_ns["end_effector"]
+        assert end.header.frame_id == "world"
+        st = end.header.stamp
+        want = arm.fk(q[(st.sec, st.nanosec)])
+        assert (end.pose.position.x, end.pose.position.y) == pytest.approx(want, abs=1e-12)
+        assert by_ns["links"].points[-1].x == end.pose.position.x
+    assert {mk.ns for mk in markers[-1].markers} >= {"force", "sensor_spring", "environment"}
+    fd = next(mk for mk in markers[-1].markers if mk.ns == "desired_force")
+    assert fd.action == fd.ADD and fd.points[1].x > fd.points[0].x  # F_d > 0 drawn
+    assert [j.get("name") for j in urdf.iter("joint") if j.get("type") == "continuous"] == [
+        "joint1", "joint2"]
 
 
 def test_a_best_effort_sensor_closes_the_loop_with_the_controller():

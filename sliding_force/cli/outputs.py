@@ -54,7 +54,7 @@ def is_ours(path: Path) -> bool:
         from sliding_force.core.simulation import COLUMNS
 
         return _head(path, 4096).split(b"\n", 1)[0].strip() == ",".join(COLUMNS).encode()
-    if path.suffix in FIGURE_FORMATS:
+    if path.suffix in (*FIGURE_FORMATS, ".gif"):  # a GIF of plot --animate: a comment
         data = path.read_bytes()
         return MARK in data or OLD_MARK in data
     return False

@@ -1,0 +1,77 @@
+"""The arm's URDF (robot_description) and the drawn scene follow the scenario's arm and the
+one forward kinematics."""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from ros_helpers import EXAMPLE1
+from sliding_force.core.arm import Arm
+from sliding_force.core.scenario import build_scenario, load_scenario
+from sliding_force.core.scene import block, scene, spring
+from sliding_force.core.urdf import arm_urdf
+
+
+def _scenario(lengths, masses, model):
+    sc = load_scenario(EXAMPLE1)
+    return build_scenario(dict(sc.values, **{"arm.lengths": lengths, "arm.masses": masses,
+                                             "arm.mass_model": model,
+                                             "arm.joint_names": ["shoulder", "elbow"]}),
+                          sc.name)
+
+
+def _urdf_fk(root: ET.Element, q: tuple[float, float]) -> tuple[float, float]:
+    """The end_effector frame's origin, composing the URDF's planar joint origins."""
+    joints = {j.find("child").get("link"): j for j in root.iter("joint")}
+    chain, link = [], "end_effector"
+    while link in joints:
+        chain.append(joints[link])
+        link = joints[link].find("parent").get("link")
+    x = y = th = 0.0
+    angles = iter(q)
+    for j in reversed(chain):
+        ox = float(j.find("origin").get("xyz").split()[0])
+        x, y = x + ox * math.cos(th), y + ox * math.sin(th)
+        if j.get("type") == "continuous":
+            th += next(angles)
+    return x, y
+
+
+@pytest.mark.parametrize("lengths, masses, model", [
+    ([1.0, 1.0], [10.0, 10.0], "point"), ([0.7, 0.4], [3.0, 1.5], "rod")])
+def test_urdf_has_the_scenarios_links_masses_and_joint_names(lengths, masses, model):
+    sc = _scenario(lengths, masses, model)
+    root = ET.fromstring(arm_urdf(sc.arm, sc.values["arm.joint_names"]))
+    moving = [j for j in root.iter("joint") if j.get("type") == "continuous"]
+    assert [j.get("name") for j in moving] == ["shoulder", "elbow"]
+    assert all(j.find("axis").get("xyz") == "0 0 1" for j in moving)
+    links = {ln.get("name"): ln for ln in root.iter("link")}
+    for i, name in enumerate(("link_1", "link_2")):
+        cyl = links[name].find("visual/geometry/cylinder")
+        assert float(cyl.get("length")) == lengths[i]
+        assert float(links[name].find("inertial/mass").get("value")) == masses[i]
+        com = float(links[name].find("inertial/origin").get("xyz").split()[0])
+        assert com == (lengths[i] if model == "point" else lengths[i] / 2)
+    arm = Arm(sc.arm)
+    for q in ((0.0, math.pi / 2), (0.3, -1.1), (2.0, 0.5)):
+        assert _urdf_fk(root, q) == pytest.approx(arm.fk(q), abs=1e-12)
+
+
+def test_scene_is_the_forward_kinematics_and_magnifies_about_the_contact_point():
+    arm = Arm(load_scenario(EXAMPLE1).arm)
+    q, xe, F = (0.01, 1.56), (0.004, 0.003), (10.0, 9.0)
+    true = scene(arm, q, xe, F)
+    assert true.end == arm.fk(q) and true.elbow == pytest.approx((math.cos(0.01),
+                                                                  math.sin(0.01)))
+    assert true.surface == pytest.approx((arm.x0[0] + xe[0], arm.x0[1] + xe[1]))
+    big = scene(arm, q, xe, F, deformation_scale=10.0)
+    for a, b, c in zip(big.end, true.end, arm.x0, strict=True):
+        assert a - c == pytest.approx(10.0 * (b - c))
+    pts = spring(true.end, true.surface, 0.03)
+    assert pts[0] == true.end and pts[-1] == true.surface and len(pts) == 13
+    rest = block(true, 0.2, at_rest=True)
+    mid = ((rest[0][0] + rest[3][0]) / 2, (rest[0][1] + rest[3][1]) / 2)
+    assert mid == pytest.approx(arm.x0)  # the near face is centred on the contact point
