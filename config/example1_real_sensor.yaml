@@ -55,6 +55,10 @@
     cpu_affinity: []
     deadline_periods: 0
     paused: false
+    viz:
+      rate: 30.0
+      force_scale: 0.02
+      deformation_scale: 1.0
 /**/sliding_force_controller:
   ros__parameters:
     arm:

@@ -91,5 +91,6 @@ def test_colcon_build_installs_an_ament_python_package(tmp_path):
                 "share/sliding_force/config/scenarios/example1.yaml",
                 *(f"share/sliding_force/config/sweeps/{f.name}"
                   for f in sorted((ROOT / "config" / "sweeps").glob("*.yaml"))),
+                "share/sliding_force/config/foxglove/sliding_force.json",
                 "share/sliding_force/launch/sliding_force.launch.py"):
         assert (inst / rel).exists(), rel

@@ -1,14 +1,19 @@
-"""The arm's URDF (robot_description) and the drawn scene follow the scenario's arm and the
-one forward kinematics."""
+"""What viewers get: the arm's URDF (robot_description) and the drawn scene follow the
+scenario's arm and the one forward kinematics; the Foxglove layout names topics the bags and
+live runs carry."""
 
 from __future__ import annotations
 
+import json
 import math
+import re
 import xml.etree.ElementTree as ET
 
 import pytest
 
-from ros_helpers import EXAMPLE1
+from ros_helpers import EXAMPLE1, ROOT
+from sliding_force.bag.suite import DESCRIPTION_TOPIC, MARKERS_TOPIC, SUITE
+from sliding_force.cli.monitor import EXTRA_RECORDED, TOPICS
 from sliding_force.core.arm import Arm
 from sliding_force.core.scenario import build_scenario, load_scenario
 from sliding_force.core.scene import block, scene, spring
@@ -75,3 +80,20 @@ def test_scene_is_the_forward_kinematics_and_magnifies_about_the_contact_point()
     rest = block(true, 0.2, at_rest=True)
     mid = ((rest[0][0] + rest[3][0]) / 2, (rest[0][1] + rest[3][1]) / 2)
     assert mid == pytest.approx(arm.x0)  # the near face is centred on the contact point
+
+
+def test_the_foxglove_layout_names_topics_that_bags_and_live_runs_carry():
+    layout = json.loads((ROOT / "config" / "foxglove" / "sliding_force.json").read_text())
+    panels = layout["configById"]
+    named = set(panels["3D!arm"]["topics"])
+    for cfg in panels.values():
+        for p in cfg.get("paths", ()):
+            named.add(re.match(r"(/[^.]+)\.", p["value"])[1])
+    simulate_bag = {*SUITE, MARKERS_TOPIC, DESCRIPTION_TOPIC}
+    recorded = {*TOPICS, *EXTRA_RECORDED}
+    assert named <= simulate_bag and named <= recorded, named - (simulate_bag & recorded)
+    assert {"/plant_sim/markers", "/ft_sensor/wrench",
+            "/sliding_force_controller/state/desired_force"} <= named
+    # the layout's panels are all placed
+    placed = set(re.findall(r'"([^"]+![^"]+)"', json.dumps(layout["layout"])))
+    assert placed == set(panels)
