@@ -1,11 +1,14 @@
 """What the node adapters cost per sample, without DDS wake-ups: both nodes in this process,
 real publishers, no spinning; the plant's samples are serialised and fed to the controller.
 
-    chrt -f 50 taskset -c 1 python bench/node_overhead.py [--samples 3000]
+    chrt -f 50 taskset -c 1 python bench/node_overhead.py [--samples 3000] [--markers]
 
 Prints p50/p99 (µs) of ``PlantNode._step`` (integration + sample publish) and of the
 controller's two callbacks per sample (parse, bookkeeping, law, effort publish), and the same
 minus the maths (``plant.advance``, ``ctrl.update``, p50 difference): the adapters' own cost.
+With ``--markers`` a subscriber to the plant's ``~/markers`` exists, so every
+round(1000 / viz.rate) samples a MarkerArray is built and published; the mean per sample and
+the cost of those samples' ``viz.sample`` are printed (without it: the listener check only).
 """
 
 from __future__ import annotations
@@ -38,7 +41,9 @@ def q(values: list[float], p: float) -> float:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=3000)
-    n = ap.parse_args().samples
+    ap.add_argument("--markers", action="store_true", help="subscribe to ~/markers")
+    args = ap.parse_args()
+    n = args.samples
     os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     import rclpy
@@ -61,6 +66,18 @@ def main() -> int:
     for pub, kind in ((plant.pub_js, JointState), (plant.pub_wrench, WrenchStamped)):
         pub.publish = (lambda m, _p=pub.publish, _k=kind:
                        (raw.append((_k, serialize_message(m))), _p(m)))
+    if args.markers:
+        from rclpy.qos import qos_profile_sensor_data  # what a viewer subscribes with
+        from visualization_msgs.msg import MarkerArray
+
+        ctrl.create_subscription(MarkerArray, "/plant_sim/markers", lambda m: None,
+                                 qos_profile_sensor_data)
+        t_end = time.monotonic() + 5.0
+        while plant.viz.pub.get_subscription_count() < 1 and time.monotonic() < t_end:
+            time.sleep(0.05)
+        assert plant.viz.pub.get_subscription_count() >= 1, "the subscriber never matched"
+    t_viz: list[float] = []
+    plant.viz.sample = timed(plant.viz.sample, t_viz)
     plant.started = True
     t_adv: list[float] = []
     t_step: list[float] = []
@@ -80,6 +97,15 @@ def main() -> int:
     for name, v in (("plant per sample", t_step), ("  plant.advance", t_adv),
                     ("controller per sample", t_cb), ("  ctrl.update", t_upd)):
         print(f"{name:24s} p50 {q(v, 50):7.1f} us  p99 {q(v, 99):7.1f} us")
+    every = max(1, round(sc.control_rate / plant.values["viz.rate"]))
+    # _step publishes samples 1..n: call i is sample i + 1, a display sample if it divides
+    drawn = [v for i, v in enumerate(t_viz) if (i + 1) % every == 0]
+    other = [v for i, v in enumerate(t_viz) if (i + 1) % every]
+    print(f"plant mean per sample {sum(t_step) / n * 1e6:.1f} us; markers "
+          f"{'subscribed' if args.markers else 'not subscribed'}: viz.sample on the "
+          f"{len(drawn)} display samples p50 {q(drawn, 50):.1f} us, p99 {q(drawn, 99):.1f} us, "
+          f"on the others p50 {q(other, 50):.2f} us; per sample on average "
+          f"{sum(t_viz) / n * 1e6:.2f} us")
     print(f"adapters without the maths (p50): plant {q(t_step, 50) - q(t_adv, 50):.1f} us, "
           f"controller {q(t_cb, 50) - q(t_upd, 50):.1f} us")
     plant.destroy_node()

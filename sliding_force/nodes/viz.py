@@ -18,7 +18,7 @@ from visualization_msgs.msg import MarkerArray
 from sliding_force.core.arm import Arm
 from sliding_force.core.scene import scene
 from sliding_force.core.urdf import arm_urdf
-from sliding_force.markers import marker_array
+from sliding_force.markers import SceneMarkers
 from sliding_force.nodes import runtime
 
 MARKERS = "~/markers"
@@ -37,6 +37,9 @@ class PlantViz:
         self.listeners = runtime.Listeners([self.pub], every=6)  # ~0.2 s at 30 Hz
         self.sub_fd = None
         self.desired: tuple[float, float] | None = None  # the newest F_d received, N
+        self.markers = SceneMarkers()
+        x0 = arm.params.q0
+        scene(arm, x0, (0.0, 0.0), (0.0, 0.0))  # loads the compiled FK now, not in the loop
 
     def _on_desired(self, msg: Vector3Stamped) -> None:
         self.desired = (msg.vector.x, msg.vector.y)
@@ -55,4 +58,4 @@ class PlantViz:
                 Vector3Stamped, runtime.DESIRED_FORCE, self._on_desired, runtime.SENSOR_SUB_QOS)
         sc = scene(self.arm, (x[0], x[1]), (x[4], x[5]), (float(force[0]), float(force[1])),
                    self.desired, self.values["viz.deformation_scale"])
-        self.pub.publish(marker_array(sc, stamp, self.values["viz.force_scale"]))
+        self.pub.publish(self.markers.update(sc, stamp, self.values["viz.force_scale"]))
