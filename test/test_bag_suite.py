@@ -2,10 +2,12 @@
 
 import math
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from PIL import Image
 
 from helpers import ROOT, SCENARIOS
@@ -13,6 +15,7 @@ from sliding_force.bag import BagError
 from sliding_force.bag.suite import load_run, write_result_bag
 from sliding_force.cli import outputs
 from sliding_force.cli.main import main as cli
+from sliding_force.core.arm import Arm
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import COLUMNS, SimResult, simulate, summary
 
@@ -55,6 +58,19 @@ def test_rosbags_reads_the_headless_bag_with_the_published_values(run_and_bag) -
     assert forces == pytest.approx(list(r.col("F_x")), rel=0, abs=0)
     assert counts["/joint_states"] == len(r.data)
     assert counts["/sliding_force/scenario"] == 1
+    # what viewers read: markers at the plant's default viz.rate (every 33rd of 501 samples)
+    # and the URDF, decoded by the independent reader; when the run was made, as metadata
+    assert counts["/plant_sim/markers"] == 16 and counts["/robot_description"] == 1
+    with Reader(path) as reader:
+        conns = [c for c in reader.connections if c.topic == "/plant_sim/markers"]
+        last = [store.deserialize_cdr(raw, c.msgtype) for c, _, raw in
+                reader.messages(connections=conns)][-1]
+    end = next(m for m in last.markers if m.ns == "end_effector").pose.position
+    q = (r.col("q_1")[495], r.col("q_2")[495])
+    assert (end.x, end.y) == pytest.approx(Arm(r.scenario.arm).fk(q), abs=1e-12)
+    custom = yaml.safe_load((path / "metadata.yaml").read_text())[
+        "rosbag2_bagfile_information"]["custom_data"]
+    assert abs(int(custom["sliding_force.wall_clock_ns"]) - time.time_ns()) < 3600e9
 
 
 def test_plot_writes_the_paper_panels_from_the_committed_fixture(tmp_path: Path, capsys) -> None:

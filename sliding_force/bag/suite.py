@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import struct
+import time
 import warnings
 from collections import deque
 from collections.abc import Iterable
@@ -64,6 +65,7 @@ SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
 FRAME = "ft_sensor"
 # what viewers read (not part of the time series): the plant's markers, the arm's URDF
 MARKERS_TOPIC, DESCRIPTION_TOPIC = f"{P}/markers", "/robot_description"
+WALL_CLOCK_KEY = "sliding_force.wall_clock_ns"  # custom_data of simulate bags: when made
 
 
 def in_namespace(topic: str, namespace: str = "/") -> str:
@@ -123,7 +125,9 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
     sc = result.scenario
     names = list(sc.values.get("arm.joint_names", ("joint1", "joint2")))
     outcome = {"diverged_at_s": result.diverged_at, "reason": result.divergence_reason or None}
-    with BagWriter(path, chunk_size=chunk_size) as bag:
+    # no wall clock ran the model: when it was computed is metadata, not a time base
+    made = {WALL_CLOCK_KEY: str(time.time_ns())}
+    with BagWriter(path, chunk_size=chunk_size, custom_data=made) as bag:
         bag.add_topic(SCENARIO_TOPIC, "std_msgs/msg/String")
         for topic, (type_name, *_rest) in SUITE.items():
             bag.add_topic(topic, type_name)

@@ -123,7 +123,9 @@ class BagWriter:
         *,
         chunk_size: int = 1024 * 1024,
         compression: Compression = "zstd",
+        custom_data: dict[str, str] | None = None,
     ) -> None:
+        self.custom_data = custom_data  # metadata.yaml's custom_data (str -> str)
         if compression not in _COMPRESSION:
             raise ValueError(
                 f"compression must be one of {sorted(_COMPRESSION)}, got {compression!r}"
@@ -282,7 +284,8 @@ class BagWriter:
 
     def metadata(self) -> dict[str, Any]:
         """The metadata document describing what has been written so far."""
-        return build_metadata([self._file_stats], [t.stats for t in self._topics.values()])
+        return build_metadata([self._file_stats], [t.stats for t in self._topics.values()],
+                              custom_data=self.custom_data)
 
     def close(self) -> None:
         """Finish the MCAP file (summary, indexes) and write the final metadata.yaml."""
