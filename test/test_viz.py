@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import time
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -97,3 +98,64 @@ def test_the_foxglove_layout_names_topics_that_bags_and_live_runs_carry():
     # the layout's panels are all placed
     placed = set(re.findall(r'"([^"]+![^"]+)"', json.dumps(layout["layout"])))
     assert placed == set(panels)
+
+
+def test_the_live_view_advertises_every_channel_and_sends_a_subscribed_wrench():
+    """`run --foxglove`'s server: a WebSocket client (Foxglove's protocol) receives the
+    channel list with ros2msg schemas, subscribes to the wrench and gets its CDR bytes."""
+    import struct
+
+    from rclpy.serialization import serialize_message
+    from websockets.sync.client import connect
+
+    from sliding_force.cli.live_view import LiveView
+    from sliding_force.cli.monitor import recorded_topics
+    from sliding_force.messages import stamp_ns, wrench
+
+    topics = recorded_topics("/arm1")
+    view = LiveView(0, topics)  # port 0: any free one
+    try:
+        with connect(f"ws://127.0.0.1:{view.port}", open_timeout=10,
+                     subprotocols=["foxglove.sdk.v1"]) as ws:
+            channels = {}
+            while len(channels) < len(topics):
+                msg = json.loads(ws.recv(timeout=10))
+                if msg["op"] == "advertise":
+                    channels.update({c["topic"]: c for c in msg["channels"]})
+            assert set(channels) == set(topics)
+            ch = channels["/arm1/ft_sensor/wrench"]
+            assert (ch["encoding"], ch["schemaName"], ch["schemaEncoding"]) == (
+                "cdr", "geometry_msgs/msg/WrenchStamped", "ros2msg")
+            assert "MSG: std_msgs/Header" in ch["schema"]
+            ws.send(json.dumps({"op": "subscribe",
+                                "subscriptions": [{"id": 7, "channelId": ch["id"]}]}))
+            data = serialize_message(wrench(stamp_ns(5_000_000), "ft_sensor", (10.0, 9.5)))
+            deadline = time.monotonic() + 10
+            while time.monotonic() < deadline:
+                view.write("/arm1/ft_sensor/wrench", data, 123)
+                try:
+                    frame = ws.recv(timeout=0.2)
+                except TimeoutError:
+                    continue
+                if isinstance(frame, bytes):
+                    break
+                time.sleep(0.05)
+            op, sub, log_time = struct.unpack_from("<BIQ", frame)
+            assert (op, sub, log_time, frame[13:]) == (1, 7, 123, data)
+    finally:
+        view.close()
+
+
+def test_run_refuses_a_foxglove_port_in_use_before_any_node_starts(capsys):
+    import socket
+
+    from sliding_force.cli.main import main as cli
+
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert cli(["run", "--scenario", str(EXAMPLE1), "--foxglove", str(port)]) == 2
+    err = capsys.readouterr().err
+    assert f"--foxglove {port}: cannot serve on 127.0.0.1:{port}" in err
+    assert len(err.strip().splitlines()) == 1

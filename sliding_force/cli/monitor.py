@@ -183,8 +183,28 @@ def open_recorder(path: str, scenario: Scenario, namespace: str = "/") -> Any:
     scenario_topic = in_namespace(SCENARIO_TOPIC, namespace)
     writer.add_topic(scenario_topic, "std_msgs/msg/String")
     writer.write(scenario_topic, scenario_message(scenario), time.time_ns())
-    for topic, (cls, _, _) in TOPICS.items():
-        writer.add_topic(in_namespace(topic, namespace), type_name(cls))
-    for topic, (cls, _) in EXTRA_RECORDED.items():
-        writer.add_topic(in_namespace(topic, namespace), type_name(cls))
+    for topic, type_ in recorded_topics(namespace).items():
+        writer.add_topic(topic, type_)
     return writer
+
+
+def recorded_topics(namespace: str = "/") -> dict[str, str]:
+    """Every topic the monitor records (in ``namespace``) and its type name."""
+    return {in_namespace(topic, namespace): type_name(cls)
+            for topic, (cls, *_rest) in (*TOPICS.items(), *EXTRA_RECORDED.items())}
+
+
+class Sinks:
+    """Several recorder-like sinks (``write(topic, data, log_time_ns)``, ``close()``) as one:
+    the bag of ``--record`` and the WebSocket of ``--foxglove``."""
+
+    def __init__(self, *sinks: Any) -> None:
+        self.sinks = [s for s in sinks if s is not None]
+
+    def write(self, topic: str, data: Any, log_time_ns: int) -> None:
+        for s in self.sinks:
+            s.write(topic, data, log_time_ns)
+
+    def close(self) -> None:
+        for s in self.sinks:
+            s.close()

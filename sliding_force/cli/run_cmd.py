@@ -22,7 +22,7 @@ from typing import Any
 from yaml import YAMLError
 
 from sliding_force.cli.exits import UsageError, verdict
-from sliding_force.cli.flags import scenario_flag
+from sliding_force.cli.flags import number_flag, scenario_flag
 from sliding_force.cli.launcher import NodeProcess
 from sliding_force.core import schema
 from sliding_force.core.scenario import (
@@ -60,6 +60,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--namespace", metavar="NS", default="/", help="run the suite in this ROS "
                    "namespace (topics, nodes, and /clock remapped into it), so suites run side "
                    "by side in one domain")
+    p.add_argument("--foxglove", metavar="PORT", nargs="?", const=8765,
+                   type=number_flag("int", min=1, max=65535),
+                   help="serve the suite's topics on a Foxglove WebSocket at localhost:PORT "
+                   "(default 8765) while it runs")
     p.add_argument("--json", action="store_true", help="print one JSON object instead")
     return p
 
@@ -156,13 +160,16 @@ def main(args: argparse.Namespace) -> int:
             not Path(args.record).is_dir() or any(Path(args.record).iterdir())):
         raise UsageError(f"--record {args.record}: exists; refusing to overwrite a bag "
                          "(choose a new path)")
+    if args.foxglove is not None:
+        _check_port(args.foxglove)
     from sliding_force.cli.session import Session
 
     with tempfile.TemporaryDirectory(prefix="sliding_force_run_") as tmp:
         pfile = Path(tmp) / "params.yaml"
         pfile.write_text(params_yaml(scenario, node_values={**node_values, "paused": True}))
         session = Session(scenario, pfile, node_values["mode"], record=args.record,
-                          composed=args.composed, namespace=args.namespace)
+                          composed=args.composed, namespace=args.namespace,
+                          foxglove=args.foxglove)
         code, result = session.run()
     if result is not None:
         # the metrics streamed during the run (its result keeps no series); a stand-in
@@ -193,3 +200,17 @@ def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
         "incomplete_samples": missing, "received": received or {}, "layout": layout,
         "buffered_max": buffered_max}  # most samples + messages run held at once
     return res
+
+
+def _check_port(port: int) -> None:
+    """Refuse a --foxglove port that cannot be served, before any node starts."""
+    import socket
+
+    from sliding_force.cli.live_view import HOST
+
+    with socket.socket() as s:
+        try:
+            s.bind((HOST, port))
+        except OSError as exc:
+            raise UsageError(f"--foxglove {port}: cannot serve on {HOST}:{port} "
+                             f"({exc.strerror or exc})") from None

@@ -16,7 +16,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from sliding_force.bag.suite import in_namespace
 from sliding_force.cli.launcher import NodeProcess, ros_env
-from sliding_force.cli.monitor import Monitor, open_recorder
+from sliding_force.cli.monitor import Monitor, Sinks, open_recorder, recorded_topics
 from sliding_force.core.scenario import Scenario
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.core.simulation import SimResult
@@ -33,9 +33,10 @@ def _err(msg: str) -> None:
 class Session:
     def __init__(self, scenario: Scenario, params_file: Path, mode: str,
                  record: str | None = None, full: bool = False, composed: bool = False,
-                 namespace: str = "/") -> None:
+                 namespace: str = "/", foxglove: int | None = None) -> None:
         self.scenario, self.params_file, self.mode, self.record = (
             scenario, params_file, mode, record)
+        self.foxglove = foxglove  # port of the live Foxglove WebSocket, or None
         self.namespace = "/" + namespace.strip("/")
         self.full = full  # monitor every column (not only what summary() needs)
         self.composed = composed  # both nodes in one process (nodes/composed.py)
@@ -58,6 +59,12 @@ class Session:
                 recorder = open_recorder(self.record, self.scenario, self.namespace)
                 _err(f"run: recording to {self.record}" if recorder else
                      "run: recording unavailable (sliding_force.bag.writer not importable)")
+            if self.foxglove is not None:
+                from sliding_force.cli.live_view import HOST, LiveView
+
+                view = LiveView(self.foxglove, recorded_topics(self.namespace))
+                recorder = Sinks(recorder, view)  # the bag (if any) and the WebSocket
+                _err(f"run: Foxglove WebSocket on ws://{HOST}:{view.port}")
             monitor = Monitor(self.scenario, recorder, self.full, self.mode, self.namespace)
             from sliding_force.nodes.runtime import make_executor
 
