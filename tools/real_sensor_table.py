@@ -4,9 +4,10 @@ example{1,2}_real_sensor.yaml with one change undone, headless, 10 s, true force
     .venv/bin/python tools/real_sensor_table.py [--seeds 1 2 3] [--delays 1+1 1 2+1]
 
 A delay case "d" is a sensor transport delay of d periods, "d+a" adds a declared actuation
-delay of a periods ("1+1" is the designs as shipped: the realtime loop's timing); the observer's prediction horizon is d + a in every row but the one that
-removes it. Figures are the worse axis and the median over the seeds' noise realisations;
-a row that diverges for any seed says so.
+delay of a periods ("1+1" is the designs as shipped: the realtime loop's timing); the
+observer's prediction horizon is d + a in every row but the one that removes it. Figures
+are the worse axis and the median over the seeds' noise realisations; a row that diverges
+for any seed says so.
 """
 
 from __future__ import annotations
