@@ -50,7 +50,9 @@ CHOICES: dict[str, tuple[Path, dict]] = {
     "real_sensor_1": (RS1, {}),
     "real_sensor_2": (RS2, {"observer.delay_periods": 2, "sensor.delay_periods": 2}),
     "observer_no_filter": (RS1, {"estimator.filter_bandwidth": 0.0, "observer.damping": 0.0,
-                                 "controller.phi_rate": 0.0}),
+                                 "controller.phi_rate": 0.0, "estimator.damping": False}),
+    "no_damping_estimate": (RS1, {"estimator.damping": False,
+                                  "environment.damping": [[30.0, 0.0], [0.0, 30.0]]}),
     "effort_limits": (EX1, {"safety.max_effort": [30.0, 30.0],
                             "safety.max_effort_rate": [0.05, 0.05]}),
 }

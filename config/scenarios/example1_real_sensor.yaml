@@ -58,6 +58,7 @@ estimator:
   projection: true                 # real sensor: K_hat_e eigenvalues kept in [k_min, k_max]
   k_min: 10.0
   k_max: 1.0e6
+  damping: true                    # real sensor: least-squares C_e_hat beside K_hat_e (observer, injection)
 reference:
   kind: ramp                       # 1 kHz: smooth ramp
   ramp_time: 1.0

@@ -31,7 +31,8 @@ STRUCTURES = ("diagonal", "symmetric")
 @dataclass(frozen=True)
 class EstimatorParams:
     """gamma: 1/(m²·s) (plain gradient) or 1/s (normalised); mu: m²; start_time: s;
-    filter_bandwidth: rad/s (0: no filter); k_min, k_max: N/m (projection)."""
+    filter_bandwidth: rad/s (0: no filter); k_min, k_max: N/m (projection); damping: the
+    least-squares Ĉ_e beside K̂_e (real-sensor front end only)."""
 
     enabled: bool = False
     gamma: float = 100.0
@@ -45,6 +46,7 @@ class EstimatorParams:
     projection: bool = False
     k_min: float = 10.0
     k_max: float = 1.0e6
+    damping: bool = False
 
     def __post_init__(self) -> None:
         if self.gamma < 0.0:
@@ -57,6 +59,9 @@ class EstimatorParams:
             raise ValueError("min_deflection must be > 0")
         if self.filter_bandwidth < 0.0 or not 0.0 <= self.k_min < self.k_max:
             raise ValueError("filter_bandwidth must be >= 0 and 0 <= k_min < k_max")
+        if self.damping and self.filter_bandwidth <= 0.0:
+            raise ValueError("estimator.damping needs estimator.filter_bandwidth > 0 (its "
+                             "regressor is the filtered deflection rate)")
 
 
 class StiffnessEstimator:

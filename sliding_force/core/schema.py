@@ -240,6 +240,12 @@ SPECS: tuple[ParamSpec, ...] = (
        nodes=(CONTROLLER,), **NONNEG),
     _p("estimator.k_max", "float", 1.0e6, "N/m", "upper bound of the projection",
        nodes=(CONTROLLER,), **POS),
+    _p("estimator.damping", "bool", False, "", "also identify a diagonal Ĉ_e ≥ 0 (least "
+       "squares of F − H_e ẍ = k x + c ẋ on the filtered signals, from K_e_hat's and "
+       "C_e_hat's diagonals), take Ĉ_e ẋ_e out of eq. 24's error and use Ĉ_e in the "
+       "observer's contact model (ḟ_e = K̂ ẋ_e + Ĉ ẍ_e), the predictor and the injected "
+       "damping (B − Ĉ); needs filter_bandwidth > 0 (beyond the paper, docs/paper_notes.md)",
+       nodes=(CONTROLLER,)),
     # baselines (core/baselines.py): explicit PI force control (Volpe & Khosla 1993)
     _p("pi.K_p", "vec2", (3.0, 3.0), "", "K_p, proportional force gain (N per N)",
        nodes=(CONTROLLER,), **NONNEG),

@@ -35,6 +35,7 @@ from .layout import (
     C_DC,
     C_DELTA,
     C_E_BOUND,
+    C_E_DAMP,
     C_E_EN,
     C_E_GAMMA,
     C_E_MU,
@@ -59,6 +60,7 @@ from .layout import (
     C_OBS_B,
     C_OBS_EN,
     C_OBS_N,
+    C_OBS_R,
     C_PHI,
     C_PHI_RATE,
     C_PROJ,
@@ -70,6 +72,8 @@ from .layout import (
     KS,
     KSI,
     PERIOD,
+    S_CHAT,
+    S_CLS,
     S_DELTA,
     S_DF,
     S_DK,
@@ -94,6 +98,7 @@ from .layout import (
 )
 from .observer import (
     Z,
+    damping_model,
     observer_start,
     observer_step,
     predict,
@@ -287,6 +292,27 @@ def estimator_update(C, S, t: float, x_e, ddx_e, F) -> None:
         S[S_KHAT + j] = K[j] + T * dK[j]
 
 
+@jit
+def damping_update(C, S, t: float, x_e, dx_e, y) -> None:
+    """Ĉ_e's diagonal (estimator.damping, beyond the paper): per axis a least-squares fit of
+    the filtered environment equation y_i = F_i − H_e,ii ẍ_i = k x_i + c ẋ_i (N) with θ(0)
+    = (k̂_ii(0), ĉ_ii(0)); only ĉ = max(0, c) is used (K̂_e stays the paper's gradient)."""
+    if C[C_E_EN] == 0 or t < C[C_E_START]:
+        return
+    for i in range(2):
+        j = S_CLS + 5 * i
+        R = C[C_OBS_R + i] * C[KS + 3 * i] * C[KS + 3 * i]  # the force's variance, N²
+        p0, p1, p2 = S[j + 2], S[j + 3], S[j + 4]
+        x, v = x_e[i], dx_e[i]
+        g0, g1 = p0 * x + p1 * v, p1 * x + p2 * v          # P φ
+        den = R + x * g0 + v * g1
+        r = y[i] - (S[j] * x + S[j + 1] * v)
+        S[j] += g0 * r / den
+        S[j + 1] += g1 * r / den
+        S[j + 2], S[j + 3], S[j + 4] = p0 - g0 * g0 / den, p1 - g0 * g1 / den, p2 - g1 * g1 / den
+        S[S_CHAT + i] = max(0.0, S[j + 1])
+
+
 # -- baselines (core/baselines.py) ---------------------------------------------------------
 @jit
 def _pi_clamp(C, i: int, v: float) -> float:
@@ -387,7 +413,10 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
     xe1, ve1, fe1 = S[b1], S[b1 + 1], S[b1 + 2]
     # estimator (eqs. 24-34) on filtered regressors, or on the observer's signals
     if C[C_SVF_W] > 0.0:
-        xf, axf, Ff = svf_filtered(C, S, y0, y1, Fm0, Fm1)
+        xf, axf, Ff, vf = svf_filtered(C, S, y0, y1, Fm0, Fm1)
+        if C[C_E_DAMP] != 0:  # e = H_e ẍ + K̂ x + Ĉ ẋ − F: the damping force taken out
+            damping_update(C, S, t, xf, vf, (Ff[0] - m0 * axf[0], Ff[1] - m1 * axf[1]))
+            Ff = (Ff[0] - S[S_CHAT] * vf[0], Ff[1] - S[S_CHAT + 1] * vf[1])
         estimator_update(C, S, t, xf, axf, Ff)
     else:
         Fo0 = C[KS] * (x_r[0] - xe0) + C[KS + 1] * (x_r[1] - xe1)
@@ -408,14 +437,17 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
     F = (C[KS] * d0 + C[KS + 1] * d1, C[KS + 2] * d0 + C[KS + 3] * d1)
     dF = (C[KS] * dv0 + C[KS + 1] * dv1, C[KS + 2] * dv0 + C[KS + 3] * dv1)
     # damping of the environment mode injected through the reference: F_d − B ẋ_e
+    # (with estimator.damping the environment's own Ĉ counts towards B)
     B = C[C_OBS_B]
     if B > 0.0:
+        c0, c1 = damping_model(C, S, 0), damping_model(C, S, 1)
+        B0, B1 = max(0.0, B - c0), max(0.0, B - c1)
         ae0, ae1 = (F[0] - fe0) / m0, (F[1] - fe1) / m1
-        je0 = (dF[0] - (Kh[0] * ve0 + Kh[1] * ve1)) / m0
-        je1 = (dF[1] - (Kh[2] * ve0 + Kh[3] * ve1)) / m1
-        Fd = (Fd[0] - B * ve0, Fd[1] - B * ve1)
-        dFd = (dFd[0] - B * ae0, dFd[1] - B * ae1)
-        ddFd = (ddFd[0] - B * je0, ddFd[1] - B * je1)
+        je0 = (dF[0] - (Kh[0] * ve0 + Kh[1] * ve1) - c0 * ae0) / m0
+        je1 = (dF[1] - (Kh[2] * ve0 + Kh[3] * ve1) - c1 * ae1) / m1
+        Fd = (Fd[0] - B0 * ve0, Fd[1] - B1 * ve1)
+        dFd = (dFd[0] - B0 * ae0, dFd[1] - B1 * ae1)
+        ddFd = (ddFd[0] - B0 * je0, ddFd[1] - B1 * je1)
     # eq. 5's environment term from the observer: K̂_e x_l = f_e − Ĉ_e ẋ_e
     Ce = C[C_CEHAT:C_CEHAT + 4]
     g0 = fe0 - (Ce[0] * ve0 + Ce[1] * ve1)

@@ -91,7 +91,8 @@ C_SVF_W = 118     # estimator's state-variable filter bandwidth, rad/s (0: off)
 C_SVF_AD = 119    # its ZOH matrices: Ad (4), Bd (2)
 C_SVF_BD = 123
 C_PROJ, C_KMIN, C_KMAX = 125, 126, 127  # projection of K̂_e's eigenvalues, N/m
-C_SIZE = 128
+C_E_DAMP = 128    # estimate a diagonal Ĉ_e beside K̂_e (observer's model and injection too)
+C_SIZE = 129
 
 TYPE_CODES = ("sliding", "pi", "admittance")
 SWITCHING_CODES = ("sign", "saturation")
@@ -115,7 +116,9 @@ S_PREV = 118                # x_r, ẋ_r of the previous sample (4)
 S_SVF_X, S_SVF_F, S_SVF_HAS = 122, 126, 130   # the estimator's filters (4, 4), started
 UH_ROWS = 10
 S_UH, S_UH_HEAD = 131, 151  # the last UH_ROWS Cartesian forces commanded (ring), its head
-S_SIZE = 152
+S_CHAT, S_CMODEL = 152, 154  # estimated diagonal Ĉ_e (2), the observer's model ĉ per axis (2)
+S_CLS = 156       # its least squares per axis: θ = (k, c) (2), P (3: pkk, pkc, pcc)
+S_SIZE = 166
 
 # -- fault state FS (fifo rows: k, q1, q2, q̇1, q̇2, τ1, τ2, F1, F2) ----------------------------
 FS_HEAD, FS_COUNT = 0, 1
@@ -298,6 +301,7 @@ def pack_sliding(C: np.ndarray, p, T: float) -> None:
     e = p.estimator
     C[C_E_EN], C[C_E_GAMMA], C[C_E_NORM], C[C_E_MU] = e.enabled, e.gamma, e.normalised, e.mu
     C[C_PROJ], C[C_KMIN], C[C_KMAX] = e.projection, e.k_min, e.k_max
+    C[C_E_DAMP] = e.damping
     w = e.filter_bandwidth
     C[C_SVF_W] = w
     if w > 0.0:
@@ -330,6 +334,11 @@ def controller_state(C: np.ndarray) -> np.ndarray:
     if C[C_TYPE] == 0:
         S[S_KHAT:S_KHAT + 4] = C[C_KEHAT0:C_KEHAT0 + 4]
         S[S_DK:S_DK + 4] = C[C_DK0:C_DK0 + 4]
+        S[S_CHAT], S[S_CHAT + 1] = C[C_CEHAT], C[C_CEHAT + 3]
+        for i in range(2):  # θ(0) = (k̂_ii(0), ĉ_ii(0)), P(0) = k̂_ii(0)² diag(1, 1 s²)
+            j, k0 = S_CLS + 5 * i, abs(C[C_KEHAT0 + 3 * i])
+            S[j], S[j + 1] = C[C_KEHAT0 + 3 * i], C[C_CEHAT + 3 * i]
+            S[j + 2], S[j + 3], S[j + 4] = k0 * k0, 0.0, k0 * k0
     return S
 
 

@@ -3,10 +3,10 @@
 - a contact Kalman filter per axis on the eq.-6 deflection y = x_r − K_s⁻¹ F_m, with state
   z = (x_e, ẋ_e, f_e) (environment deformation m, its rate m/s, its internal force N):
 
-      H_e ẍ_e = k_s (x_r − x_e) − f_e,   ḟ_e = k̂ ẋ_e + w_f   (w_f white, density S_f N²/s)
+      H_e ẍ_e = k_s (x_r − x_e) − f_e,   ḟ_e = k̂ ẋ_e + ĉ ẍ_e + w_f   (w_f white, S_f N²/s)
 
-  exact-discretised (ZOH of the mean x_r over the period) and re-discretised when the
-  estimator's k̂ moves by more than 0.1 %;
+  (ĉ = 0 unless estimator.damping) exact-discretised (ZOH of the mean x_r over the period)
+  and re-discretised when the estimator's k̂ or ĉ moves by more than 0.1 %;
 - a second-order state-variable filter ω²/(s + ω)² that gives the estimator filtered
   regressors (x, ẋ, ẍ) without differencing the noise;
 - a predictor that integrates the arm (eq. 3, H_r, C_r, g_r frozen at the sample) and the
@@ -23,6 +23,7 @@ import numpy as np
 
 from .jit import jit
 from .layout import (
+    C_E_DAMP,
     C_KMAX,
     C_KMIN,
     C_OBS_R,
@@ -33,6 +34,8 @@ from .layout import (
     C_SVF_W,
     KS,
     PERIOD,
+    S_CHAT,
+    S_CMODEL,
     S_OBS,
     S_OBS_AXIS,
     S_SVF_F,
@@ -72,17 +75,21 @@ def expm_taylor(A, T: float):
 
 
 @jit
-def _model(C, S, b: int, ks: float, m: float, k: float) -> None:
-    """Ad, Bd, Qd of axis block b for model stiffness k (N/m)."""
+def _model(C, S, b: int, ks: float, m: float, k: float, cd: float = 0.0) -> None:
+    """Ad, Bd, Qd of axis block b for model stiffness k (N/m) and damping cd (N·s/m)."""
     T = C[PERIOD]
     A = np.zeros((3, 3))
     A[0, 1] = 1.0
     A[1, 0], A[1, 2] = -ks / m, -1.0 / m
     A[2, 1] = k
+    if cd != 0.0:  # ḟ_e = k ẋ_e + cd ẍ_e, ẍ_e from the contact model
+        A[2, 0], A[2, 2] = -cd * ks / m, -cd / m
     Ad, Gd = expm_taylor(A, T)
     qc1, qc2 = C[C_OBS_SV], C[C_OBS_SF]
     for r in range(3):
         S[b + BD + r] = Gd[r, 1] * ks / m
+        if cd != 0.0:
+            S[b + BD + r] += Gd[r, 2] * cd * ks / m
         for c in range(3):
             S[b + AD + 3 * r + c] = Ad[r, c]
             S[b + QD + 3 * r + c] = (Gd[r, 1] * qc1 * Gd[c, 1] + Gd[r, 2] * qc2 * Gd[c, 2]) / T
@@ -122,6 +129,12 @@ def _update_cov(S, b: int, R: float):
 
 
 @jit
+def damping_model(C, S, i: int) -> float:
+    """ĉ_ii of the contact model (N·s/m): the estimate with estimator.damping, else 0."""
+    return S[S_CHAT + i] if C[C_E_DAMP] != 0 else 0.0
+
+
+@jit
 def observer_start(C, S, y0: float, y1: float, k0: float, k1: float, m0: float,
                    m1: float) -> None:
     """z = (y, 0, k̂ y) per axis; P from the steady state of the filter with k = 0."""
@@ -151,12 +164,16 @@ def observer_start(C, S, y0: float, y1: float, k0: float, k1: float, m0: float,
 def observer_step(C, S, i: int, xm: float, y: float, k: float, cross: float, m: float
                   ) -> None:
     """One period of axis i: time update with the mean x_r over it (m), the estimator's
-    k̂_ii (N/m) and the cross-axis drift k̂_ij ẋ_ej (N/s), then the measurement y (m)."""
+    k̂_ii (N/m), ĉ_ii (N·s/m, estimator.damping) and the cross-axis drift k̂_ij ẋ_ej (N/s),
+    then the measurement y (m)."""
     b = S_OBS + S_OBS_AXIS * i
     ks = C[KS + 3 * i]
     km = S[b + KMODEL]
-    if not (abs(k - km) <= 1e-3 * max(abs(km), 1.0)):
-        _model(C, S, b, ks, m, k)
+    c, cm = damping_model(C, S, i), S[S_CMODEL + i]
+    if not (abs(k - km) <= 1e-3 * max(abs(km), 1.0)
+            and abs(c - cm) <= 1e-3 * max(abs(cm), 1.0)):
+        _model(C, S, b, ks, m, k, c)
+        S[S_CMODEL + i] = c
     z0, z1, z2 = S[b + Z], S[b + Z + 1], S[b + Z + 2]
     zn = np.empty(3)
     for r in range(3):
@@ -188,7 +205,8 @@ def svf_step(C, S, base: int, y0: float, y1: float):
 
 @jit
 def svf_filtered(C, S, x0: float, x1: float, F0: float, F1: float):
-    """Filtered deflection (m), its second derivative (m/s²) and filtered force (N)."""
+    """Filtered deflection (m), its second derivative (m/s²), filtered force (N) and the
+    deflection's rate (m/s)."""
     if S[S_SVF_HAS] == 0.0:
         for i in range(2):
             S[S_SVF_X + 2 * i], S[S_SVF_X + 2 * i + 1] = (x0, 0.0) if i == 0 else (x1, 0.0)
@@ -196,7 +214,8 @@ def svf_filtered(C, S, x0: float, x1: float, F0: float, F1: float):
         S[S_SVF_HAS] = 1.0
     xs = svf_step(C, S, S_SVF_X, x0, x1)
     fs = svf_step(C, S, S_SVF_F, F0, F1)
-    return (xs[0, 0], xs[0, 1]), (xs[2, 0], xs[2, 1]), (fs[0, 0], fs[0, 1])
+    return ((xs[0, 0], xs[0, 1]), (xs[2, 0], xs[2, 1]), (fs[0, 0], fs[0, 1]),
+            (xs[1, 0], xs[1, 1]))
 
 
 @jit
@@ -237,9 +256,9 @@ def past_u(S, back: int) -> tuple[float, float]:
 
 
 @jit
-def _contact_rates(C, s, u0, u1, H_r, C_r, g_r, K, m0, m1):
+def _contact_rates(C, s, u0, u1, H_r, C_r, g_r, K, m0, m1, c0=0.0, c1=0.0):
     """d/dt of (x_r, ẋ_r, x_e, ẋ_e, f_e) under the Cartesian force u (eq. 3 with frozen
-    H_r, C_r, g_r; the observer's contact model)."""
+    H_r, C_r, g_r; the observer's contact model, ĉ = (c0, c1) N·s/m)."""
     xr0, xr1, vr0, vr1, xe0, xe1, ve0, ve1, f0, f1 = s
     d0, d1 = xr0 - xe0, xr1 - xe1
     F0 = C[KS] * d0 + C[KS + 1] * d1
@@ -249,8 +268,9 @@ def _contact_rates(C, s, u0, u1, H_r, C_r, g_r, K, m0, m1):
     det = H_r[0] * H_r[3] - H_r[1] * H_r[2]
     ar0 = (H_r[3] * r0 - H_r[1] * r1) / det
     ar1 = (H_r[0] * r1 - H_r[2] * r0) / det
-    return (vr0, vr1, ar0, ar1, ve0, ve1, (F0 - f0) / m0, (F1 - f1) / m1,
-            K[0] * ve0 + K[1] * ve1, K[2] * ve0 + K[3] * ve1)
+    ae0, ae1 = (F0 - f0) / m0, (F1 - f1) / m1
+    return (vr0, vr1, ar0, ar1, ve0, ve1, ae0, ae1,
+            K[0] * ve0 + K[1] * ve1 + c0 * ae0, K[2] * ve0 + K[3] * ve1 + c1 * ae1)
 
 
 @jit
@@ -258,23 +278,24 @@ def predict(C, S, s, n: int, H_r, C_r, g_r, K, m0: float, m1: float):
     """The contact state s (10-tuple) n periods ahead, RK4 one step per period with the
     Cartesian forces commanded over them (the last n, oldest first)."""
     h = C[PERIOD]
+    c0, c1 = damping_model(C, S, 0), damping_model(C, S, 1)
     for j in range(n):
         u0, u1 = past_u(S, n - j)
-        a = _contact_rates(C, s, u0, u1, H_r, C_r, g_r, K, m0, m1)
+        a = _contact_rates(C, s, u0, u1, H_r, C_r, g_r, K, m0, m1, c0, c1)
         s2 = (s[0] + 0.5 * h * a[0], s[1] + 0.5 * h * a[1], s[2] + 0.5 * h * a[2],
               s[3] + 0.5 * h * a[3], s[4] + 0.5 * h * a[4], s[5] + 0.5 * h * a[5],
               s[6] + 0.5 * h * a[6], s[7] + 0.5 * h * a[7], s[8] + 0.5 * h * a[8],
               s[9] + 0.5 * h * a[9])
-        b = _contact_rates(C, s2, u0, u1, H_r, C_r, g_r, K, m0, m1)
+        b = _contact_rates(C, s2, u0, u1, H_r, C_r, g_r, K, m0, m1, c0, c1)
         s3 = (s[0] + 0.5 * h * b[0], s[1] + 0.5 * h * b[1], s[2] + 0.5 * h * b[2],
               s[3] + 0.5 * h * b[3], s[4] + 0.5 * h * b[4], s[5] + 0.5 * h * b[5],
               s[6] + 0.5 * h * b[6], s[7] + 0.5 * h * b[7], s[8] + 0.5 * h * b[8],
               s[9] + 0.5 * h * b[9])
-        c = _contact_rates(C, s3, u0, u1, H_r, C_r, g_r, K, m0, m1)
+        c = _contact_rates(C, s3, u0, u1, H_r, C_r, g_r, K, m0, m1, c0, c1)
         s4 = (s[0] + h * c[0], s[1] + h * c[1], s[2] + h * c[2], s[3] + h * c[3],
               s[4] + h * c[4], s[5] + h * c[5], s[6] + h * c[6], s[7] + h * c[7],
               s[8] + h * c[8], s[9] + h * c[9])
-        e = _contact_rates(C, s4, u0, u1, H_r, C_r, g_r, K, m0, m1)
+        e = _contact_rates(C, s4, u0, u1, H_r, C_r, g_r, K, m0, m1, c0, c1)
         s = (s[0] + h / 6 * (a[0] + 2 * b[0] + 2 * c[0] + e[0]),
              s[1] + h / 6 * (a[1] + 2 * b[1] + 2 * c[1] + e[1]),
              s[2] + h / 6 * (a[2] + 2 * b[2] + 2 * c[2] + e[2]),
