@@ -109,6 +109,7 @@
       projection: false
       k_min: 10.0
       k_max: 1000000.0
+      damping: false
     pi:
       K_p: [3.0, 3.0]
       K_i: [10.0, 10.0]
