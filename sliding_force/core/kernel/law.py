@@ -294,9 +294,11 @@ def estimator_update(C, S, t: float, x_e, ddx_e, F) -> None:
 
 @jit
 def damping_update(C, S, t: float, x_e, dx_e, y) -> None:
-    """Ĉ_e's diagonal (estimator.damping, beyond the paper): per axis a least-squares fit of
-    the filtered environment equation y_i = F_i − H_e,ii ẍ_i = k x_i + c ẋ_i (N) with θ(0)
-    = (k̂_ii(0), ĉ_ii(0)); only ĉ = max(0, c) is used (K̂_e stays the paper's gradient)."""
+    """Ĉ_e's diagonal (estimator.damping, beyond the paper): per axis a recursive least-squares
+    fit of the filtered environment equation y_i = F_i − H_e,ii ẍ_i = k x_i + c ẋ_i (N), from
+    θ(0) = (k̂_ii(0), ĉ_ii(0)) with P(0) = k̂_ii(0)² diag(1, t_c²) (layout.CLS_PRIOR_TIME),
+    the force noise as its variance, held while |x_ei| < min_deflection; only ĉ = max(0, c)
+    is used (K̂_e stays the paper's gradient of eq. 26)."""
     if C[C_E_EN] == 0 or t < C[C_E_START]:
         return
     for i in range(2):
@@ -304,6 +306,8 @@ def damping_update(C, S, t: float, x_e, dx_e, y) -> None:
         R = C[C_OBS_R + i] * C[KS + 3 * i] * C[KS + 3 * i]  # the force's variance, N²
         p0, p1, p2 = S[j + 2], S[j + 3], S[j + 4]
         x, v = x_e[i], dx_e[i]
+        if abs(x) < C[C_E_XMIN]:  # held, as eq. 34's bound update, near x_e = 0
+            continue
         g0, g1 = p0 * x + p1 * v, p1 * x + p2 * v          # P φ
         den = R + x * g0 + v * g1
         r = y[i] - (S[j] * x + S[j + 1] * v)

@@ -118,6 +118,7 @@ UH_ROWS = 10
 S_UH, S_UH_HEAD = 131, 151  # the last UH_ROWS Cartesian forces commanded (ring), its head
 S_CHAT, S_CMODEL = 152, 154  # estimated diagonal Ĉ_e (2), the observer's model ĉ per axis (2)
 S_CLS = 156       # its least squares per axis: θ = (k, c) (2), P (3: pkk, pkc, pcc)
+CLS_PRIOR_TIME = 0.1  # s: the prior spread of ĉ is k̂(0)·t_c (that of k is k̂(0) itself)
 S_SIZE = 166
 
 # -- fault state FS (fifo rows: k, q1, q2, q̇1, q̇2, τ1, τ2, F1, F2) ----------------------------
@@ -335,10 +336,10 @@ def controller_state(C: np.ndarray) -> np.ndarray:
         S[S_KHAT:S_KHAT + 4] = C[C_KEHAT0:C_KEHAT0 + 4]
         S[S_DK:S_DK + 4] = C[C_DK0:C_DK0 + 4]
         S[S_CHAT], S[S_CHAT + 1] = C[C_CEHAT], C[C_CEHAT + 3]
-        for i in range(2):  # θ(0) = (k̂_ii(0), ĉ_ii(0)), P(0) = k̂_ii(0)² diag(1, 1 s²)
+        for i in range(2):  # θ(0) = (k̂_ii(0), ĉ_ii(0)), P(0) = k̂_ii(0)² diag(1, t_c²)
             j, k0 = S_CLS + 5 * i, abs(C[C_KEHAT0 + 3 * i])
             S[j], S[j + 1] = C[C_KEHAT0 + 3 * i], C[C_CEHAT + 3 * i]
-            S[j + 2], S[j + 3], S[j + 4] = k0 * k0, 0.0, k0 * k0
+            S[j + 2], S[j + 3], S[j + 4] = k0 * k0, 0.0, (k0 * CLS_PRIOR_TIME) ** 2
     return S
 
 
