@@ -3,12 +3,15 @@ the published scenarios behave as docs/reproduction.md says."""
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from helpers import SCENARIOS
 from sliding_force.analysis.report import check_claims
+from sliding_force.core.kernel import layout
+from sliding_force.core.kernel.loop import run_loop
 from sliding_force.core.scenario import ScenarioError, load_scenario, validate_values
-from sliding_force.core.simulation import simulate, summary
+from sliding_force.core.simulation import COLUMNS, LoopArrays, simulate, summary
 
 GOOD = (SCENARIOS / "example1.yaml").read_text()
 
@@ -107,6 +110,23 @@ def test_real_sensor_designs_meet_their_goals(name: str, delay: dict, seed: int)
     assert max(o["velocity_pp_mps"] for o in s["environment_oscillation"]) < 2e-4
     if name == "example1_real_sensor":
         assert s["stiffness_error_max_pct"] < 1.0
+
+
+def test_damping_estimate_meets_the_map_goal_in_the_soft_damped_corner() -> None:
+    """k_e = 100 N/m, C_e = 100 N·s/m (docs/robustness.md): without the least-squares Ĉ_e
+    the error is still 0.8 % at 10 s, with it under 0.2 % and ĉ within 5 % of C_e."""
+    corner = {"environment.stiffness": 100.0, "environment.damping": 100.0}
+    sc = load_scenario(SCENARIOS / "example1_real_sensor.yaml", corner)
+    assert sc.controller.estimator.damping
+    s = summary(simulate(sc))
+    assert max(a["steady_state_error_pct"] for a in s["axes"]) < 0.2
+    a = LoopArrays.of(sc)
+    n = int(round(sc.duration / sc.period))
+    run_loop(a.P, a.C, a.S, a.x, a.FS, a.fifo, n, np.empty((n + 1, len(COLUMNS))))
+    assert a.S[layout.S_CHAT:layout.S_CHAT + 2] == pytest.approx([100.0, 100.0], rel=0.05)
+    off = summary(simulate(load_scenario(SCENARIOS / "example1_real_sensor.yaml",
+                                         {**corner, "estimator.damping": False})))
+    assert max(a["steady_state_error_pct"] for a in off["axes"]) > 0.5
 
 
 def test_the_1khz_design_diverges_on_the_real_sensor() -> None:
