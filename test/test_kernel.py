@@ -164,3 +164,20 @@ def test_actuation_delay_applies_each_effort_one_period_later():
         x = plant.advance(x, tuple(applied), sc.period, sc.integration_step)
         q.append(x[0])
     assert np.array_equal(np.array(q), res.data[:, COLUMNS.index("q_1")])
+
+
+def test_the_cache_folder_follows_every_kernel_source(tmp_path):
+    """numba checks only a function's own file: the cache folder is keyed on all of them, so
+    an edit of law.py can never leave loop.run_loop running stale machine code."""
+    import numba
+
+    from sliding_force.core.kernel import jit
+
+    src = Path(jit.__file__).parent
+    for f in src.glob("*.py"):
+        (tmp_path / f.name).write_bytes(f.read_bytes())
+    assert jit.source_key(tmp_path) == jit.source_key()
+    assert numba.config.CACHE_DIR == jit.CACHE_DIR and jit.CACHE_DIR.endswith(jit.source_key())
+    law = tmp_path / "law.py"
+    law.write_text(law.read_text() + "\n# an edit\n")
+    assert jit.source_key(tmp_path) != jit.source_key()

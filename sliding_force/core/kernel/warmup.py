@@ -7,6 +7,7 @@ that no command, node or test process pays for the compilation (docs/benchmarks.
 
 from __future__ import annotations
 
+import shutil
 import time
 from pathlib import Path
 
@@ -14,11 +15,14 @@ from ..faults import FaultInjector, FaultParams
 from ..law import Sample
 from ..scenario import load_scenario
 from ..simulation import build_loop, check_bounds, simulate
+from .jit import stale_caches
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "config" / "scenarios"
 
 
 def main() -> None:
+    for old in stale_caches():  # compiled from older sources: never loaded again
+        shutil.rmtree(old, ignore_errors=True)
     t0 = time.perf_counter()
     sc = load_scenario(SCENARIOS / "example1_real_sensor.yaml")
     simulate(sc, duration=0.002)                       # the whole loop
