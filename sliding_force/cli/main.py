@@ -29,7 +29,9 @@ class Parser(argparse.ArgumentParser):
         self.exit(BAD_INPUT, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """Every command's parser, or only ``only``'s (its module alone is imported: a process
+    that runs `param` or `record` does not load matplotlib, scipy, numba or dask)."""
     parser = Parser(
         prog="sliding-force",
         description="Sliding-mode force control with adaptive estimation: simulate, run the "
@@ -39,13 +41,20 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show the traceback of an "
                         "unexpected error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for name in COMMANDS:
+    for name in COMMANDS if only is None else (only,):
         module = importlib.import_module(f"sliding_force.cli.{name}_cmd")
         p = module.add_parser(sub)
         p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
                        help="show the traceback of an unexpected error")
         p.set_defaults(_main=module.main)
     return parser
+
+
+def _command(argv: list[str]) -> str | None:
+    """The command named by ``argv`` (after the global ``--debug``), or None (help, a bad
+    command: then every parser is built, so the usage lists them all)."""
+    rest = [a for a in argv if a != "--debug"]
+    return rest[0] if rest and rest[0] in COMMANDS else None
 
 
 def _expected() -> tuple[type[BaseException], ...]:
@@ -83,7 +92,7 @@ def main(argv: list[str] | None = None) -> int:
     # ROS wheels in a venv: ament_index finds share/ only through AMENT_PREFIX_PATH.
     if not os.environ.get("AMENT_PREFIX_PATH"):
         os.environ["AMENT_PREFIX_PATH"] = sys.prefix
-    parser = build_parser()
+    parser = build_parser(_command(sys.argv[1:] if argv is None else argv))
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # --help, or a bad flag (already reported on one line)
