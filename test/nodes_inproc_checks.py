@@ -45,10 +45,21 @@ def _run_full(scenario, monkeypatch, composed: bool = False) -> np.ndarray:
     return result.data
 
 
-def test_lockstep_is_deterministic_and_equals_simulate(monkeypatch):
+def _one_second():
     sc = load_scenario(EXAMPLE1)
-    sc = build_scenario(dict(sc.values, **{"simulation.duration": 1.0}), sc.name)
-    a = _run_full(sc, monkeypatch)
+    return build_scenario(dict(sc.values, **{"simulation.duration": 1.0}), sc.name)
+
+
+@pytest.fixture(scope="module")
+def two_process_run() -> np.ndarray:
+    """One 1 s two-process lockstep run of example 1 (shared by the two tests below)."""
+    with pytest.MonkeyPatch.context() as mp:
+        return _run_full(_one_second(), mp)
+
+
+def test_lockstep_is_deterministic_and_equals_simulate(two_process_run, monkeypatch):
+    sc = _one_second()
+    a = two_process_run
     b = _run_full(sc, monkeypatch)
     ref = simulate(sc).data
     assert a.shape == ref.shape == (1001, ref.shape[1])
@@ -56,14 +67,12 @@ def test_lockstep_is_deterministic_and_equals_simulate(monkeypatch):
     np.testing.assert_allclose(a, ref, rtol=RTOL, atol=1e-12)
 
 
-def test_composed_lockstep_equals_the_two_processes(monkeypatch):
-    """Both nodes in one process on one executor: the same message stream, bit for bit."""
-    sc = load_scenario(EXAMPLE1)
-    sc = build_scenario(dict(sc.values, **{"simulation.duration": 0.5}), sc.name)
-    a = _run_full(sc, monkeypatch)
-    b = _run_full(sc, monkeypatch, composed=True)
-    assert a.shape == b.shape == (501, a.shape[1])
-    assert np.array_equal(a, b), "composed and two-process lockstep runs differ"
+def test_composed_lockstep_equals_the_two_processes(two_process_run, monkeypatch):
+    """Both nodes in one process on one executor: the same message stream, bit for bit
+    (1 s, against the two-process run of the test above)."""
+    b = _run_full(_one_second(), monkeypatch, composed=True)
+    assert two_process_run.shape == b.shape == (1001, b.shape[1])
+    assert np.array_equal(two_process_run, b), "composed and two-process lockstep runs differ"
 
 
 def _js(k: int, q, dq) -> JointState:

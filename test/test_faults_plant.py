@@ -17,6 +17,7 @@ import subprocess
 import sys
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -152,15 +153,25 @@ def test_fault_parameters_are_live_and_validated(tmp_path):
     """Fault parameters set through the parameter service (invalid ones refused, nothing
     changed); a dropout set live takes effect."""
 
+    def good(d: int, name: str, value: str) -> None:
+        ok = cli(d, "param", "set", "plant_sim", name, value)
+        assert (ok.returncode, ok.stdout.strip()) == (0, "Set parameter successful"), ok.stderr
+
+    def bad(d: int, name: str, value: str) -> None:
+        r = cli(d, "param", "set", "plant_sim", name, value)
+        assert r.returncode == 1 and "out of range" in r.stderr, r.stderr
+
     def tune(d: int) -> None:
-        for name, value in (("fault.dropout_start", "0.25"), ("fault.dropout_duration", "0.05")):
-            ok = cli(d, "param", "set", "plant_sim", name, value)
-            assert (ok.returncode, ok.stdout.strip()) == (0, "Set parameter successful"), (
-                ok.stderr)
-        for name, value in (("fault.nan_count", "0"), ("fault.stiffness_step_factor", "0"),
-                            ("fault.dropout_duration", "-1")):
-            bad = cli(d, "param", "set", "plant_sim", name, value)
-            assert bad.returncode == 1 and "out of range" in bad.stderr, bad.stderr
+        # five independent clients at once (each a process that discovers the graph); a
+        # refused -1 beside the accepted 0.05, in either order, leaves 0.05
+        with ThreadPoolExecutor(5) as pool:
+            jobs = [pool.submit(good, d, "fault.dropout_start", "0.25"),
+                    pool.submit(good, d, "fault.dropout_duration", "0.05"),
+                    *(pool.submit(bad, d, name, value) for name, value in (
+                        ("fault.nan_count", "0"), ("fault.stiffness_step_factor", "0"),
+                        ("fault.dropout_duration", "-1")))]
+            for job in jobs:
+                job.result()
         got = cli(d, "param", "get", "plant_sim", "fault.dropout_duration").stdout.strip()
         assert got == "Double value is: 0.05"
 
@@ -190,17 +201,19 @@ def _headless_step(path: Path, duration: float) -> list[float]:
 
 
 # the undamped case is slow (another 12 s lockstep run); the damped one covers the feature
-@pytest.mark.parametrize("damping", [pytest.param(0.0, marks=pytest.mark.slow), 2.0])
-def test_stiffness_step_x10_mid_run(tmp_path, damping):
-    """Example 1, K_e 1000 → 10⁴ N/m at t = 2 s, 12 s of model time. The loop stays stable
-    in both cases. With the published undamped environment (C_e = 0) the step puts 0.45 J
+@pytest.mark.parametrize("damping, duration", [pytest.param(0.0, 12.0, marks=pytest.mark.slow),
+                                               (2.0, 8.0)])
+def test_stiffness_step_x10_mid_run(tmp_path, damping, duration):
+    """Example 1, K_e 1000 → 10⁴ N/m at t = 2 s. The loop stays stable in both cases. With
+    the published undamped environment (C_e = 0, 12 s of model time) the step puts 0.45 J
     into the environment's own mass-spring mode (1 kg, 16 Hz), which force control leaves
     nearly undamped: K̂_e keeps wandering about 10⁴ (headless, t = 4..30 s: 0.76..1.36·10⁴,
     F_s 2.2..11.0 N; 1.6 % / 1.3 % off at t = 12 s). With C_e = 2 N·s/m (1 % of critical)
-    it re-converges within 1 % (measured 0.0004 % at t = 12 s)."""
+    it re-converges within 1 %: 8 s of model time, as headless K̂_e is within 1 % from
+    t = 5.72 s on (0.019 % at 8 s, 0.0003 % at 12 s)."""
     path = _step_scenario(tmp_path, damping)
     r = cli(next_domain(), "run", "--scenario", str(path), "--mode", "lockstep",
-            "--duration", "12", "--json", timeout=120)
+            "--duration", f"{duration:g}", "--json", timeout=120)
     assert r.returncode == 0, r.stderr
     got = json.loads(r.stdout)
     assert not got["diverged"]
@@ -211,7 +224,7 @@ def test_stiffness_step_x10_mid_run(tmp_path, damping):
     else:
         assert all(abs(k / 1.0e4 - 1.0) < 0.01 for k in k_hat), k_hat
     # lockstep equals the headless loop with the same step (stated tolerance 1e-9)
-    assert k_hat == pytest.approx(_headless_step(path, 12.0), rel=1e-9)
+    assert k_hat == pytest.approx(_headless_step(path, duration), rel=1e-9)
 
 
 # -- (d) soak -------------------------------------------------------------------------------
@@ -282,7 +295,10 @@ def test_lockstep_soak_no_growth_in_memory_or_cost():
                 run_rss.append(_rss_mb(run.pid))
             except (OSError, AssertionError):
                 pass
-            time.sleep(SAMPLE_EVERY_S)
+            try:  # the next sample, or at once when the run ends
+                run.wait(SAMPLE_EVERY_S)
+            except subprocess.TimeoutExpired:
+                pass
         out = run.stdout.read()
         assert run.returncode == 0, "".join(err_lines[-20:])
         report = {"wall_min": (time.monotonic() - t0) / 60.0, "soak_s": SOAK_S,

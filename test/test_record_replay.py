@@ -39,9 +39,12 @@ def three_seconds(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 def _record(domain: int, bag: Path, *extra: str):
-    rec = start_cli(domain, "record", str(bag), *extra)
-    time.sleep(1.5)  # the recorder discovers topics as they appear; give DDS a moment
-    return rec
+    """The recorder discovers topics as they appear: the replay started next waits (its
+    --wait, WAIT_S) until the recorder has subscribed to every topic."""
+    return start_cli(domain, "record", str(bag), *extra)
+
+
+WAIT_S = "10"  # s the replay waits for the recorder's subscriptions (its own start-up)
 
 
 def _stop(proc, sig=signal.SIGINT, timeout: float = 20.0) -> tuple[str, str]:
@@ -54,7 +57,7 @@ def test_recorder_keeps_up_with_every_topic_at_1khz(tmp_path: Path, three_second
     domain = next_domain()
     bag = tmp_path / "rec"
     rec = _record(domain, bag)
-    play = cli(domain, "replay", str(three_seconds), "--wait", "5", timeout=60)
+    play = cli(domain, "replay", str(three_seconds), "--wait", WAIT_S, timeout=60)
     assert play.returncode == 0, play.stderr
     time.sleep(1.0)
     out, err = _stop(rec)
@@ -73,7 +76,7 @@ def test_replay_then_record_keeps_counts_order_and_bytes(tmp_path: Path) -> None
     bag = tmp_path / "again"
     rec = _record(domain, bag, "--topics", "/joint_states", "/ft_sensor/wrench",
                   "/sliding_force_controller/state/stiffness_estimate")
-    play = cli(domain, "replay", str(FIXTURE), "--wait", "5", timeout=60)
+    play = cli(domain, "replay", str(FIXTURE), "--wait", WAIT_S, timeout=60)
     assert play.returncode == 0, play.stderr
     time.sleep(1.0)
     _stop(rec)
@@ -94,7 +97,7 @@ def test_sigkilled_recorder_leaves_a_readable_bag_that_repair_mends(
     domain = next_domain()
     bag = tmp_path / "killed"
     rec = _record(domain, bag)
-    play = start_cli(domain, "replay", str(three_seconds), "--wait", "5", "--rate", "0.5")
+    play = start_cli(domain, "replay", str(three_seconds), "--wait", WAIT_S, "--rate", "0.5")
     mcap = bag / "killed_0.mcap"
     deadline = time.monotonic() + 30.0
     # Kill once the recorder has flushed some chunks (it flushes every second), mid-replay.
