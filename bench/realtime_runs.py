@@ -7,8 +7,10 @@
 
 Each run is ``sliding-force run --mode realtime --json`` as a whole process; ``--busy-core``
 keeps one core busy with another process (a Python spin loop) for the whole batch. Prints one
-line per run (finished or diverged, worse-axis steady-state error, periods on time) and the
-summary; the last lines are ``finished=<n>/<runs>`` and ``max_sse_pct=<number>``.
+line per run (finished or diverged, worse-axis steady-state error, its excess over the
+headless run's ``sse_minus_headless`` in percentage points, periods on time) and the summary;
+the last lines are ``finished=<n>/<runs>`` and ``max_sse_pct=<number>``. This is where
+realtime accuracy is measured: it depends on the box's load, so no test asserts it.
 """
 
 from __future__ import annotations
@@ -21,6 +23,15 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 SPIN = "while True: pass"
+
+
+def headless_sse(scenario: str, duration: float) -> float:
+    """Worse-axis steady-state error (%) of ``simulate`` over the same duration."""
+    from sliding_force.core.scenario import load_scenario
+    from sliding_force.core.simulation import simulate, summary
+
+    s = summary(simulate(load_scenario(scenario), duration=duration))
+    return max(a["steady_state_error_pct"] for a in s["axes"])
 
 
 def one_run(scenario: str, duration: float, composed: bool) -> dict:
@@ -51,9 +62,12 @@ def main() -> None:
     args = ap.parse_args()
     spin = subprocess.Popen([sys.executable, "-c", SPIN]) if args.busy_core else None
     results = []
+    ref = headless_sse(args.scenario, args.duration)
     try:
         for i in range(args.runs):
             res = one_run(args.scenario, args.duration, args.composed)
+            if res.get("sse") is not None:
+                res["sse_minus_headless"] = res["sse"] - ref
             results.append(res)
             print(f"run {i + 1}: {json.dumps(res)}", flush=True)
     finally:
@@ -62,7 +76,7 @@ def main() -> None:
     done = [r for r in results if "diverged" in r and not r["diverged"]]
     sse = [r["sse"] for r in done if r["sse"] is not None]
     print(f"layout={'composed' if args.composed else 'two processes'} "
-          f"busy_core={args.busy_core} duration_s={args.duration:g}")
+          f"busy_core={args.busy_core} duration_s={args.duration:g} headless_sse_pct={ref:.4f}")
     print(f"finished={len(done)}/{len(results)}")
     print(f"max_sse_pct={max(sse) if sse else float('nan'):.4f}")
 

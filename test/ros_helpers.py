@@ -90,6 +90,16 @@ def alive(pid: int) -> bool:
     return state != "Z"
 
 
+def none_alive(pids: list[int], timeout: float = 0.5) -> bool:
+    """True once none of ``pids`` is alive (polled every 20 ms), False after ``timeout`` s."""
+    deadline = time.monotonic() + timeout
+    while any(alive(p) for p in pids):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.02)
+    return True
+
+
 def kill_all(pids: list[int]) -> None:
     for pid in pids:
         if alive(pid):

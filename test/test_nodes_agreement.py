@@ -10,6 +10,8 @@ run's to 1e-12.
 from __future__ import annotations
 
 import json
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -63,14 +65,28 @@ def _scenario_file(tmp_path: Path, name: str) -> Path:
     return path
 
 
+def _run_case(tmp: Path, name: str) -> tuple[Path, Path, subprocess.CompletedProcess]:
+    """One case's `run --record`: (scenario file, bag, process)."""
+    path, bag = _scenario_file(tmp, name), tmp / "bag"
+    return path, bag, cli(next_domain(), "run", "--scenario", str(path), "--mode", "lockstep",
+                          "--duration", str(DURATION), "--record", str(bag), "--json",
+                          timeout=180)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> dict[str, tuple[Path, Path, subprocess.CompletedProcess]]:
+    """Every case's run, two at a time: each is deterministic lockstep, so running beside
+    another changes its wall time only. A test takes its case out, so a rerun runs anew."""
+    with ThreadPoolExecutor(2) as pool:
+        return dict(zip(CASES, pool.map(
+            lambda name: _run_case(tmp_path_factory.mktemp(name), name), CASES), strict=True))
+
+
 @pytest.mark.parametrize("name", list(CASES))
-def test_lockstep_equals_simulate(tmp_path, name):
+def test_lockstep_equals_simulate(runs, tmp_path, name):
     """The recorded ground truth (true force, deformation: every sample, whatever the faults
     suppressed) and the controller's final estimates equal the headless run's."""
-    path = _scenario_file(tmp_path, name)
-    bag = tmp_path / "bag"
-    r = cli(next_domain(), "run", "--scenario", str(path), "--mode", "lockstep",
-            "--duration", str(DURATION), "--record", str(bag), "--json", timeout=120)
+    path, bag, r = runs.pop(name, None) or _run_case(tmp_path, name)
     assert r.returncode in (0, 3), r.stderr   # 3: 0.6 s is too short for the claims
     rows, _ = load_run(bag)
     want = simulate(load_scenario(path), duration=DURATION)

@@ -11,10 +11,10 @@ from pathlib import Path
 from ros_helpers import (
     DDS_TIMING,
     EXAMPLE1,
-    alive,
     children,
     kill_all,
     next_domain,
+    none_alive,
     start_cli,
     wait_for_line,
 )
@@ -44,8 +44,7 @@ def test_killed_controller_stops_the_run():
         assert "its last output" in err
         assert "Traceback" not in err
         assert out == ""  # no metrics for a failed run
-        time.sleep(0.5)
-        assert not [p for p in kids if alive(p)], "orphan node processes"
+        assert none_alive(kids), "orphan node processes"
     finally:
         if run.poll() is None:
             run.kill()
@@ -78,8 +77,7 @@ def test_killed_plant_sends_the_controller_safe_and_leaves_a_readable_bag(tmp_pa
         assert "run: plant_sim died (killed by SIGKILL)" in err, err
         assert "going safe" in err  # the controller's watchdog, echoed by run
         assert "Traceback" not in err
-        time.sleep(0.5)
-        assert not [p for p in kids if alive(p)], "orphan node processes"
+        assert none_alive(kids), "orphan node processes"
         efforts = [m.message.data for m in read_messages(bag, ["/effort_controller/commands"])]
         assert len(efforts) > 300
         assert all(math.isfinite(v) for e in efforts for v in e)

@@ -4,17 +4,16 @@ invalid, non-passive, read-only), and a gain change that keeps the controller's 
 from __future__ import annotations
 
 import signal
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 from ros_helpers import (
     DDS_TIMING,
     EXAMPLE1,
-    alive,
     children,
     cli,
     kill_all,
     next_domain,
+    none_alive,
     start_cli,
     wait_for_line,
 )
@@ -76,8 +75,7 @@ def test_live_sets_through_the_param_command():
         _, err = run.communicate(timeout=20)
         assert run.returncode == 130, err
         assert "Traceback" not in err, err
-        time.sleep(0.5)
-        assert not [p for p in kids if alive(p)], "orphan node processes"
+        assert none_alive(kids), "orphan node processes"
     finally:
         if run.poll() is None:
             run.kill()
