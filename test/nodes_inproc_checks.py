@@ -159,7 +159,7 @@ def test_restart_only_parameters_are_refused_live_and_described(controller_node)
 def test_reference_override_lasts_its_timeout(controller_node):
     node = controller_node
     fd: list[tuple[float, float]] = []
-    node._state_listeners = True  # state topics are skipped when nobody subscribes
+    node.pub_fd.get_subscription_count = lambda: 1  # unread state topics are skipped
     node.pub_fd.publish = lambda m: fd.append((m.vector.x, m.vector.y))
     node.pub_effort.publish = lambda m: None
     node.values["reference_timeout_periods"] = 3
