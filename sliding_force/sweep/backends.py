@@ -12,6 +12,11 @@ engine (pickling, scheduling, a round trip) is paid once per batch.
   ``dask worker``, or dask-jobqueue; docs/sweeps.md). A worker that dies loses its running
   tasks; the scheduler resubmits them to the others, and the caller records each result
   once (by point key), so every point ends up once.
+
+Every Dask worker, at start and whenever one (re)joins, imports the sweep code and loads the
+compiled kernel from numba's cache (dask_plugin.py), so no task pays for it; a LocalCluster
+also runs Dask's periodic housekeeping less often (``QUIET_HOUSEKEEPING``: docs/benchmarks.md,
+"Sweeps on Dask", for what each costs on two cores).
 """
 
 from __future__ import annotations
@@ -21,6 +26,17 @@ import multiprocessing as mp
 import os
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
+
+# Dask's periodic work in every scheduler, nanny and worker: the event-loop watchdog every
+# 20 ms, the memory monitor every 100 ms and the system monitor every 500 ms by default. Idle,
+# they take 7.7 % of a core on a LocalCluster of 2; at these periods 1.8 % (bench/dask_sweep.py
+# --idle). The statistical profiler (10 ms samples of every thread) is off altogether.
+QUIET_HOUSEKEEPING = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.system-monitor.interval": "2s",
+}
 
 
 class LocalBackend:
@@ -75,11 +91,17 @@ def parse_dask(address: str) -> tuple[str, int | None]:
 
 
 class DaskBackend:
-    """A Dask cluster: a LocalCluster this object starts, or a running scheduler."""
+    """A Dask cluster: a LocalCluster this object starts, or a running scheduler.
 
-    def __init__(self, address: str, connect_timeout: float = 30.0) -> None:
+    housekeeping: the LocalCluster's Dask configuration (default ``QUIET_HOUSEKEEPING``).
+    """
+
+    def __init__(self, address: str, connect_timeout: float = 30.0,
+                 housekeeping: dict[str, Any] | None = None) -> None:
         import dask
         from dask.distributed import Client, LocalCluster
+
+        from .dask_plugin import WarmKernel
 
         kind, n = parse_dask(address)
         self.cluster: Any = None
@@ -91,10 +113,8 @@ class DaskBackend:
                 self._bokeh = True
             except ImportError:
                 self._bokeh = False
-            # The workers' statistical profiler samples every thread each 10 ms and costs
-            # compute time (docs/benchmarks.md, "Sweeps on Dask"); the nannies pass this
-            # configuration to the worker processes.
-            with dask.config.set({"distributed.worker.profile.enabled": False}):
+            # the nannies pass this configuration on to the worker processes
+            with dask.config.set(QUIET_HOUSEKEEPING if housekeeping is None else housekeeping):
                 self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                             host="127.0.0.1", scheduler_port=0,
                                             dashboard_address="127.0.0.1:0",
@@ -103,6 +123,7 @@ class DaskBackend:
             self.client = Client(self.cluster)
         else:
             self.client = Client(address, timeout=connect_timeout)
+        self.client.register_plugin(WarmKernel(), name="sliding-force-warm-kernel")   # waits
         self.address = self.client.scheduler.address
         self.dashboard = self.client.dashboard_link if self._has_dashboard() else None
 

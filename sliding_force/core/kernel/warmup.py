@@ -20,12 +20,17 @@ from .jit import stale_caches
 SCENARIOS = Path(__file__).resolve().parents[3] / "config" / "scenarios"
 
 
+def warm_simulate() -> None:
+    """The whole loop for two periods: loads (or compiles) what ``simulate`` calls."""
+    simulate(load_scenario(SCENARIOS / "example1_real_sensor.yaml"), duration=0.002)
+
+
 def main() -> None:
     for old in stale_caches():  # compiled from older sources: never loaded again
         shutil.rmtree(old, ignore_errors=True)
     t0 = time.perf_counter()
+    warm_simulate()
     sc = load_scenario(SCENARIOS / "example1_real_sensor.yaml")
-    simulate(sc, duration=0.002)                       # the whole loop
     plant, ctrl = build_loop(sc)                        # what the nodes call per sample
     x = plant.initial_state()
     F = plant.contact_force(x)
