@@ -27,15 +27,19 @@ import os
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-# Dask's periodic work in every scheduler, nanny and worker: the event-loop watchdog every
-# 20 ms, the memory monitor every 100 ms and the system monitor every 500 ms by default. Idle,
-# they take 7.7 % of a core on a LocalCluster of 2; at these periods 1.8 % (bench/dask_sweep.py
-# --idle). The statistical profiler (10 ms samples of every thread) is off altogether.
+# A LocalCluster's Dask configuration (docs/benchmarks.md, "Sweeps on Dask", measures each):
+# - the periodic work of every scheduler, nanny and worker, by default an event-loop
+#   watchdog every 20 ms, a memory monitor every 100 ms and a system monitor every 500 ms:
+#   idle, 8.8 % of a core on a LocalCluster of 2, 1.9 % at these periods; the statistical
+#   profiler (10 ms samples of every thread) off altogether;
+# - the nanny's MALLOC_TRIM_THRESHOLD_=65536 unset: glibc then keeps the freed result arrays
+#   instead of returning them to the OS after every point (0.5-1 ms of system time a point).
 QUIET_HOUSEKEEPING = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "500ms",
     "distributed.worker.memory.monitor-interval": "1s",
     "distributed.admin.system-monitor.interval": "2s",
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
 }
 
 
