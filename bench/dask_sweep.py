@@ -244,7 +244,7 @@ def tcp(tmp: Path) -> None:
     port = _free_port()
     conf = tmp / "dask_config"
     conf.mkdir()
-    (conf / "sliding_force.yaml").write_text(worker_config_yaml())
+    (conf / "dask-workers.yaml").write_text(worker_config_yaml())
     env = dict(os.environ, PYTHONUNBUFFERED="1", DASK_CONFIG=str(conf))
     # every listening port on loopback, the HTTP (dashboard) servers included
     procs = [subprocess.Popen([BIN / "dask", "scheduler", "--host", "127.0.0.1",

@@ -33,13 +33,16 @@ from typing import Any
 #   idle, 8.8 % of a core on a LocalCluster of 2, 1.9 % at these periods; the statistical
 #   profiler (10 ms samples of every thread) off altogether;
 # - the nanny's MALLOC_TRIM_THRESHOLD_=65536 unset: glibc then keeps the freed result arrays
-#   instead of returning them to the OS after every point (0.5-1 ms of system time a point).
+#   instead of returning them to the OS after every point (0.5-1 ms of system time a point);
+# - worker processes forked from a fork server that has imported Dask, not spawned afresh
+#   (the plain pool's method too): a third less start-up CPU, no 0.3-0.5 s shut-down.
 QUIET_HOUSEKEEPING = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "500ms",
     "distributed.worker.memory.monitor-interval": "1s",
     "distributed.admin.system-monitor.interval": "2s",
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+    "distributed.worker.multiprocessing-method": "forkserver",
 }
 
 
