@@ -2,7 +2,7 @@
 # Tuned: controller.delta, controller.phi, controller.Lambda, estimator.gamma, observer.damping (CMA-ES, seed 1, 16 generations of 10).
 # Over 84 scenarios x 6 s: environment.stiffness: 100.0, 316.228, 1000.0, 3162.28, 10000.0, 31622.8, 100000.0; environment.damping: 0.0, 10.0, 30.0, 100.0; sensor.seed: 1, 2, 3; fixed: none.
 # Cost per scenario: 1*steady_state_error_pct + 1*settling_time_s + 1*chattering_N (worse axis; diverged = infinite); worst case over the set:
-#   tuned 5.574, hand design 12.54.
+#   tuned 1.109, hand design 3.152.
 name: example1_real_sensor_tuned
 description: Section 5.1's plant and uncertainty, a noisy, quantised, delayed sensor, at 1 kHz. Gains
   tuned by sliding-force tune (example1_real_sensor_gains).
@@ -31,11 +31,11 @@ controller:
   D_c: [[0.0, 0.0], [0.0, 0.0]]
   H_e: [[1.0, 0.0], [0.0, 1.0]]
   N: [50.0, 50.0]
-  Lambda: [961.077, 961.077]  # tuned (hand 5; bounds [1, 1000])
+  Lambda: [797.681, 797.681]  # tuned (hand 5; bounds [1, 1000])
   G: [[35.0, 0.0], [0.0, 35.0]]
-  delta: 117.554  # tuned (hand 300; bounds [3, 3000])
+  delta: 31.8607  # tuned (hand 300; bounds [3, 3000])
   switching: saturation
-  phi: [8449.9, 8449.9]  # tuned (hand 1000; bounds [100, 10000])
+  phi: [956.448, 956.448]  # tuned (hand 1000; bounds [100, 10000])
   bound: elementwise
   absorption: squared
   epsilon: 0.0001
@@ -44,11 +44,11 @@ observer:
   enabled: true
   force_noise: 0.0501
   force_drift: 3.0e-05
-  delay_periods: 1
-  damping: 7.61577  # tuned (hand 63; bounds [1, 300])
+  delay_periods: 2
+  damping: 1.25874  # tuned (hand 63; bounds [1, 300])
 estimator:
   enabled: true
-  gamma: 1194.9  # tuned (hand 400; bounds [40, 40000])
+  gamma: 2510.57  # tuned (hand 400; bounds [40, 40000])
   normalised: true
   mu: 1.0e-08
   structure: diagonal
@@ -58,6 +58,7 @@ estimator:
   projection: true
   k_min: 10.0
   k_max: 1000000.0
+  damping: true
 reference:
   kind: ramp
   ramp_time: 1.0
@@ -66,6 +67,7 @@ reference:
 simulation:
   control_rate: 1000.0
   integration_step: 0.0005
+  actuation_delay_periods: 1
   duration: 10.0
 claims:
   source: real-sensor goals at 1 kHz (issue 11)
