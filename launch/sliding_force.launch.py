@@ -3,13 +3,15 @@
     ros2 launch sliding_force sliding_force.launch.py [params_file:=<file>]
         [mode:=realtime|lockstep] [namespace:=arm1] [composed:=true]
 
-``params_file`` defaults to the installed config/example1.yaml. ``composed:=true`` holds both
-nodes in one process on one executor (``sliding_force_composed``; same node names, topics and
-parameters). Unlike `run`, nothing records metrics and the plant starts as soon as the
-controller is connected (`paused` stays as in the file, false in the generated ones). The
-launch ends when the plant's process exits (end of `simulation.duration`, or divergence):
-the controller goes idle and exits by itself (`exit_when_plant_done`), and everything left is
-shut down.
+``params_file`` defaults to the installed config/example1_real_sensor.yaml: example 1's
+design for a real sensor and a real clock (a declared one-period actuation delay, so an
+effort has two periods to arrive across processes; docs/benchmarks.md). ``composed:=true``
+holds both nodes in one process on one executor (``sliding_force_composed``; same node
+names, topics and parameters). Unlike `run`, nothing records metrics and the plant starts
+as soon as the controller is connected (`paused` stays as in the file, false in the
+generated ones). The launch ends when the plant's process exits (end of
+`simulation.duration`, or divergence): the controller goes idle and exits by itself
+(`exit_when_plant_done`), and everything left is shut down.
 """
 
 import os  # noqa: I001  (ruff sees launch/ as first-party here)
@@ -54,13 +56,14 @@ def generate_launch_description():
                 output="screen", condition=IfCondition(composed))
     return LaunchDescription([
         DeclareLaunchArgument(
-            "params_file", default_value=os.path.join(share, "config", "example1.yaml"),
+            "params_file",
+            default_value=os.path.join(share, "config", "example1_real_sensor.yaml"),
             description="node parameter file for both nodes (`/**/plant_sim:` and "
                         "`/**/sliding_force_controller:` sections, e.g. from `sliding-force "
                         "param export`)"),
         DeclareLaunchArgument(
             "mode", default_value="realtime", choices=["realtime", "lockstep"],
-            description="timing: realtime (1 kHz wall clock, as config/example1.yaml) or "
+            description="timing: realtime (1 kHz wall clock, as config/example*.yaml) or "
                         "lockstep (the plant waits for each effort, publishes /clock)"),
         DeclareLaunchArgument(
             "namespace", default_value="",

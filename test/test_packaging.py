@@ -37,8 +37,9 @@ def test_launch_file_compiles(tmp_path):
                        cfile=str(tmp_path / "launch.pyc"), doraise=True)
 
 
-def test_launch_file_defaults_match_example1():
-    """The launch file's default mode is config/example1.yaml's (what `ros2 run` uses), and it
+def test_launch_file_defaults_match_example1_real_sensor():
+    """The launch file's default file is config/example1_real_sensor.yaml (the design that
+    holds across processes in realtime) and its default mode that file's, and it
     ends with the plant (OnProcessExit → Shutdown); launch_ros is not installable here, so the
     file is read, not run."""
     import ast
@@ -53,7 +54,10 @@ def test_launch_file_defaults_match_example1():
             args[call.args[0].value] = kw
     assert set(args) >= {"mode", "params_file", "namespace"}
     assert all("description" in kw for kw in args.values())
-    doc = yaml.safe_load((ROOT / "config" / "example1.yaml").read_text())
+    default = args["params_file"]["default_value"]
+    assert [getattr(a, "value", None) for a in default.args][-2:] == [
+        "config", "example1_real_sensor.yaml"]
+    doc = yaml.safe_load((ROOT / "config" / "example1_real_sensor.yaml").read_text())
     assert args["mode"]["default_value"].value == doc["/**/plant_sim"]["ros__parameters"]["mode"]
     names = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
     assert {"OnProcessExit", "Shutdown", "EmitEvent"} <= names
