@@ -49,7 +49,10 @@ def one_run(scenario: str, duration: float, composed: bool) -> dict:
     ros = out.get("ros", {})
     return {"exit": r.returncode, "diverged": out["diverged"],
             "sse": None if None in sse else max(sse), "on_time": ros.get("deadline_met_pct"),
-            "p99_us": (ros.get("latency_us") or {}).get("p99")}
+            "p99_us": (ros.get("latency_us") or {}).get("p99"),
+            "max_latency_ms": ((ros.get("latency_us") or {}).get("max") or 0.0) / 1e3,
+            "controller": {k: v for k, v in (ros.get("controller") or {}).items()
+                           if k in ("skipped", "safe_events", "watchdog_stalls")}}
 
 
 def main() -> None:
