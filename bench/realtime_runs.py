@@ -3,7 +3,7 @@
 
     ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=93 .venv/bin/python \\
         bench/realtime_runs.py config/scenarios/example1_real_sensor.yaml \\
-        [--runs 10] [--duration 60] [--composed] [--busy-core]
+        [--runs 10] [--duration 60] [--composed] [--busy-core] [--thread-priority 50]
 
 Each run is ``sliding-force run --mode realtime --json`` as a whole process; ``--busy-core``
 keeps one core busy with another process (a Python spin loop) for the whole batch. Prints one
@@ -34,11 +34,13 @@ def headless_sse(scenario: str, duration: float) -> float:
     return max(a["steady_state_error_pct"] for a in s["axes"])
 
 
-def one_run(scenario: str, duration: float, composed: bool) -> dict:
+def one_run(scenario: str, duration: float, composed: bool, priority: int = 0) -> dict:
     cmd = [sys.executable, "-m", "sliding_force.cli.main", "run", "--scenario", scenario,
            "--mode", "realtime", "--duration", str(duration), "--json"]
     if composed:
         cmd.append("--composed")
+    if priority:
+        cmd += ["--thread-priority", str(priority)]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT,
                        timeout=duration * 10 + 120)
     try:
@@ -62,13 +64,15 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--composed", action="store_true", help="both nodes in one process")
     ap.add_argument("--busy-core", action="store_true", help="keep one core busy meanwhile")
+    ap.add_argument("--thread-priority", type=int, default=0, help="run --thread-priority "
+                    "(SCHED_FIFO for the nodes; 0: the normal scheduler)")
     args = ap.parse_args()
     spin = subprocess.Popen([sys.executable, "-c", SPIN]) if args.busy_core else None
     results = []
     ref = headless_sse(args.scenario, args.duration)
     try:
         for i in range(args.runs):
-            res = one_run(args.scenario, args.duration, args.composed)
+            res = one_run(args.scenario, args.duration, args.composed, args.thread_priority)
             if res.get("sse") is not None:
                 res["sse_minus_headless"] = res["sse"] - ref
             results.append(res)
@@ -79,7 +83,8 @@ def main() -> None:
     done = [r for r in results if "diverged" in r and not r["diverged"]]
     sse = [r["sse"] for r in done if r["sse"] is not None]
     print(f"layout={'composed' if args.composed else 'two processes'} "
-          f"busy_core={args.busy_core} duration_s={args.duration:g} headless_sse_pct={ref:.4f}")
+          f"busy_core={args.busy_core} thread_priority={args.thread_priority} "
+          f"duration_s={args.duration:g} headless_sse_pct={ref:.4f}")
     print(f"finished={len(done)}/{len(results)}")
     print(f"max_sse_pct={max(sse) if sse else float('nan'):.4f}")
 

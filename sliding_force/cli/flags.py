@@ -33,6 +33,13 @@ def scenario_flag(name: str) -> Callable[[str], Any]:
     return _checker(schema.BY_NAME[name])
 
 
+def node_flag(name: str) -> Callable[[str], Any]:
+    """A flag that sets the node parameter ``name`` (e.g. ``thread_priority``)."""
+    from sliding_force.nodes.params import NODE_BY_NAME
+
+    return _checker(NODE_BY_NAME[name])
+
+
 def number_flag(kind: str = "float", min: float | None = None, max: float | None = None,
                 exclusive_min: bool = False) -> Callable[[str], Any]:
     """A flag that is not a scenario value: a finite number (``kind`` float or int) in

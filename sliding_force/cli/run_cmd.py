@@ -22,7 +22,7 @@ from typing import Any
 from yaml import YAMLError
 
 from sliding_force.cli.exits import UsageError, verdict
-from sliding_force.cli.flags import number_flag, scenario_flag
+from sliding_force.cli.flags import node_flag, number_flag, scenario_flag
 from sliding_force.cli.launcher import NodeProcess
 from sliding_force.core import schema
 from sliding_force.core.scenario import (
@@ -52,6 +52,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                    "the parameter files' mode, else lockstep)")
     p.add_argument("--executor", choices=("events", "single"), help="rclpy executor of both "
                    "nodes (default events)")
+    p.add_argument("--thread-priority", type=node_flag("thread_priority"), metavar="P",
+                   help="SCHED_FIFO priority of both nodes' threads (the thread_priority "
+                   "parameter; 0: off, the default)")
     p.add_argument("--duration", type=scenario_flag("simulation.duration"),
                    help="model time to run (s, > 0)")
     p.add_argument("--composed", action="store_true", help="both nodes in one process on one "
@@ -128,6 +131,8 @@ def load(args: argparse.Namespace) -> tuple[Scenario, dict[str, Any]]:
     node_values["mode"] = args.mode or node_values.get("mode", "lockstep")
     if args.executor:
         node_values["executor"] = args.executor
+    if args.thread_priority is not None:
+        node_values["thread_priority"] = args.thread_priority
     return scenario, node_values
 
 
