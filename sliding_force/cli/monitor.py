@@ -21,7 +21,6 @@ from typing import Any
 import numpy as np
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import String, UInt64
 from visualization_msgs.msg import MarkerArray
@@ -39,15 +38,12 @@ from sliding_force.bag.suite import (
 from sliding_force.core.scenario import Scenario
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.core.simulation import COLUMNS, SummaryStream
+from sliding_force.nodes.runtime import LATCHED_QOS, profile
 
 # lockstep: reliable, transient-local (the history a node published before this reader was
 # matched); realtime: best effort, volatile (what the sensor-data profile offers)
-QOS = {"lockstep": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
-                              reliability=ReliabilityPolicy.RELIABLE,
-                              durability=DurabilityPolicy.TRANSIENT_LOCAL),
-       "realtime": QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
-                              reliability=ReliabilityPolicy.BEST_EFFORT,
-                              durability=DurabilityPolicy.VOLATILE)}
+QOS = {"lockstep": profile(5000, reliable=True, latched=True),
+       "realtime": profile(5000, reliable=False, latched=False)}
 P, C = f"/{PLANT}", f"/{CONTROLLER}"
 # topic -> (type, key in the store, stamped): the suite's topics, as the bags hold them
 TOPICS: dict[str, tuple[type, str, bool]] = {
@@ -70,9 +66,6 @@ EXTRA_RECORDED: dict[str, tuple[type, str]] = {
     f"{P}/markers": (MarkerArray, "suite"),
     "/robot_description": (String, "latched"),
 }
-LATCHED = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 def type_name(cls: type) -> str:
@@ -108,7 +101,7 @@ class Monitor(Node):
             self.subs.append(self.create_subscription(
                 cls, name, self._handler(name, key, stamped, decode), qos, raw=True))
         if recorder is not None:
-            profiles = {"suite": qos, "any": QOS["realtime"], "latched": LATCHED}
+            profiles = {"suite": qos, "any": QOS["realtime"], "latched": LATCHED_QOS}
             for topic, (cls, kind) in EXTRA_RECORDED.items():
                 name = in_namespace(topic, namespace)
                 self.create_subscription(cls, name, self._record_only(name), profiles[kind],

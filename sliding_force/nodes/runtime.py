@@ -54,7 +54,8 @@ SENSOR_FRAME = "ft_sensor"
 SENSOR_QOS = qos_profile_sensor_data
 
 
-def _profile(depth: int, reliable: bool, latched: bool) -> QoSProfile:
+def profile(depth: int, reliable: bool, latched: bool) -> QoSProfile:
+    """Keep-last ``depth``; reliable or best effort; transient-local or volatile."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                       reliability=(ReliabilityPolicy.RELIABLE if reliable
                                    else ReliabilityPolicy.BEST_EFFORT),
@@ -62,17 +63,17 @@ def _profile(depth: int, reliable: bool, latched: bool) -> QoSProfile:
                                   else DurabilityPolicy.VOLATILE))
 
 
-SENSOR_SUB_QOS = _profile(100, reliable=False, latched=False)
-COMMAND_QOS = _profile(10, reliable=True, latched=False)
+SENSOR_SUB_QOS = profile(100, reliable=False, latched=False)
+COMMAND_QOS = profile(10, reliable=True, latched=False)
 # Latched: state-like data only (the plant's ~/done, robot_description).
-LATCHED_QOS = _profile(1, reliable=True, latched=True)
+LATCHED_QOS = profile(1, reliable=True, latched=True)
 # Lockstep must lose no sample: every data publisher is reliable, keep-last 1000 (a reliable
 # writer drops what a slow reader has not acknowledged once its history is full, so a recorder
 # may lag up to 1 s) and transient-local (a reader matched late, e.g. `run`'s monitor, still
 # gets sample 0; the effort published before discovery completed both ways still reaches the
 # plant, so the start cannot deadlock). Its subscriptions are reliable.
-LOCKSTEP_QOS = _profile(1000, reliable=True, latched=True)
-LOCKSTEP_SUB_QOS = _profile(1000, reliable=True, latched=False)
+LOCKSTEP_QOS = profile(1000, reliable=True, latched=True)
+LOCKSTEP_SUB_QOS = profile(1000, reliable=True, latched=False)
 CLOCK_QOS = COMMAND_QOS
 
 
