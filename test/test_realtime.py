@@ -15,7 +15,7 @@ from sliding_force.core.scenario import load_scenario
 from sliding_force.nodes.export import params_yaml
 from sliding_force.nodes.params import NODE_BY_NAME
 from sliding_force.nodes.runtime import apply_scheduling, scheduling_of
-from sliding_force.nodes.stats import Deadlines
+from sliding_force.nodes.stats import Deadlines, WallPeriods
 
 
 def test_one_period_deadline_counts_samples_without_an_answer_in_their_period():
@@ -139,3 +139,42 @@ def test_each_answer_knows_its_sample_even_after_a_miss():
     assert d.answer_k == 1
     d.answered(2.5e-3)
     assert d.answer_k == 2
+
+
+def test_a_late_tick_integrates_every_period_that_ended_and_a_pause_none():
+    """The world does not wait: the periods a stalled process missed are integrated at its
+    next tick; a tick that a catch-up already covered integrates none."""
+    now = [0.0]
+    w = WallPeriods(1e-3, lambda: now[0])
+    w.start()
+    ticks = []
+    for t in (1.00e-3, 2.01e-3, 3.0e-3, 7.4e-3, 8.0e-3):  # the tick at 7.4 ms is late
+        now[0] = t
+        ticks.append(w.due())
+    assert ticks == [1, 1, 1, 4, 1] and w.late_ticks == 1 and w.caught_up == 3
+    now[0] = 8.9999e-3  # the ROS timer's grid a hair earlier than the plant's: nothing yet
+    assert w.due() == 0
+    w.pause()
+    now[0] = 60.0  # a minute paused, then the next tick: one period, on time
+    assert w.due() == 1
+    now[0] = 60.001
+    assert w.due() == 1 and w.caught_up == 3
+
+
+def test_the_measuring_process_yields_the_cpu_to_the_loop():
+    """`run` (realtime) lowers its own threads' priority, those started later included; a
+    process it started before keeps its own."""
+    code = ("import os, subprocess, sys, threading\n"
+            "child = subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(5)'])\n"
+            "from sliding_force.cli.session import yield_to_the_loop\n"
+            "base = os.getpriority(0, 0)\n"
+            "yield_to_the_loop(base + 7)\n"
+            "later = []\n"
+            "t = threading.Thread(target=lambda: later.append(os.getpriority(0, 0)))\n"
+            "t.start(); t.join()\n"
+            "print(os.getpriority(0, 0) - base, later[0] - base,\n"
+            "      os.getpriority(0, child.pid) - base)\n"
+            "child.kill()\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["7", "7", "0"]

@@ -26,6 +26,23 @@ DRAIN_TIMEOUT = 2.0  # s to receive the last samples after the plant finished
 GRACE_S = 0.3  # s between a node's death and stopping the others (their watchdogs act)
 
 
+MONITOR_NICE = 10  # realtime: the measuring process takes the CPU the loop leaves
+
+
+def yield_to_the_loop(nice: int = MONITOR_NICE) -> None:
+    """Lower this process's CPU priority (every thread, and those it starts later; the
+    node processes, already started, keep theirs): on a shared core the loop it measures
+    comes first. Its readers buffer (keep-last 5000, best effort), so it catches up when
+    the loop is idle. Raising ``nice`` needs no privilege."""
+    tasks = "/proc/self/task"
+    for tid in map(int, os.listdir(tasks) if os.path.isdir(tasks) else ()):
+        try:
+            now = os.getpriority(os.PRIO_PROCESS, tid)
+            os.setpriority(os.PRIO_PROCESS, tid, max(now, nice))
+        except OSError:  # a thread that ended, or a platform without per-thread nice
+            pass
+
+
 def _err(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
@@ -83,6 +100,8 @@ class Session:
             for name in (CONTROLLER, PLANT):
                 if name not in self.nodes:
                     self.nodes[name] = NodeProcess(name, args, echo=self._echo)
+            if self.mode == "realtime":
+                yield_to_the_loop()
             code = self._loop(executor, monitor)
             self._stop_all()
             data = monitor.finish()

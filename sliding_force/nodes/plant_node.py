@@ -36,7 +36,7 @@ from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
 from sliding_force.nodes import heap, params, runtime
-from sliding_force.nodes.stats import Deadlines, Histogram, percentiles
+from sliding_force.nodes.stats import Deadlines, Histogram, WallPeriods, percentiles
 from sliding_force.nodes.viz import PlantViz
 
 EXIT_DIVERGED = 2
@@ -74,6 +74,7 @@ class PlantNode(Node):
         self.handshake = Handshake(time.perf_counter)  # lockstep: which effort answers
         self.deadlines = Deadlines(self.values["deadline_periods"]  # realtime: on time?
                                    or self.scenario.actuation_delay + 1)
+        self.wall = WallPeriods(self.scenario.period, time.monotonic)  # realtime ticks
         self.rejected = 0
         self._last_warn = -math.inf
         self._t_effort: float | None = None
@@ -172,16 +173,24 @@ class PlantNode(Node):
                 and self.handshake.answered)
 
     def _start_ticks(self) -> None:
+        self.wall.start()
         self.tick_timer = self.create_timer(self.scenario.period, self._tick, clock=self.steady)
 
     def _tick(self) -> None:
-        """Realtime: one wall-clock period has passed."""
-        if self.values["paused"] or self.finished is not None:
+        """Realtime: one wall-clock period has passed, or more if this tick is late (the
+        world does not wait: every period that ended is integrated, the effort held)."""
+        if self.finished is not None:
             return
-        # the last sample (k = n_samples) is never integrated: its answer is not due
-        if self.k < self.n_samples and self.deadlines.tick(self.k):
-            self.pub_misses.publish(UInt64(data=self.misses))
-        self._step()
+        if self.values["paused"]:
+            self.wall.pause()
+            return
+        for _ in range(self.wall.due()):
+            # the last sample (k = n_samples) is never integrated: its answer is not due
+            if self.k < self.n_samples and self.deadlines.tick(self.k):
+                self.pub_misses.publish(UInt64(data=self.misses))
+            self._step()
+            if self.finished is not None:
+                return
 
     def _supervise(self) -> None:
         """Slow steady-clock timer: start the loop, resume lockstep after a pause."""
@@ -323,6 +332,8 @@ class PlantNode(Node):
             "deadline_periods": self.deadlines.periods if self.mode == "realtime" else None,
             "deadline_met_pct": (100.0 * (1.0 - self.misses / self.k)
                                  if self.mode == "realtime" and self.k else None),
+            "late_ticks": self.wall.late_ticks if self.mode == "realtime" else None,
+            "caught_up_periods": self.wall.caught_up if self.mode == "realtime" else None,
             "rejected_commands": self.rejected, "cpu_s": time.process_time(),
             "latency_us": percentiles(self.latency, 1e6),
             "effort_period_jitter_us": percentiles(self.jitter, 1e6),

@@ -5,14 +5,14 @@ values in s), the exact count and maximum: memory is constant however long the r
 p50 / p99 are within 0.5 % of the exact nearest-rank value (the bin's geometric centre,
 clamped to the exact max). :func:`percentiles` gives the summary dict from a histogram or,
 as before, from a list of samples. :class:`Deadlines` tells which samples got their effort in
-time.
+time; :class:`WallPeriods` how many model periods a realtime tick integrates.
 """
 
 from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 LO = 1.0e-9  # s: smaller values (including 0) go to the first bin, reported as 0
 HI = 1.0e4  # s: larger values go to the last bin (the max stays exact)
@@ -136,4 +136,45 @@ class Deadlines:
             self._last_missed = self._pending.popleft()[0]
             n += 1
         self.misses += n
+        return n
+
+
+class WallPeriods:
+    """Realtime: the model periods a tick of the plant integrates, from an injected clock
+    (s, monotonic). The world does not wait: a tick that comes m periods late (the plant's
+    process stalled; the ROS timer then skips the ticks it missed) integrates those m
+    periods too, with the effort held meanwhile. Period j of the run ends at
+    t0 + (j + 1) T; a tick integrates every period that has ended and was not integrated
+    yet (none if a catch-up already took it). A pause restarts the grid: paused time is
+    not integrated."""
+
+    __slots__ = ("period", "clock", "late_ticks", "caught_up", "_t0", "_done", "_paused")
+
+    def __init__(self, period: float, clock: Callable[[], float]) -> None:
+        self.period = period
+        self.clock = clock
+        self.late_ticks = 0  # ticks that integrated more than one period
+        self.caught_up = 0  # periods integrated by those ticks beyond the first
+        self._t0 = clock()
+        self._done = 0
+        self._paused = False
+
+    def start(self) -> None:
+        """The tick timer starts now: its first tick is due one period later."""
+        self._t0, self._done, self._paused = self.clock(), 0, False
+
+    def pause(self) -> None:
+        self._paused = True
+
+    def due(self) -> int:
+        """A tick fired: the number of periods to integrate now."""
+        now = self.clock()
+        if self._paused:  # resumed: this tick is on time
+            self._t0 = now - (self._done + 1) * self.period
+            self._paused = False
+        n = max(0, int((now - self._t0) / self.period + 1e-6) - self._done)  # 1e-6: rounding
+        self._done += n
+        if n > 1:
+            self.late_ticks += 1
+            self.caught_up += n - 1
         return n
