@@ -29,6 +29,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
 
@@ -38,7 +39,7 @@ from sliding_force.core.failsafe import FailSafe
 from sliding_force.core.law import Reference, Sample
 from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
-from sliding_force.nodes import heap, params, runtime
+from sliding_force.nodes import heap, params, runtime, wire
 from sliding_force.nodes.stats import Histogram, percentiles
 
 # Initial values of the estimator state and the derivative filter: fixed at start
@@ -67,7 +68,7 @@ class ControllerNode(Node):
             self, self.specs, self.values, self._rebuild)
         names = self.values["arm.joint_names"]
         self.joint_names = tuple(names)
-        self._names: list[str] = list(names)  # a JointState with these names: indices 0, 1
+        self._js_reader = wire.JointStateReader(names)  # raw joint_states: q, dq by name
         # pending halves of samples by index: a joint state k+1 arriving before wrench k
         # must not replace joint state k (a skipped sample breaks the Ḟ_s difference)
         self._js: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
@@ -86,7 +87,10 @@ class ControllerNode(Node):
         self.compute = Histogram()  # bounded: constant memory over any run length
         self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
                                                 runtime.command_qos(self.mode))
-        self._effort_msg = Float64MultiArray(data=[0.0, 0.0])  # reused by _send
+        self._effort_msg = wire.CdrTemplate(Float64MultiArray(data=[0.0, 0.0]),
+                                            ["data[0]", "data[1]"])  # bytes, reused
+        self._matrix = wire.CdrTemplate(runtime.matrix2((0.0,) * 4),
+                                        [f"data[{i}]" for i in range(4)])
         st, q = "~/state/", runtime.sensor_qos(self.mode)
         self.pub_s = self.create_publisher(Vector3Stamped, st + "sliding_surface", q)
         self.pub_fd = self.create_publisher(Vector3Stamped, st + "desired_force", q)
@@ -101,8 +105,9 @@ class ControllerNode(Node):
         self._watchdog = None  # created by the first input: no 1 kHz timer while nothing runs
         self.create_timer(1.0, self._publish_diagnostics, clock=self._steady)
         sq = runtime.sensor_sub_qos(self.mode)
-        self.create_subscription(JointState, runtime.JOINT_STATES, self._on_joint_states, sq)
-        self.create_subscription(WrenchStamped, runtime.WRENCH, self._on_wrench, sq)
+        self.create_subscription(JointState, runtime.JOINT_STATES, self._on_joint_states, sq,
+                                 raw=True)
+        self.create_subscription(WrenchStamped, runtime.WRENCH, self._on_wrench, sq, raw=True)
         self.create_subscription(WrenchStamped, "~/reference", self._on_reference,
                                  runtime.SENSOR_SUB_QOS)
         self.create_subscription(UInt64, runtime.PLANT_DONE, self._on_plant_done,
@@ -135,13 +140,9 @@ class ControllerNode(Node):
         return install
 
     # -- callbacks: convert and store ---------------------------------------------------
-    def _on_joint_states(self, msg: JointState) -> None:
+    def _on_joint_states(self, raw: bytes) -> None:
         try:
-            names = msg.name
-            idx = ((0, 1) if not names or names == self._names
-                   else [names.index(n) for n in self.joint_names])
-            q = (msg.position[idx[0]], msg.position[idx[1]])
-            dq = (msg.velocity[idx[0]], msg.velocity[idx[1]])
+            sec, nsec, q, dq = self._js_reader.read(raw)
         except (ValueError, IndexError):
             self.get_logger().warning("joint_states without the arm's joints; ignored",
                                       throttle_duration_sec=1.0)
@@ -153,7 +154,7 @@ class ControllerNode(Node):
             self._drop(why)
             return
         self._fresh("joint_states")
-        k = runtime.sample_index(msg.header.stamp, self.scenario.control_rate)
+        k = runtime.index_of(sec, nsec, self.scenario.control_rate)
         F = self._wrench.pop(k, None)
         if F is None:
             self._js[k] = (q, dq)
@@ -161,20 +162,25 @@ class ControllerNode(Node):
         else:
             self._complete(k, q, dq, F)
 
-    def _on_wrench(self, msg: WrenchStamped) -> None:
-        f = msg.wrench.force
-        why = input_problem((f.x, f.y), self.scenario.safety.max_force, "force")
+    def _on_wrench(self, raw: bytes) -> None:
+        got = wire.wrench_force(raw)
+        if got is None:  # not little-endian CDR
+            msg = deserialize_message(raw, WrenchStamped)
+            got = (msg.header.stamp.sec, msg.header.stamp.nanosec, msg.wrench.force.x,
+                   msg.wrench.force.y)
+        sec, nsec, fx, fy = got
+        why = input_problem((fx, fy), self.scenario.safety.max_force, "force")
         if why:
             self._drop(why)
             return
         self._fresh("wrench")
-        k = runtime.sample_index(msg.header.stamp, self.scenario.control_rate)
+        k = runtime.index_of(sec, nsec, self.scenario.control_rate)
         half = self._js.pop(k, None)
         if half is None:
-            self._wrench[k] = (f.x, f.y)
+            self._wrench[k] = (fx, fy)
             self._prune()
         else:
-            self._complete(k, half[0], half[1], (f.x, f.y))
+            self._complete(k, half[0], half[1], (fx, fy))
 
     def _on_reference(self, msg: WrenchStamped) -> None:
         if self._override is None:
@@ -252,14 +258,12 @@ class ControllerNode(Node):
                 pub.publish(runtime.vector3(stamp, frame, v))
         for pub, m in ((self.pub_khat, out.K_hat), (self.pub_dk, out.D_k)):
             if read.read(pub):
-                pub.publish(runtime.matrix2(m))
+                pub.publish(self._matrix.fill(m))
 
     # -- fail-safe ------------------------------------------------------------------------
     def _send(self, tau: tuple[float, float]) -> None:
         self.failsafe.sent(tau)
-        msg = self._effort_msg  # reused: publish() serialises at once
-        msg.data[0], msg.data[1] = tau[0], tau[1]
-        self.pub_effort.publish(msg)
+        self.pub_effort.publish(self._effort_msg.fill(tau))
 
     def _drop(self, why: str) -> None:
         self.dropped += 1

@@ -24,6 +24,7 @@ from typing import Any
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
@@ -35,7 +36,7 @@ from sliding_force.core.lockstep import Handshake
 from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
-from sliding_force.nodes import heap, params, runtime
+from sliding_force.nodes import heap, params, runtime, wire
 from sliding_force.nodes.stats import Deadlines, Histogram, WallPeriods, percentiles
 from sliding_force.nodes.viz import PlantViz
 
@@ -84,11 +85,15 @@ class PlantNode(Node):
         self._wall_end: float | None = None  # when the model finished (not the shutdown)
         names = self.values["arm.joint_names"]
         self.joint_names = list(names)
-        # the sensor messages are built once; each sample writes its stamp and values
-        self._js = JointState(name=self.joint_names, position=[0.0, 0.0],
-                              velocity=[0.0, 0.0], effort=[0.0, 0.0])
-        self._w = WrenchStamped()
-        self._w.header.frame_id = runtime.SENSOR_FRAME
+        # the sensor messages as bytes, built once; each sample writes its stamp and values
+        self._js = wire.CdrTemplate(
+            JointState(name=self.joint_names, position=[0.0, 0.0], velocity=[0.0, 0.0],
+                       effort=[0.0, 0.0]),
+            [f"{f}[{i}]" for f in ("position", "velocity", "effort") for i in (0, 1)])
+        self._w = wire.CdrTemplate(runtime.wrench_message(), ["wrench.force.x",
+                                                              "wrench.force.y"])
+        self._gt_w = wire.CdrTemplate(runtime.wrench_message(), ["wrench.force.x",
+                                                                 "wrench.force.y"])
         q = runtime.sensor_qos(self.mode)
         self.pub_js = self.create_publisher(JointState, runtime.JOINT_STATES, q)
         self.pub_wrench = self.create_publisher(WrenchStamped, runtime.WRENCH, q)
@@ -107,7 +112,8 @@ class PlantNode(Node):
         self.pub_clock = (self.create_publisher(ClockMsg, runtime.CLOCK, runtime.CLOCK_QOS)
                           if self.mode == "lockstep" else None)
         self.sub_effort = self.create_subscription(Float64MultiArray, runtime.EFFORT,
-                                                   self._on_effort, runtime.effort_qos(self.mode))
+                                                   self._on_effort, runtime.effort_qos(self.mode),
+                                                   raw=True)
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.05, self._supervise, clock=self.steady)
         self.tick_timer = None
@@ -139,8 +145,10 @@ class PlantNode(Node):
         return int(round(self.scenario.duration * self.scenario.control_rate))
 
     # -- callbacks ----------------------------------------------------------------------
-    def _on_effort(self, msg: Float64MultiArray) -> None:
-        data = msg.data
+    def _on_effort(self, raw: bytes) -> None:
+        data = wire.float64_array(raw)
+        if data is None:  # not little-endian CDR
+            data = deserialize_message(raw, Float64MultiArray).data
         valid = len(data) == 2 and all(math.isfinite(v) for v in data)
         self.handshake.reply(valid)
         if not valid:
@@ -285,11 +293,7 @@ class PlantNode(Node):
         if not read:
             return out is not None
         if read.read(self.pub_gt_wrench):
-            gt = WrenchStamped()
-            gt.header.stamp = stamp
-            gt.header.frame_id = runtime.SENSOR_FRAME
-            gt.wrench.force.x, gt.wrench.force.y = F[0], F[1]
-            self.pub_gt_wrench.publish(gt)
+            self.pub_gt_wrench.publish(self._gt_w.fill(F[:2], stamp.sec, stamp.nanosec))
         if read.read(self.pub_gt_xe):
             self.pub_gt_xe.publish(runtime.vector3(stamp, "environment", (x[4], x[5])))
         if read.read(self.pub_gt_dxe):
@@ -301,16 +305,9 @@ class PlantNode(Node):
 
     def _publish_sensor(self, out: SensorOutput) -> None:
         """Joint state and wrench of sample ``out.k`` (stamped with its own model time)."""
-        j = out.joint
-        js, w = self._js, self._w  # reused: publish() serialises at once
-        runtime.set_stamp(js.header.stamp, out.k, self.scenario.control_rate)
-        w.header.stamp.sec, w.header.stamp.nanosec = js.header.stamp.sec, js.header.stamp.nanosec
-        js.position[0], js.position[1] = j[0], j[1]
-        js.velocity[0], js.velocity[1] = j[2], j[3]
-        js.effort[0], js.effort[1] = j[4], j[5]
-        w.wrench.force.x, w.wrench.force.y = out.wrench[0], out.wrench[1]
-        self.pub_js.publish(js)
-        self.pub_wrench.publish(w)
+        sec, nsec = runtime.stamp_parts(out.k, self.scenario.control_rate)
+        self.pub_js.publish(self._js.fill(out.joint[:6], sec, nsec))
+        self.pub_wrench.publish(self._w.fill(out.wrench[:2], sec, nsec))
 
     # -- end ------------------------------------------------------------------------------
     def _publish_done(self) -> None:

@@ -18,6 +18,7 @@ from typing import Any
 
 import rclpy
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import WrenchStamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import (
@@ -134,9 +135,26 @@ def set_stamp(stamp: Time, k: int, rate: float) -> None:
     stamp.sec, stamp.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
 
 
+def stamp_parts(k: int, rate: float) -> tuple[int, int]:
+    """:func:`stamp_of` as (sec, nanosec)."""
+    return divmod(round(k * 1.0e9 / rate), 1_000_000_000)
+
+
 def sample_index(stamp: Time, rate: float) -> int:
     """Inverse of :func:`stamp_of`."""
     return round((stamp.sec + stamp.nanosec * 1.0e-9) * rate)
+
+
+def index_of(sec: int, nanosec: int, rate: float) -> int:
+    """:func:`sample_index` of a stamp given as (sec, nanosec)."""
+    return round((sec + nanosec * 1.0e-9) * rate)
+
+
+def wrench_message() -> WrenchStamped:
+    """An empty WrenchStamped in the sensor's frame."""
+    msg = WrenchStamped()
+    msg.header.frame_id = SENSOR_FRAME
+    return msg
 
 
 def warm_up(scenario: Any) -> None:
@@ -297,9 +315,19 @@ def run_nodes(factories: Sequence[Callable[[], Node]], args: list[str] | None = 
             log.info(line)
         for line in warn:
             log.warning(line)
+        def running() -> bool:
+            return rclpy.ok() and all(getattr(n, "finished", None) is None for n in nodes)
+
         try:
-            while not stop and rclpy.ok() and all(
-                    getattr(n, "finished", None) is None for n in nodes):
+            # one event per spin_once; the full check (a lock, every node) at most every
+            # 5 ms: per event it cost as much as a callback (py-spy)
+            clock = time.monotonic
+            next_check = 0.0
+            while not stop:
+                if clock() >= next_check:
+                    if not running():
+                        break
+                    next_check = clock() + 0.005
                 executor.spin_once(timeout_sec=0.1)
             code = next((c for c in (getattr(n, "finished", None) for n in nodes) if c), 0)
         except (KeyboardInterrupt, ExternalShutdownException):

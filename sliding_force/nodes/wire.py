@@ -1,0 +1,172 @@
+"""The loop's hot messages as little-endian CDR, written and read in place (issue 11).
+
+A typed ``publish`` converts the Python message to C (about 8 µs of an 18 µs publish here)
+and a typed subscription converts back; the loop sends six such messages a period. Their
+shapes are fixed for a run (frame, joint names, array layout), only the stamp and a few
+doubles change, so :class:`CdrTemplate` keeps the serialized bytes of one message and
+rewrites those fields; rclpy publishes ``bytes`` as they are (``publish_raw``), and the
+subscriptions of the nodes take ``raw=True`` and read the doubles at their offsets when the
+message has the expected shape (:class:`JointStateReader`, :func:`wrench_force`,
+:func:`float64_array`), otherwise they decode it in full (another encoding, other names).
+test_wire.py checks every template and reader against ``serialize_message`` /
+``deserialize_message``.
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Sequence
+from typing import Any
+
+from rclpy.serialization import deserialize_message
+from sensor_msgs.msg import JointState
+
+from sliding_force.bag.cdr import serialize
+
+_LE = b"\x00\x01"  # CDR encapsulation: little-endian, XCDR1 (what Fast DDS sends)
+_STAMP = struct.Struct("<iI")
+_U32 = struct.Struct("<I")
+_D2 = struct.Struct("<2d")
+# sentinels: values no real message holds, found in the serialized bytes to get offsets
+_SEC, _NSEC = 0x5A17_C0DE, 0x3C0F_FEE5
+
+
+def _sentinel(i: int) -> float:
+    """A tiny normal double with a distinct bit pattern (about 1e-280)."""
+    return struct.unpack("<d", struct.pack("<Q", 0x0A5A_17C0_DEB0_0000 + i))[0]
+
+
+def _set(msg: Any, path: str, value: Any) -> None:
+    *head, last = path.split(".")
+    obj = msg
+    for part in head:
+        obj = getattr(obj, part)
+    if last.endswith("]"):
+        name, idx = last[:-1].split("[")
+        getattr(obj, name)[int(idx)] = value
+    else:
+        setattr(obj, last, value)
+
+
+class CdrTemplate:
+    """One message of fixed shape as bytes; ``fill`` rewrites its stamp (if it has a
+    header) and the doubles at ``paths`` (e.g. ``"wrench.force.x"``, ``"position[1]"``).
+    ``message`` gives the fixed part (frame, names, array sizes and layout)."""
+
+    def __init__(self, message: Any, paths: Sequence[str]) -> None:
+        stamped = hasattr(message, "header")
+        if stamped:
+            message.header.stamp.sec, message.header.stamp.nanosec = _SEC, _NSEC
+        for i, path in enumerate(paths):
+            _set(message, path, _sentinel(i))
+        data = serialize(message)
+        if data[:2] != _LE:
+            raise ValueError("CdrTemplate: the rmw does not serialize little-endian CDR")
+        self._buf = bytearray(data)
+        self._stamp = data.find(_STAMP.pack(_SEC, _NSEC)) if stamped else -1
+        offsets = [data.find(struct.pack("<d", _sentinel(i))) for i in range(len(paths))]
+        if -1 in offsets or (stamped and self._stamp < 0):
+            raise ValueError(f"CdrTemplate: fields {list(paths)} not found in the bytes")
+        self._pack = struct.Struct("<" + "d" * len(paths)).pack_into
+        self._offsets = offsets
+        # consecutive doubles (the usual case) are written by one pack_into
+        self._run = all(b - a == 8 for a, b in zip(offsets, offsets[1:], strict=False))
+
+    def fill(self, values: Sequence[float], sec: int = 0, nanosec: int = 0) -> bytes:
+        """The message's bytes with these doubles (and this stamp)."""
+        buf = self._buf
+        if self._stamp >= 0:
+            _STAMP.pack_into(buf, self._stamp, sec, nanosec)
+        if self._run:
+            self._pack(buf, self._offsets[0], *values)
+        else:
+            for off, v in zip(self._offsets, values, strict=True):
+                struct.pack_into("<d", buf, off, v)
+        return bytes(buf)
+
+
+def _string_end(data: bytes, pos: int) -> int:
+    return pos + 4 + _U32.unpack_from(data, pos)[0]
+
+
+def _align(pos: int, n: int) -> int:
+    """CDR alignment relative to the payload (after the 4-byte encapsulation header)."""
+    return 4 + ((pos - 4 + n - 1) & ~(n - 1))
+
+
+def header_stamp(data: bytes) -> tuple[int, int, int]:
+    """(sec, nanosec, offset after frame_id) of a little-endian stamped message."""
+    sec, nsec = _STAMP.unpack_from(data, 4)
+    return sec, nsec, _string_end(data, 12)
+
+
+def wrench_force(data: bytes) -> tuple[int, int, float, float] | None:
+    """(sec, nanosec, F_x, F_y) of a WrenchStamped in little-endian CDR; None otherwise."""
+    if data[:2] != _LE:
+        return None
+    sec, nsec, pos = header_stamp(data)
+    fx, fy = _D2.unpack_from(data, _align(pos, 8))
+    return sec, nsec, fx, fy
+
+
+def float64_array(data: bytes) -> tuple[float, ...] | None:
+    """The data of a Float64MultiArray in little-endian CDR; None otherwise."""
+    if data[:2] != _LE:
+        return None
+    (dims,) = _U32.unpack_from(data, 4)
+    pos = 8
+    for _ in range(dims):  # label, size, stride
+        pos = _align(_string_end(data, pos), 4) + 8
+    pos += 4  # data_offset
+    (n,) = _U32.unpack_from(data, pos)
+    return struct.unpack_from(f"<{n}d", data, _align(pos + 4, 8))
+
+
+class JointStateReader:
+    """Position and velocity of the joints ``names`` (in that order) from a raw JointState:
+    read at their offsets when the message names exactly these joints in this order (or
+    none), else decoded in full and looked up by name."""
+
+    def __init__(self, names: Sequence[str]) -> None:
+        self.names = list(names)
+        n = len(self.names)
+        enc = bytearray(_U32.pack(n))
+        for name in self.names:
+            b = name.encode() + b"\x00"
+            enc += _U32.pack(len(b)) + b
+            enc += b"\x00" * (-len(enc) % 4)
+        self._names = bytes(enc)  # the name sequence, from a 4-aligned position
+        self._none = _U32.pack(0)
+        self._n = n
+        self._vals = struct.Struct(f"<{n}d")
+
+    def read(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
+        """(sec, nanosec, positions, velocities); raises ValueError (or IndexError) when the
+        message lacks one of the joints."""
+        if data[:2] == _LE:
+            sec, nsec, pos = header_stamp(data)
+            pos = _align(pos, 4)
+            if data.startswith(self._names, pos):
+                pos += len(self._names)
+            elif data.startswith(self._none, pos):
+                pos += 4
+            else:
+                return self._by_name(data)
+            out = []
+            for _ in range(2):  # position, velocity
+                (m,) = _U32.unpack_from(data, pos)
+                if m < self._n:
+                    raise IndexError("joint_states: fewer values than joints")
+                start = _align(pos + 4, 8)
+                out.append(self._vals.unpack_from(data, start))
+                pos = start + 8 * m
+            return sec, nsec, out[0], out[1]
+        return self._by_name(data)
+
+    def _by_name(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
+        msg = deserialize_message(data, JointState)
+        idx = (range(self._n) if not msg.name or list(msg.name) == self.names
+               else [list(msg.name).index(n) for n in self.names])
+        s = msg.header.stamp
+        return (s.sec, s.nanosec, tuple(msg.position[i] for i in idx),
+                tuple(msg.velocity[i] for i in idx))

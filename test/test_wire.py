@@ -1,0 +1,81 @@
+"""The loop's messages as raw CDR (nodes/wire.py) against rclpy's own serialization: every
+template gives the message ``serialize_message`` gives (same length, same decoded message;
+padding bytes are left as they are), every reader the values of
+``deserialize_message``; a JointState of another shape is read by name."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from sliding_force.bag.cdr import serialize
+from sliding_force.nodes import runtime, wire
+
+NAMES = ["joint1", "joint2"]
+rng = random.Random(7)
+
+
+def same_cdr(raw: bytes, msg) -> bool:
+    """The bytes of ``msg`` as rclpy serializes it, but for alignment padding (whose bytes
+    rclpy leaves uninitialised): same length, same message decoded."""
+    ref = serialize(msg)
+    return len(raw) == len(ref) and deserialize_message(raw, type(msg)) == msg
+
+
+def _values(n: int) -> list[float]:
+    return [rng.uniform(-1e3, 1e3) for _ in range(n)]
+
+
+def test_joint_state_template_equals_rclpy_and_reads_back():
+    t = wire.CdrTemplate(JointState(name=NAMES, position=[0.0] * 2, velocity=[0.0] * 2,
+                                    effort=[0.0] * 2),
+                         [f"{f}[{i}]" for f in ("position", "velocity", "effort")
+                          for i in (0, 1)])
+    reader = wire.JointStateReader(NAMES)
+    for k in (0, 1, 999, 12_345_678):
+        v = _values(6)
+        sec, nsec = runtime.stamp_parts(k, 1000.0)
+        raw = t.fill(v, sec, nsec)
+        msg = JointState(name=NAMES, position=v[0:2], velocity=v[2:4], effort=v[4:6])
+        msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nsec
+        assert same_cdr(raw, msg)
+        assert reader.read(raw) == (sec, nsec, tuple(v[0:2]), tuple(v[2:4]))
+        assert runtime.index_of(sec, nsec, 1000.0) == k
+
+
+def test_wrench_and_arrays_equal_rclpy():
+    w = wire.CdrTemplate(runtime.wrench_message(), ["wrench.force.x", "wrench.force.y"])
+    f = _values(2)
+    raw = w.fill(f, 3, 4_000_000)
+    msg = runtime.wrench_message()
+    msg.header.stamp.sec, msg.header.stamp.nanosec = 3, 4_000_000
+    msg.wrench.force.x, msg.wrench.force.y = f
+    assert same_cdr(raw, msg)
+    assert wire.wrench_force(raw) == (3, 4_000_000, *f)
+    m = wire.CdrTemplate(runtime.matrix2((0.0,) * 4), [f"data[{i}]" for i in range(4)])
+    v = _values(4)
+    assert same_cdr(m.fill(v), runtime.matrix2(v))
+    assert wire.float64_array(m.fill(v)) == tuple(v)
+    e = wire.CdrTemplate(Float64MultiArray(data=[0.0, 0.0]), ["data[0]", "data[1]"])
+    assert same_cdr(e.fill(v[:2]), Float64MultiArray(data=v[:2]))
+    # rclpy's own (untrimmed) bytes read the same
+    assert wire.float64_array(serialize_message(Float64MultiArray(data=v))) == tuple(v)
+
+
+def test_a_joint_state_of_another_shape_is_read_by_name():
+    reader = wire.JointStateReader(NAMES)
+    msg = JointState(name=["gripper", "joint2", "joint1"], position=[9.0, 2.0, 1.0],
+                     velocity=[9.0, 20.0, 10.0])
+    msg.header.frame_id = "base_link"
+    assert reader.read(serialize_message(msg))[2:] == ((1.0, 2.0), (10.0, 20.0))
+    nameless = JointState(position=[1.0, 2.0, 3.0], velocity=[4.0, 5.0, 6.0])
+    assert reader.read(serialize(nameless))[2:] == ((1.0, 2.0), (4.0, 5.0))
+    with pytest.raises(ValueError):
+        reader.read(serialize(JointState(name=["a", "b"], position=[1.0, 2.0],
+                                         velocity=[1.0, 2.0])))
+    with pytest.raises(IndexError):
+        reader.read(serialize(JointState(name=NAMES, position=[1.0], velocity=[1.0])))
