@@ -9,7 +9,10 @@ Each run is ``sliding-force run --mode realtime --json`` as a whole process; ``-
 keeps one core busy with another process (a Python spin loop) for the whole batch. Prints one
 line per run (finished or diverged, worse-axis steady-state error, its excess over the
 headless run's ``sse_minus_headless`` in percentage points, periods on time) and the summary;
-the last lines are ``finished=<n>/<runs>`` and ``max_sse_pct=<number>``. This is where
+the last lines are ``finished=<n>/<runs>``, ``within=<n>/<runs>`` (error under ``--goal``,
+0.2 % unless given) and ``max_sse_pct=<number>``. ``late_ticks`` / ``caught_up`` count the
+plant's ticks that came a period or more late and the periods they integrated with the
+held effort (the world does not wait). This is where
 realtime accuracy is measured: it depends on the box's load, so no test asserts it.
 """
 
@@ -53,6 +56,7 @@ def one_run(scenario: str, duration: float, composed: bool, priority: int = 0) -
             "sse": None if None in sse else max(sse), "on_time": ros.get("deadline_met_pct"),
             "p99_us": (ros.get("latency_us") or {}).get("p99"),
             "max_latency_ms": ((ros.get("latency_us") or {}).get("max") or 0.0) / 1e3,
+            "late_ticks": ros.get("late_ticks"), "caught_up": ros.get("caught_up_periods"),
             "controller": {k: v for k, v in (ros.get("controller") or {}).items()
                            if k in ("skipped", "safe_events", "watchdog_stalls")}}
 
@@ -64,6 +68,8 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--composed", action="store_true", help="both nodes in one process")
     ap.add_argument("--busy-core", action="store_true", help="keep one core busy meanwhile")
+    ap.add_argument("--goal", type=float, default=0.2, help="steady-state error (%%) a run "
+                    "must stay under to count in within=")
     ap.add_argument("--thread-priority", type=int, default=0, help="run --thread-priority "
                     "(SCHED_FIFO for the nodes; 0: the normal scheduler)")
     args = ap.parse_args()
@@ -86,6 +92,7 @@ def main() -> None:
           f"busy_core={args.busy_core} thread_priority={args.thread_priority} "
           f"duration_s={args.duration:g} headless_sse_pct={ref:.4f}")
     print(f"finished={len(done)}/{len(results)}")
+    print(f"within={sum(v < args.goal for v in sse)}/{len(results)} (sse < {args.goal:g} %)")
     print(f"max_sse_pct={max(sse) if sse else float('nan'):.4f}")
 
 
