@@ -12,13 +12,14 @@ import pytest
 import rclpy
 from geometry_msgs.msg import WrenchStamped
 from rclpy.parameter import Parameter
+from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
 from ros_helpers import EXAMPLE1, next_domain, use_domain
 from sliding_force.core.law import Sample
 from sliding_force.core.scenario import build_controller, build_scenario, load_scenario
 from sliding_force.core.simulation import build_loop, simulate
-from sliding_force.nodes import runtime
+from sliding_force.nodes import runtime, wire
 from sliding_force.nodes.export import params_yaml
 
 # Lockstep runs the same float64 arithmetic as `simulate` on the same inputs (messages carry
@@ -75,19 +76,20 @@ def test_composed_lockstep_equals_the_two_processes(two_process_run, monkeypatch
     assert np.array_equal(two_process_run, b), "composed and two-process lockstep runs differ"
 
 
-def _js(k: int, q, dq) -> JointState:
+def _js(k: int, q, dq) -> bytes:
+    """Joint state k as its subscription hands it over (raw CDR, as serialized by rclpy)."""
     m = JointState()
     m.header.stamp = runtime.stamp_of(k, 1000.0)
     m.name = ["joint1", "joint2"]
     m.position, m.velocity = list(q), list(dq)
-    return m
+    return serialize_message(m)
 
 
-def _w(k: int, F) -> WrenchStamped:
+def _w(k: int, F) -> bytes:
     m = WrenchStamped()
     m.header.stamp = runtime.stamp_of(k, 1000.0)
     m.wrench.force.x, m.wrench.force.y = F
-    return m
+    return serialize_message(m)
 
 
 @pytest.fixture
@@ -114,7 +116,7 @@ def test_gain_change_keeps_state_and_applies_next_sample(controller_node):
     sc = load_scenario(EXAMPLE1)
     rows = simulate(sc, duration=0.6).data
     sent: list[tuple[float, float]] = []
-    node.pub_effort.publish = lambda msg: sent.append(tuple(msg.data))
+    node.pub_effort.publish = lambda raw: sent.append(wire.float64_array(raw))
     _, ref_ctrl = build_loop(sc)
     want = []
     new_lam = (2.5, 2.5)
@@ -189,9 +191,9 @@ def test_plant_rejects_bad_effort_commands(monkeypatch, tmp_path):
         from sliding_force.nodes.plant_node import PlantNode
 
         node = PlantNode()
-        node._on_effort(Float64MultiArray(data=[1.0, 2.0]))
+        node._on_effort(serialize_message(Float64MultiArray(data=[1.0, 2.0])))
         for bad in ([1.0], [1.0, 2.0, 3.0], [float("nan"), 0.0], [0.0, float("inf")]):
-            node._on_effort(Float64MultiArray(data=bad))
+            node._on_effort(serialize_message(Float64MultiArray(data=bad)))
         assert node.tau == (1.0, 2.0) and node.rejected == 4 and node.handshake.efforts == 1
         node.destroy_node()
     finally:
