@@ -136,6 +136,15 @@ def test_the_1khz_design_diverges_on_the_real_sensor() -> None:
     assert s["diverged"] and s["diverged_at_s"] < 0.5
 
 
+def test_the_1khz_design_has_no_margin_for_one_period_of_actuation_delay() -> None:
+    """Why example1.yaml cannot hold in realtime here (docs/benchmarks.md, "Realtime runs in
+    a row"): a late effort is a held one, i.e. a period of delay, and one period of delay on
+    every sample diverges; the real-sensor design declares it and meets its goal."""
+    s = summary(simulate(load_scenario(SCENARIOS / "example1.yaml",
+                                       {"simulation.actuation_delay_periods": 1})))
+    assert s["diverged"] and s["diverged_at_s"] < 0.5
+
+
 @pytest.mark.parametrize("name, before", [("paper_example1", 0.5), ("paper_example2", 0.3)])
 def test_published_scenarios_diverge_when_sampled_at_1khz(name: str, before: float) -> None:
     """docs/reproduction.md: with the published values the sampled law leaves physical bounds
