@@ -12,6 +12,7 @@ module cannot size, e.g. wstring) buffers of that class are left untrimmed.
 
 from __future__ import annotations
 
+import struct
 from collections.abc import Callable
 from typing import Any
 
@@ -20,7 +21,8 @@ from rosidl_parser import definition as idl
 
 from .msgdefs import UnknownMessageTypeError, message_class
 
-__all__ = ["cdr_size", "serialize"]
+__all__ = ["align", "cdr_size", "float64_array", "header_stamp", "serialize", "stamped_xy",
+           "string_end"]
 
 _PRIMITIVE_SIZES = {
     "boolean": 1,
@@ -164,3 +166,47 @@ def serialize(message: Any) -> bytes:
         if not _verified[cls]:
             return data
     return trimmed
+
+
+# -- reading little-endian CDR in place (the monitor's rows, the nodes' hot subscriptions) --
+LE = b"\x00\x01"  # encapsulation: little-endian XCDR1, what Fast DDS sends
+_U32, _STAMP, _D2 = struct.Struct("<I"), struct.Struct("<iI"), struct.Struct("<2d")
+
+
+def align(pos: int, n: int) -> int:
+    """``pos`` aligned to ``n`` bytes relative to the payload (after the 4-byte header)."""
+    return _ENCAPSULATION + ((pos - _ENCAPSULATION + n - 1) & ~(n - 1))
+
+
+def string_end(data: bytes, pos: int) -> int:
+    """The offset after the CDR string at ``pos``."""
+    return pos + 4 + _U32.unpack_from(data, pos)[0]
+
+
+def header_stamp(data: bytes) -> tuple[int, int, int]:
+    """(sec, nanosec, offset after frame_id) of a message that starts with a Header."""
+    sec, nsec = _STAMP.unpack_from(data, 4)
+    return sec, nsec, string_end(data, 12)
+
+
+def stamped_xy(data: bytes) -> tuple[int, int, float, float] | None:
+    """(sec, nanosec, x, y): the first two doubles after the Header (WrenchStamped's force,
+    Vector3Stamped's vector); None unless little-endian CDR."""
+    if data[:2] != LE:
+        return None
+    sec, nsec, pos = header_stamp(data)
+    x, y = _D2.unpack_from(data, align(pos, 8))
+    return sec, nsec, x, y
+
+
+def float64_array(data: bytes) -> tuple[float, ...] | None:
+    """The data of a Float64MultiArray; None unless little-endian CDR."""
+    if data[:2] != LE:
+        return None
+    (dims,) = _U32.unpack_from(data, 4)
+    pos = 8
+    for _ in range(dims):  # label, size, stride
+        pos = align(string_end(data, pos), 4) + 8
+    pos += 4  # data_offset
+    (n,) = _U32.unpack_from(data, pos)
+    return struct.unpack_from(f"<{n}d", data, align(pos + 4, 8))

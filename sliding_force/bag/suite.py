@@ -32,6 +32,7 @@ from sliding_force.core.urdf import arm_urdf
 from sliding_force.markers import marker_array
 from sliding_force.messages import matrix2, stamp_ns, vector3, wrench
 
+from . import cdr
 from .errors import BagTruncatedWarning
 from .reader import BagError, read_messages, repaired_note
 from .writer import BagWriter
@@ -192,16 +193,7 @@ def payload(key: str, msg: Any) -> tuple[float, ...]:
     return tuple(msg.data)
 
 
-_U32, _HEAD, _XY = struct.Struct("<I"), struct.Struct("<iII"), struct.Struct("<2d")
-
-
-def _align8(pos: int) -> int:
-    """CDR alignment of a double: relative to the payload (after the 4-byte header)."""
-    return 4 + ((pos - 4 + 7) & ~7)
-
-
-def _string_end(data: bytes, pos: int) -> int:
-    return pos + 4 + _U32.unpack_from(data, pos)[0]
+_U32 = struct.Struct("<I")
 
 
 def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] | None:
@@ -209,34 +201,26 @@ def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] |
     little-endian CDR (1–5 µs instead of 50–110 µs for ``deserialize_message``); None for
     another encoding.
     ``test_run_stream.py`` checks it against ``payload(deserialize_message(...))``."""
-    if data[:2] != b"\x00\x01":
+    if data[:2] != cdr.LE:
         return None
-    stamped = KEYS[key][0]
-    if stamped:
-        sec, nsec, _ = _HEAD.unpack_from(data, 4)
-        pos = _string_end(data, 12)  # frame_id
-        if key != "js":  # then force / vector x, y
-            return sec * 1_000_000_000 + nsec, _XY.unpack_from(data, _align8(pos))
-        pos = 4 + ((pos - 4 + 3) & ~3)  # align 4
-        (names,) = _U32.unpack_from(data, pos)
-        pos += 4
-        for _ in range(names):
-            pos = 4 + ((_string_end(data, pos) - 4 + 3) & ~3)  # name; align 4
-        values = []
-        for _ in range(2):  # position[:2], velocity[:2]
-            (n,) = _U32.unpack_from(data, pos)
-            start = _align8(pos + 4)
-            values += struct.unpack_from(f"<{min(n, 2)}d", data, start)
-            pos = start + 8 * n
-        return sec * 1_000_000_000 + nsec, tuple(values)
-    pos, (dims,) = 8, _U32.unpack_from(data, 4)  # MultiArrayLayout.dim[]
-    for _ in range(dims):
-        pos = _string_end(data, pos)  # label
-        pos = ((pos - 4 + 3) & ~3) + 4 + 8  # align 4; size, stride
-    pos += 4  # data_offset
-    (n,) = _U32.unpack_from(data, pos)
-    start = _align8(pos + 4)
-    return None, struct.unpack_from(f"<{n}d", data, start)
+    if not KEYS[key][0]:
+        return None, cdr.float64_array(data)
+    if key != "js":  # force / vector x, y
+        sec, nsec, x, y = cdr.stamped_xy(data)
+        return sec * 1_000_000_000 + nsec, (x, y)
+    sec, nsec, pos = cdr.header_stamp(data)
+    pos = cdr.align(pos, 4)
+    (names,) = _U32.unpack_from(data, pos)
+    pos += 4
+    for _ in range(names):
+        pos = cdr.align(cdr.string_end(data, pos), 4)
+    values = []
+    for _ in range(2):  # position[:2], velocity[:2]
+        (n,) = _U32.unpack_from(data, pos)
+        start = cdr.align(pos + 4, 8)
+        values += struct.unpack_from(f"<{min(n, 2)}d", data, start)
+        pos = start + 8 * n
+    return sec * 1_000_000_000 + nsec, tuple(values)
 
 
 # key -> (stamped, COLUMNS indices it fills)

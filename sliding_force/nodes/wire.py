@@ -7,7 +7,8 @@ doubles change, so :class:`CdrTemplate` keeps the serialized bytes of one messag
 rewrites those fields; rclpy publishes ``bytes`` as they are (``publish_raw``), and the
 subscriptions of the nodes take ``raw=True`` and read the doubles at their offsets when the
 message has the expected shape (:class:`JointStateReader`, :func:`wrench_force`,
-:func:`float64_array`), otherwise they decode it in full (another encoding, other names).
+:func:`float64_array`; the CDR reading itself is bag/cdr.py's, which `run`'s monitor uses
+too), otherwise they decode it in full (another encoding, other names).
 test_wire.py checks every template and reader against ``serialize_message`` /
 ``deserialize_message``.
 """
@@ -21,12 +22,12 @@ from typing import Any
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
+from sliding_force.bag import cdr
 from sliding_force.bag.cdr import serialize
 
-_LE = b"\x00\x01"  # CDR encapsulation: little-endian, XCDR1 (what Fast DDS sends)
+_LE = cdr.LE
 _STAMP = struct.Struct("<iI")
 _U32 = struct.Struct("<I")
-_D2 = struct.Struct("<2d")
 # sentinels: values no real message holds, found in the serialized bytes to get offsets
 _SEC, _NSEC = 0x5A17_C0DE, 0x3C0F_FEE5
 
@@ -85,41 +86,12 @@ class CdrTemplate:
         return bytes(buf)
 
 
-def _string_end(data: bytes, pos: int) -> int:
-    return pos + 4 + _U32.unpack_from(data, pos)[0]
-
-
-def _align(pos: int, n: int) -> int:
-    """CDR alignment relative to the payload (after the 4-byte encapsulation header)."""
-    return 4 + ((pos - 4 + n - 1) & ~(n - 1))
-
-
-def header_stamp(data: bytes) -> tuple[int, int, int]:
-    """(sec, nanosec, offset after frame_id) of a little-endian stamped message."""
-    sec, nsec = _STAMP.unpack_from(data, 4)
-    return sec, nsec, _string_end(data, 12)
-
-
 def wrench_force(data: bytes) -> tuple[int, int, float, float] | None:
     """(sec, nanosec, F_x, F_y) of a WrenchStamped in little-endian CDR; None otherwise."""
-    if data[:2] != _LE:
-        return None
-    sec, nsec, pos = header_stamp(data)
-    fx, fy = _D2.unpack_from(data, _align(pos, 8))
-    return sec, nsec, fx, fy
+    return cdr.stamped_xy(data)
 
 
-def float64_array(data: bytes) -> tuple[float, ...] | None:
-    """The data of a Float64MultiArray in little-endian CDR; None otherwise."""
-    if data[:2] != _LE:
-        return None
-    (dims,) = _U32.unpack_from(data, 4)
-    pos = 8
-    for _ in range(dims):  # label, size, stride
-        pos = _align(_string_end(data, pos), 4) + 8
-    pos += 4  # data_offset
-    (n,) = _U32.unpack_from(data, pos)
-    return struct.unpack_from(f"<{n}d", data, _align(pos + 4, 8))
+float64_array = cdr.float64_array  # the data of a Float64MultiArray (None: not LE CDR)
 
 
 class JointStateReader:
@@ -144,8 +116,8 @@ class JointStateReader:
         """(sec, nanosec, positions, velocities); raises ValueError (or IndexError) when the
         message lacks one of the joints."""
         if data[:2] == _LE:
-            sec, nsec, pos = header_stamp(data)
-            pos = _align(pos, 4)
+            sec, nsec, pos = cdr.header_stamp(data)
+            pos = cdr.align(pos, 4)
             if data.startswith(self._names, pos):
                 pos += len(self._names)
             elif data.startswith(self._none, pos):
@@ -157,7 +129,7 @@ class JointStateReader:
                 (m,) = _U32.unpack_from(data, pos)
                 if m < self._n:
                     raise IndexError("joint_states: fewer values than joints")
-                start = _align(pos + 4, 8)
+                start = cdr.align(pos + 4, 8)
                 out.append(self._vals.unpack_from(data, start))
                 pos = start + 8 * m
             return sec, nsec, out[0], out[1]
