@@ -145,6 +145,22 @@ def test_the_1khz_design_has_no_margin_for_one_period_of_actuation_delay() -> No
     assert s["diverged"] and s["diverged_at_s"] < 0.5
 
 
+def test_a_held_effort_after_settling_leaves_the_real_sensor_design_settled() -> None:
+    """20 ms without a sample (the controller idle, the effort held) after the force settled
+    leaves it within its 2 % band and the error within its goal: the realtime runs' late
+    excursions do not come from the hold itself (docs/benchmarks.md, "Realtime runs in a
+    row")."""
+    path = SCENARIOS / "example1_real_sensor.yaml"
+    base = summary(simulate(load_scenario(path, {"simulation.duration": 8.0})))
+    held = summary(simulate(load_scenario(path, {
+        "simulation.duration": 8.0, "fault.dropout_start": 6.5,
+        "fault.dropout_duration": 0.02})))
+    for a, b in zip(base["axes"], held["axes"], strict=True):
+        assert b["settling_time_s"] == pytest.approx(a["settling_time_s"], abs=1e-9)
+        assert b["settling_time_s"] < 1.5
+        assert b["steady_state_error_pct"] < 0.03  # the goal, 1 s after the hold
+
+
 @pytest.mark.parametrize("name, before", [("paper_example1", 0.5), ("paper_example2", 0.3)])
 def test_published_scenarios_diverge_when_sampled_at_1khz(name: str, before: float) -> None:
     """docs/reproduction.md: with the published values the sampled law leaves physical bounds
