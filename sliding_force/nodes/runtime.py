@@ -123,31 +123,25 @@ class Listeners:
         return id(publisher) in self._read
 
 
-def stamp_of(k: int, rate: float) -> Time:
-    """Model time of sample ``k`` at ``rate`` Hz as a ROS stamp (integer nanoseconds)."""
-    ns = round(k * 1.0e9 / rate)
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
-
-
-def set_stamp(stamp: Time, k: int, rate: float) -> None:
-    """Write :func:`stamp_of` into an existing stamp (no message allocated)."""
-    ns = round(k * 1.0e9 / rate)
-    stamp.sec, stamp.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
-
-
 def stamp_parts(k: int, rate: float) -> tuple[int, int]:
-    """:func:`stamp_of` as (sec, nanosec)."""
+    """Model time of sample ``k`` at ``rate`` Hz as (sec, nanosec) (integer nanoseconds)."""
     return divmod(round(k * 1.0e9 / rate), 1_000_000_000)
+
+
+def stamp_of(k: int, rate: float) -> Time:
+    """:func:`stamp_parts` as a ROS stamp."""
+    sec, nanosec = stamp_parts(k, rate)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def index_of(sec: int, nanosec: int, rate: float) -> int:
+    """Inverse of :func:`stamp_parts`."""
+    return round((sec + nanosec * 1.0e-9) * rate)
 
 
 def sample_index(stamp: Time, rate: float) -> int:
     """Inverse of :func:`stamp_of`."""
-    return round((stamp.sec + stamp.nanosec * 1.0e-9) * rate)
-
-
-def index_of(sec: int, nanosec: int, rate: float) -> int:
-    """:func:`sample_index` of a stamp given as (sec, nanosec)."""
-    return round((sec + nanosec * 1.0e-9) * rate)
+    return index_of(stamp.sec, stamp.nanosec, rate)
 
 
 def wrench_message() -> WrenchStamped:
