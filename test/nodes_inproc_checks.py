@@ -116,7 +116,7 @@ def test_gain_change_keeps_state_and_applies_next_sample(controller_node):
     sc = load_scenario(EXAMPLE1)
     rows = simulate(sc, duration=0.6).data
     sent: list[tuple[float, float]] = []
-    node.pub_effort.publish = lambda raw: sent.append(wire.float64_array(raw))
+    node.pub_effort.publish = lambda raw: sent.append(wire.float64_data(raw))
     _, ref_ctrl = build_loop(sc)
     want = []
     new_lam = (2.5, 2.5)

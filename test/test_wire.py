@@ -59,11 +59,11 @@ def test_wrench_and_arrays_equal_rclpy():
     m = wire.CdrTemplate(runtime.matrix2((0.0,) * 4), [f"data[{i}]" for i in range(4)])
     v = _values(4)
     assert same_cdr(m.fill(v), runtime.matrix2(v))
-    assert wire.float64_array(m.fill(v)) == tuple(v)
+    assert wire.float64_data(m.fill(v)) == tuple(v)
     e = wire.CdrTemplate(Float64MultiArray(data=[0.0, 0.0]), ["data[0]", "data[1]"])
     assert same_cdr(e.fill(v[:2]), Float64MultiArray(data=v[:2]))
     # rclpy's own (untrimmed) bytes read the same
-    assert wire.float64_array(serialize_message(Float64MultiArray(data=v))) == tuple(v)
+    assert wire.float64_data(serialize_message(Float64MultiArray(data=v))) == tuple(v)
 
 
 def test_a_joint_state_of_another_shape_is_read_by_name():

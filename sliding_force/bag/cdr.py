@@ -21,8 +21,8 @@ from rosidl_parser import definition as idl
 
 from .msgdefs import UnknownMessageTypeError, message_class
 
-__all__ = ["align", "cdr_size", "float64_array", "header_stamp", "serialize", "stamped_xy",
-           "string_end"]
+__all__ = ["align", "cdr_size", "doubles", "float64_array", "header_stamp", "serialize",
+           "stamped_xy", "string_end", "strings_end"]
 
 _PRIMITIVE_SIZES = {
     "boolean": 1,
@@ -170,7 +170,7 @@ def serialize(message: Any) -> bytes:
 
 # -- reading little-endian CDR in place (the monitor's rows, the nodes' hot subscriptions) --
 LE = b"\x00\x01"  # encapsulation: little-endian XCDR1, what Fast DDS sends
-_U32, _STAMP, _D2 = struct.Struct("<I"), struct.Struct("<iI"), struct.Struct("<2d")
+U32, STAMP, _D2 = struct.Struct("<I"), struct.Struct("<iI"), struct.Struct("<2d")
 
 
 def align(pos: int, n: int) -> int:
@@ -180,12 +180,29 @@ def align(pos: int, n: int) -> int:
 
 def string_end(data: bytes, pos: int) -> int:
     """The offset after the CDR string at ``pos``."""
-    return pos + 4 + _U32.unpack_from(data, pos)[0]
+    return pos + 4 + U32.unpack_from(data, pos)[0]
+
+
+def strings_end(data: bytes, pos: int) -> int:
+    """The offset after the sequence of strings at ``pos`` (4-aligned), aligned to 4."""
+    (n,) = U32.unpack_from(data, pos)
+    pos += 4
+    for _ in range(n):
+        pos = align(string_end(data, pos), 4)
+    return pos
+
+
+def doubles(data: bytes, pos: int, most: int) -> tuple[tuple[float, ...], int]:
+    """(the first ``most`` values or fewer, the offset after the sequence) of the sequence
+    of doubles at ``pos`` (4-aligned)."""
+    (n,) = U32.unpack_from(data, pos)
+    start = align(pos + 4, 8)
+    return struct.unpack_from(f"<{min(n, most)}d", data, start), start + 8 * n
 
 
 def header_stamp(data: bytes) -> tuple[int, int, int]:
     """(sec, nanosec, offset after frame_id) of a message that starts with a Header."""
-    sec, nsec = _STAMP.unpack_from(data, 4)
+    sec, nsec = STAMP.unpack_from(data, 4)
     return sec, nsec, string_end(data, 12)
 
 
@@ -203,10 +220,10 @@ def float64_array(data: bytes) -> tuple[float, ...] | None:
     """The data of a Float64MultiArray; None unless little-endian CDR."""
     if data[:2] != LE:
         return None
-    (dims,) = _U32.unpack_from(data, 4)
+    (dims,) = U32.unpack_from(data, 4)
     pos = 8
     for _ in range(dims):  # label, size, stride
         pos = align(string_end(data, pos), 4) + 8
     pos += 4  # data_offset
-    (n,) = _U32.unpack_from(data, pos)
-    return struct.unpack_from(f"<{n}d", data, align(pos + 4, 8))
+    (n,) = U32.unpack_from(data, pos)
+    return doubles(data, pos, n)[0]

@@ -9,7 +9,6 @@ as `simulate` from the bag alone.
 from __future__ import annotations
 
 import math
-import struct
 import time
 import warnings
 from collections import deque
@@ -193,9 +192,6 @@ def payload(key: str, msg: Any) -> tuple[float, ...]:
     return tuple(msg.data)
 
 
-_U32 = struct.Struct("<I")
-
-
 def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] | None:
     """(header stamp in ns or None, payload) of a suite message read straight from
     little-endian CDR (1–5 µs instead of 50–110 µs for ``deserialize_message``); None for
@@ -209,18 +205,9 @@ def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] |
         sec, nsec, x, y = cdr.stamped_xy(data)
         return sec * 1_000_000_000 + nsec, (x, y)
     sec, nsec, pos = cdr.header_stamp(data)
-    pos = cdr.align(pos, 4)
-    (names,) = _U32.unpack_from(data, pos)
-    pos += 4
-    for _ in range(names):
-        pos = cdr.align(cdr.string_end(data, pos), 4)
-    values = []
-    for _ in range(2):  # position[:2], velocity[:2]
-        (n,) = _U32.unpack_from(data, pos)
-        start = cdr.align(pos + 4, 8)
-        values += struct.unpack_from(f"<{min(n, 2)}d", data, start)
-        pos = start + 8 * n
-    return sec * 1_000_000_000 + nsec, tuple(values)
+    q, pos = cdr.doubles(data, cdr.strings_end(data, cdr.align(pos, 4)), 2)  # position[:2]
+    dq, _ = cdr.doubles(data, pos, 2)  # velocity[:2]
+    return sec * 1_000_000_000 + nsec, q + dq
 
 
 # key -> (stamped, COLUMNS indices it fills)

@@ -29,7 +29,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
 
@@ -163,12 +162,7 @@ class ControllerNode(Node):
             self._complete(k, q, dq, F)
 
     def _on_wrench(self, raw: bytes) -> None:
-        got = wire.wrench_force(raw)
-        if got is None:  # not little-endian CDR
-            msg = deserialize_message(raw, WrenchStamped)
-            got = (msg.header.stamp.sec, msg.header.stamp.nanosec, msg.wrench.force.x,
-                   msg.wrench.force.y)
-        sec, nsec, fx, fy = got
+        sec, nsec, fx, fy = wire.wrench_force(raw)
         why = input_problem((fx, fy), self.scenario.safety.max_force, "force")
         if why:
             self._drop(why)

@@ -24,7 +24,6 @@ from typing import Any
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
@@ -146,9 +145,7 @@ class PlantNode(Node):
 
     # -- callbacks ----------------------------------------------------------------------
     def _on_effort(self, raw: bytes) -> None:
-        data = wire.float64_array(raw)
-        if data is None:  # not little-endian CDR
-            data = deserialize_message(raw, Float64MultiArray).data
+        data = wire.float64_data(raw)
         valid = len(data) == 2 and all(math.isfinite(v) for v in data)
         self.handshake.reply(valid)
         if not valid:

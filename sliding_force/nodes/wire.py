@@ -7,7 +7,7 @@ doubles change, so :class:`CdrTemplate` keeps the serialized bytes of one messag
 rewrites those fields; rclpy publishes ``bytes`` as they are (``publish_raw``), and the
 subscriptions of the nodes take ``raw=True`` and read the doubles at their offsets when the
 message has the expected shape (:class:`JointStateReader`, :func:`wrench_force`,
-:func:`float64_array`; the CDR reading itself is bag/cdr.py's, which `run`'s monitor uses
+:func:`float64_data`; the CDR reading itself is bag/cdr.py's, which `run`'s monitor uses
 too), otherwise they decode it in full (another encoding, other names).
 test_wire.py checks every template and reader against ``serialize_message`` /
 ``deserialize_message``.
@@ -19,15 +19,14 @@ import struct
 from collections.abc import Sequence
 from typing import Any
 
+from geometry_msgs.msg import WrenchStamped
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
 
 from sliding_force.bag import cdr
 from sliding_force.bag.cdr import serialize
 
-_LE = cdr.LE
-_STAMP = struct.Struct("<iI")
-_U32 = struct.Struct("<I")
 # sentinels: values no real message holds, found in the serialized bytes to get offsets
 _SEC, _NSEC = 0x5A17_C0DE, 0x3C0F_FEE5
 
@@ -61,10 +60,10 @@ class CdrTemplate:
         for i, path in enumerate(paths):
             _set(message, path, _sentinel(i))
         data = serialize(message)
-        if data[:2] != _LE:
+        if data[:2] != cdr.LE:
             raise ValueError("CdrTemplate: the rmw does not serialize little-endian CDR")
         self._buf = bytearray(data)
-        self._stamp = data.find(_STAMP.pack(_SEC, _NSEC)) if stamped else -1
+        self._stamp = data.find(cdr.STAMP.pack(_SEC, _NSEC)) if stamped else -1
         offsets = [data.find(struct.pack("<d", _sentinel(i))) for i in range(len(paths))]
         if -1 in offsets or (stamped and self._stamp < 0):
             raise ValueError(f"CdrTemplate: fields {list(paths)} not found in the bytes")
@@ -77,7 +76,7 @@ class CdrTemplate:
         """The message's bytes with these doubles (and this stamp)."""
         buf = self._buf
         if self._stamp >= 0:
-            _STAMP.pack_into(buf, self._stamp, sec, nanosec)
+            cdr.STAMP.pack_into(buf, self._stamp, sec, nanosec)
         if self._run:
             self._pack(buf, self._offsets[0], *values)
         else:
@@ -86,12 +85,21 @@ class CdrTemplate:
         return bytes(buf)
 
 
-def wrench_force(data: bytes) -> tuple[int, int, float, float] | None:
-    """(sec, nanosec, F_x, F_y) of a WrenchStamped in little-endian CDR; None otherwise."""
-    return cdr.stamped_xy(data)
+def wrench_force(data: bytes) -> tuple[int, int, float, float]:
+    """(sec, nanosec, F_x, F_y) of a raw WrenchStamped (decoded in full unless
+    little-endian CDR)."""
+    got = cdr.stamped_xy(data)
+    if got is None:
+        msg = deserialize_message(data, WrenchStamped)
+        s, f = msg.header.stamp, msg.wrench.force
+        got = (s.sec, s.nanosec, f.x, f.y)
+    return got
 
 
-float64_array = cdr.float64_array  # the data of a Float64MultiArray (None: not LE CDR)
+def float64_data(data: bytes) -> tuple[float, ...]:
+    """The data of a raw Float64MultiArray (decoded in full unless little-endian CDR)."""
+    got = cdr.float64_array(data)
+    return tuple(deserialize_message(data, Float64MultiArray).data) if got is None else got
 
 
 class JointStateReader:
@@ -102,38 +110,33 @@ class JointStateReader:
     def __init__(self, names: Sequence[str]) -> None:
         self.names = list(names)
         n = len(self.names)
-        enc = bytearray(_U32.pack(n))
+        enc = bytearray(cdr.U32.pack(n))
         for name in self.names:
             b = name.encode() + b"\x00"
-            enc += _U32.pack(len(b)) + b
+            enc += cdr.U32.pack(len(b)) + b
             enc += b"\x00" * (-len(enc) % 4)
         self._names = bytes(enc)  # the name sequence, from a 4-aligned position
-        self._none = _U32.pack(0)
+        self._none = cdr.U32.pack(0)
         self._n = n
-        self._vals = struct.Struct(f"<{n}d")
 
     def read(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
         """(sec, nanosec, positions, velocities); raises ValueError (or IndexError) when the
         message lacks one of the joints."""
-        if data[:2] == _LE:
-            sec, nsec, pos = cdr.header_stamp(data)
-            pos = cdr.align(pos, 4)
-            if data.startswith(self._names, pos):
-                pos += len(self._names)
-            elif data.startswith(self._none, pos):
-                pos += 4
-            else:
-                return self._by_name(data)
-            out = []
-            for _ in range(2):  # position, velocity
-                (m,) = _U32.unpack_from(data, pos)
-                if m < self._n:
-                    raise IndexError("joint_states: fewer values than joints")
-                start = cdr.align(pos + 4, 8)
-                out.append(self._vals.unpack_from(data, start))
-                pos = start + 8 * m
-            return sec, nsec, out[0], out[1]
-        return self._by_name(data)
+        if data[:2] != cdr.LE:
+            return self._by_name(data)
+        sec, nsec, pos = cdr.header_stamp(data)
+        pos = cdr.align(pos, 4)
+        if data.startswith(self._names, pos):
+            pos += len(self._names)
+        elif data.startswith(self._none, pos):
+            pos += 4
+        else:
+            return self._by_name(data)
+        q, pos = cdr.doubles(data, pos, self._n)
+        dq, _ = cdr.doubles(data, pos, self._n)
+        if len(q) < self._n or len(dq) < self._n:
+            raise IndexError("joint_states: fewer values than joints")
+        return sec, nsec, q, dq
 
     def _by_name(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
         msg = deserialize_message(data, JointState)
