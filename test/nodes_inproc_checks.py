@@ -116,7 +116,9 @@ def test_gain_change_keeps_state_and_applies_next_sample(controller_node):
     sc = load_scenario(EXAMPLE1)
     rows = simulate(sc, duration=0.6).data
     sent: list[tuple[float, float]] = []
-    node.pub_effort.publish = lambda raw: sent.append(wire.float64_data(raw))
+    answered: list[tuple[int, int] | None] = []
+    node.pub_effort.publish = lambda raw: (sent.append(wire.effort(raw)[0]),
+                                           answered.append(wire.effort(raw)[1]))
     _, ref_ctrl = build_loop(sc)
     want = []
     new_lam = (2.5, 2.5)
@@ -134,6 +136,8 @@ def test_gain_change_keeps_state_and_applies_next_sample(controller_node):
         t = k * sc.period
         want.append(ref_ctrl.update(t, Sample(q, dq, F), sc.reference(t)).tau)
     assert sent == want
+    # each effort names the sample it answers (the plant's deadline matching)
+    assert answered == [runtime.stamp_parts(k, sc.control_rate) for k in range(len(rows))]
     # before the change the node reproduced the headless efforts exactly
     assert [s for s in sent[:500]] == [tuple(r[13:15]) for r in rows[:500]]
 

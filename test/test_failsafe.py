@@ -130,6 +130,23 @@ def test_handshake_counts_answers_and_stalls():
     assert hs.stalled() and hs.stalls == 1
 
 
+def test_handshake_takes_only_the_answer_that_names_the_sample():
+    """An effort naming another sample (the controller's safe effort, naming the last one it
+    saw, or a late duplicate) does not answer: it no longer shifts the matching by one."""
+    hs = Handshake(FakeClock(), stall_s=5.0)
+    hs.published(True, 41)
+    hs.reply(True, 40)  # safe effort sent while sample 41 was on its way
+    assert not hs.ready and hs.efforts == 1
+    hs.reply(True, 41)
+    assert hs.answered
+    hs.published(True, 42)
+    hs.reply(False, 42)  # rejected, but it names the sample: answered, held effort kept
+    assert hs.answered and hs.efforts == 2
+    hs.published(True, 43)
+    hs.reply(True)  # another controller's effort names nothing: counted as before
+    assert hs.answered
+
+
 def test_no_stall_before_the_loop_closed():
     clock = FakeClock()
     hs = Handshake(clock, stall_s=5.0)

@@ -141,6 +141,52 @@ def test_each_answer_knows_its_sample_even_after_a_miss():
     assert d.answer_k == 2
 
 
+def test_a_burst_of_late_answers_that_name_their_samples_keeps_their_labels():
+    """After a 6-period catch-up (samples 5..10 missed at once, 11 published) the seven late
+    answers arrive together. Named (this package's controller), those to 10 and 11 are on
+    time and keep their samples, the late ones act from the next tick on (label: the newest
+    missed sample), so under one period of actuation delay the period after the burst gets
+    the answer to 10. Unnamed (another controller), they are matched in arrival order, and
+    the answer to 5 takes sample 10's place (the documented limit)."""
+    def burst(named: bool) -> tuple[list[int], list[float | None], int]:
+        d = Deadlines(2)
+        for k in range(5):
+            d.published(k, k * 1e-3)
+            d.answered(k * 1e-3 + 2e-4, k if named else None)
+            d.tick(k)
+        for k in range(5, 11):  # one late tick integrates periods 5..10
+            d.published(k, 10e-3)
+            d.tick(k)
+        d.published(11, 10e-3)
+        labels, lats = [], []
+        for k in range(5, 12):
+            lats.append(d.answered(10.5e-3, k if named else None))
+            labels.append(d.answer_k)
+        return labels, lats, d.misses
+
+    labels, lats, misses = burst(named=True)
+    assert labels == [9, 9, 9, 9, 9, 10, 11]
+    assert lats[:5] == [None] * 5 and lats[5:] == [pytest.approx(0.5e-3)] * 2
+    assert misses == 5  # 5..9; sample 10 still had until tick 12
+    labels, lats, _ = burst(named=False)
+    assert labels == [10, 11, 11, 11, 11, 11, 11]
+
+
+def test_named_answers_are_matched_by_stamp_behind_a_sensor_delay():
+    """With one period of sensor delay step k carries the sample stamped k - 1; the answer
+    naming stamp k - 1 answers step k, and a safe effort naming an answered stamp acts from
+    the next tick on without taking a pending sample's place."""
+    d = Deadlines(2)
+    d.published(1, 1e-3, 0)
+    d.published(2, 2e-3, 1)
+    assert d.answered(2.3e-3, 1) == pytest.approx(0.3e-3) and d.answer_k == 2
+    assert d.tick(2) == 1 and d.answer_k == 2  # step 1 (stamp 0) never answered
+    assert d.answered(3.1e-3, 0) is None and d.answer_k == 2  # late: never goes back
+    d.published(3, 3e-3, 2)
+    assert d.answered(3.5e-3, 1) is None  # a safe effort naming stamp 1
+    assert d.answered(3.6e-3, 2) == pytest.approx(0.6e-3) and d.answer_k == 3
+
+
 def test_a_late_tick_integrates_every_period_that_ended_and_a_pause_none():
     """The world does not wait: the periods a stalled process missed are integrated at its
     next tick; a tick that a catch-up already covered integrates none."""

@@ -10,7 +10,7 @@ import random
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
 from sliding_force.bag.cdr import serialize
 from sliding_force.nodes import runtime, wire
@@ -59,11 +59,34 @@ def test_wrench_and_arrays_equal_rclpy():
     m = wire.CdrTemplate(runtime.matrix2((0.0,) * 4), [f"data[{i}]" for i in range(4)])
     v = _values(4)
     assert same_cdr(m.fill(v), runtime.matrix2(v))
-    assert wire.float64_data(m.fill(v)) == tuple(v)
-    e = wire.CdrTemplate(Float64MultiArray(data=[0.0, 0.0]), ["data[0]", "data[1]"])
-    assert same_cdr(e.fill(v[:2]), Float64MultiArray(data=v[:2]))
+    assert wire.effort(m.fill(v)) == (tuple(v), None)  # its labels name no sample
     # rclpy's own (untrimmed) bytes read the same
-    assert wire.float64_data(serialize_message(Float64MultiArray(data=v))) == tuple(v)
+    assert wire.effort(serialize_message(Float64MultiArray(data=v))) == (tuple(v), None)
+
+
+def test_the_effort_names_the_sample_it_answers():
+    """The controller's effort: forward_command_controller's data, and the stamp of the
+    sample it answers in its one layout dimension's label, fixed width."""
+    e = wire.EffortTemplate(2)
+    tau = _values(2)
+    for stamp in ((0, 0), (12, 345_000_000), (2_147_483_647, 999_999_999)):
+        raw = e.fill(tau, *stamp)
+        want = Float64MultiArray(data=tau, layout=MultiArrayLayout(dim=[MultiArrayDimension(
+            label=f"joints; answers {stamp[0]:010d}.{stamp[1]:09d}", size=2, stride=2)]))
+        assert same_cdr(raw, want)
+        assert wire.effort(raw) == (tuple(tau), stamp)
+        assert wire.effort(serialize_message(want)) == (tuple(tau), stamp)
+    none = e.fill(tau, None)
+    assert wire.effort(none) == (tuple(tau), None)
+    assert deserialize_message(none, Float64MultiArray).layout.dim[0].label.startswith(
+        "joints; answers none")
+    # another controller's labels are not read as a stamp
+    other = Float64MultiArray(data=tau, layout=MultiArrayLayout(dim=[MultiArrayDimension(
+        label="joints; answers 00000000xx.000000000", size=2, stride=2)]))
+    assert wire.effort(serialize_message(other)) == (tuple(tau), None)
+    with pytest.raises(ValueError):
+        wire.CdrTemplate(Float64MultiArray(data=[0.0]), ["data[0]"], text="x").fill(
+            [1.0], text=b"xy")
 
 
 def test_a_joint_state_of_another_shape_is_read_by_name():

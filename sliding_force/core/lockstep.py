@@ -1,7 +1,9 @@
 """Which effort answers which sample in lockstep: the plant's handshake, without ROS.
 
 The plant publishes sample k and records the reply count at that moment; the sample is
-answered once a reply (valid or rejected) arrived after it, and the plant integrates the
+answered once a reply (valid or rejected) arrived after it that names it or names no sample
+(this package's controller names the stamp it answers; an effort naming another one, e.g. a
+safe effort sent while no sample came, does not answer), and the plant integrates the
 next period (at once when the sample reached no sensor topic: nothing will answer it). A
 sample not answered within ``stall_s`` of an injected clock (s, monotonic), once the loop has
 closed, is given up. (Realtime deadlines are ``nodes.stats.Deadlines``.)
@@ -25,19 +27,24 @@ class Handshake:
         self.expect_answer = False  # the last sample reached the sensor topics
         self.stalls = 0  # samples given up after stall_s
         self._replies_at = 0  # replies when the current sample was published
+        self._stamp: int | None = None  # the current sample's stamp (model sample index)
         self.t_sample = 0.0  # clock() when the current sample was published
 
-    def published(self, expects_answer: bool) -> None:
-        """A sample went out; ``expects_answer``: it reached the sensor topics."""
+    def published(self, expects_answer: bool, stamp: int | None = None) -> None:
+        """A sample went out; ``expects_answer``: it reached the sensor topics, stamped as
+        model sample ``stamp``."""
         self.expect_answer = expects_answer
         if expects_answer:
             self._replies_at = self.replies
+            self._stamp = stamp
             self.t_sample = self.clock()
 
-    def reply(self, valid: bool) -> None:
-        """An effort message arrived (a rejected one answers its sample too)."""
-        self.replies += 1
+    def reply(self, valid: bool, stamp: int | None = None) -> None:
+        """An effort message arrived, answering the sample stamped ``stamp`` (None: not
+        said); a rejected one answers its sample too, one naming another sample does not."""
         self.efforts += valid
+        if stamp is None or self._stamp is None or stamp == self._stamp:
+            self.replies += 1
 
     @property
     def answered(self) -> bool:

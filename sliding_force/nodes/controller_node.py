@@ -86,8 +86,7 @@ class ControllerNode(Node):
         self.compute = Histogram()  # bounded: constant memory over any run length
         self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
                                                 runtime.command_qos(self.mode))
-        self._effort_msg = wire.CdrTemplate(Float64MultiArray(data=[0.0, 0.0]),
-                                            ["data[0]", "data[1]"])  # bytes, reused
+        self._effort_msg = wire.EffortTemplate(2)  # bytes, reused; names its sample
         self._matrix = wire.CdrTemplate(runtime.matrix2((0.0,) * 4),
                                         [f"data[{i}]" for i in range(4)])
         st, q = "~/state/", runtime.sensor_qos(self.mode)
@@ -256,8 +255,12 @@ class ControllerNode(Node):
 
     # -- fail-safe ------------------------------------------------------------------------
     def _send(self, tau: tuple[float, float]) -> None:
+        """Publish ``tau`` (N·m), naming the newest sample run (the one it answers, or for
+        the safe and idle efforts the last one seen)."""
         self.failsafe.sent(tau)
-        self.pub_effort.publish(self._effort_msg.fill(tau))
+        k = self._last_k
+        stamp = runtime.stamp_parts(k, self.scenario.control_rate) if k >= 0 else (None, 0)
+        self.pub_effort.publish(self._effort_msg.fill(tau, *stamp))
 
     def _drop(self, why: str) -> None:
         self.dropped += 1

@@ -145,9 +145,11 @@ class PlantNode(Node):
 
     # -- callbacks ----------------------------------------------------------------------
     def _on_effort(self, raw: bytes) -> None:
-        data = wire.float64_data(raw)
+        data, answers = wire.effort(raw)
+        stamp = (None if answers is None
+                 else runtime.index_of(*answers, self.scenario.control_rate))
         valid = len(data) == 2 and all(math.isfinite(v) for v in data)
-        self.handshake.reply(valid)
+        self.handshake.reply(valid, stamp)
         if not valid:
             self.rejected += 1
             now = time.monotonic()
@@ -160,7 +162,7 @@ class PlantNode(Node):
                 self._step()
             return
         now = time.perf_counter()
-        lat = self.deadlines.answered(now)
+        lat = self.deadlines.answered(now, stamp)
         if lat is not None:
             self.latency.add(lat)
         if self._t_effort is not None:
@@ -277,9 +279,9 @@ class PlantNode(Node):
         out, events = self.faults.apply(self.k, (x[0], x[1], x[2], x[3], *self.applied), Fm)
         for line in events:
             self.get_logger().warning(line)
-        self.handshake.published(out is not None)
+        self.handshake.published(out is not None, None if out is None else out.k)
         if out is not None:
-            self.deadlines.published(self.k, self.handshake.t_sample)
+            self.deadlines.published(self.k, self.handshake.t_sample, out.k)
             self._publish_sensor(out)
             self._last_out = out.k
         if self.k >= self.n_samples:  # the last sample: its answer is not integrated

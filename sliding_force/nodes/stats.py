@@ -97,10 +97,14 @@ class Deadlines:
     """Realtime deadline accounting of the plant: sample k is on time if an effort answering
     it arrives before tick k + ``periods`` (tick j integrates [t_{j-1}, t_j]).
 
-    An effort does not say which sample it answers; the controller answers in order, at most
-    once each, so an arriving effort answers the oldest pending sample. A sample still pending
-    at its deadline is a miss and leaves the queue (a lost answer does not shift later ones).
-    With ``periods`` = 1 this is "an effort arrived within the period of the sample".
+    Samples are the plant's steps k; each went out with a stamp (its model time, older than
+    k by the sensor's delay). This package's controller names the stamp each effort answers
+    (nodes/wire.py); an effort that does not (another controller) is taken, in arrival
+    order, as the answer to the oldest pending sample (a controller answers in order, at
+    most once each). A sample still pending at its deadline is a miss and leaves the queue.
+    Unnamed answers are then mislabelled after a burst of late ones: the stalest takes a
+    newer sample's place (a late answer and a lost sample look alike to a count). With
+    ``periods`` = 1 on time is "an effort arrived within the period of the sample".
     """
 
     __slots__ = ("periods", "misses", "_pending", "answer_k", "_last_missed")
@@ -110,22 +114,32 @@ class Deadlines:
             raise ValueError(f"deadline periods must be >= 1, got {periods}")
         self.periods = periods
         self.misses = 0
-        self._pending: deque[tuple[int, float]] = deque(maxlen=periods + 1)
-        self.answer_k = -1  # the sample the last answer belongs to (declared actuation delay)
+        self._pending: deque[tuple[int, int, float]] = deque(maxlen=periods + 1)
+        self.answer_k = -1  # the newest sample answered so far (declared actuation delay)
         self._last_missed = -1
 
-    def published(self, k: int, t: float) -> None:
-        """Sample ``k`` went out at wall time ``t`` (s) and expects an answer."""
-        self._pending.append((k, t))
+    def published(self, k: int, t: float, stamp: int | None = None) -> None:
+        """Sample ``k`` went out at wall time ``t`` (s), stamped with model sample ``stamp``
+        (default ``k``), and expects an answer."""
+        self._pending.append((k, k if stamp is None else stamp, t))
 
-    def answered(self, t: float) -> float | None:
-        """An effort arrived at ``t`` (s): the latency of the sample it answers (s), or None
-        if no sample was pending (a late answer of a sample already missed)."""
-        if not self._pending:
+    def answered(self, t: float, stamp: int | None = None) -> float | None:
+        """An effort answering the sample stamped ``stamp`` (None: not said) arrived at
+        ``t`` (s): the latency of that sample (s), or None if it was not pending (a late
+        answer of a sample already missed, or a safe effort naming one long answered).
+        ``answer_k`` becomes the sample it answers (for a late one: at least the newest
+        missed sample, so that it acts from the next tick on), never decreasing."""
+        pending = self._pending
+        if stamp is None:
+            i = 0 if pending else -1
+        else:
+            i = next((n for n, p in enumerate(pending) if p[1] == stamp), -1)
+        if i < 0:
             self.answer_k = max(self.answer_k, self._last_missed)
             return None
-        k, t0 = self._pending.popleft()
-        self.answer_k = k
+        k, _, t0 = pending[i]
+        del pending[i]
+        self.answer_k = max(self.answer_k, k)
         return t - t0
 
     def tick(self, k: int) -> int:

@@ -7,7 +7,7 @@ the stamp and a few doubles change, so :class:`CdrTemplate` keeps the serialized
 one message and rewrites those fields; rclpy publishes ``bytes`` as they are
 (``publish_raw``), and the subscriptions of the nodes take ``raw=True`` and read the doubles
 at their offsets when the message has the expected shape (:class:`JointStateReader`,
-:func:`wrench_force`, :func:`float64_data`; the CDR reading itself is bag/cdr.py's, which
+:func:`wrench_force`, :func:`effort`; the CDR reading itself is bag/cdr.py's, which
 `run`'s monitor uses too), otherwise they decode it in full (another encoding, other names).
 test_wire.py checks every template and reader against ``serialize_message`` /
 ``deserialize_message``.
@@ -22,7 +22,7 @@ from typing import Any
 from geometry_msgs.msg import WrenchStamped
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
 from sliding_force.bag import cdr
 from sliding_force.bag.cdr import serialize
@@ -51,9 +51,11 @@ def _set(msg: Any, path: str, value: Any) -> None:
 class CdrTemplate:
     """One message of fixed shape as bytes; ``fill`` rewrites its stamp (if it has a
     header) and the doubles at ``paths`` (e.g. ``"wrench.force.x"``, ``"position[1]"``).
-    ``message`` gives the fixed part (frame, names, array sizes and layout)."""
+    ``message`` gives the fixed part (frame, names, array sizes and layout); ``text``, if
+    given, is a substring of one of its strings that ``fill`` may overwrite with text of
+    the same length."""
 
-    def __init__(self, message: Any, paths: Sequence[str]) -> None:
+    def __init__(self, message: Any, paths: Sequence[str], text: str = "") -> None:
         stamped = hasattr(message, "header")
         if stamped:
             message.header.stamp.sec, message.header.stamp.nanosec = _SEC, _NSEC
@@ -67,16 +69,25 @@ class CdrTemplate:
         offsets = [data.find(struct.pack("<d", _sentinel(i))) for i in range(len(paths))]
         if -1 in offsets or (stamped and self._stamp < 0):
             raise ValueError(f"CdrTemplate: fields {list(paths)} not found in the bytes")
+        self._text = data.find(text.encode()) if text else -1
+        self._text_len = len(text.encode())
+        if text and self._text < 0:
+            raise ValueError(f"CdrTemplate: text {text!r} not found in the bytes")
         self._pack = struct.Struct("<" + "d" * len(paths)).pack_into
         self._offsets = offsets
         # consecutive doubles (the usual case) are written by one pack_into
         self._run = all(b - a == 8 for a, b in zip(offsets, offsets[1:], strict=False))
 
-    def fill(self, values: Sequence[float], sec: int = 0, nanosec: int = 0) -> bytes:
-        """The message's bytes with these doubles (and this stamp)."""
+    def fill(self, values: Sequence[float], sec: int = 0, nanosec: int = 0,
+             text: bytes = b"") -> bytes:
+        """The message's bytes with these doubles (and this stamp, and this text)."""
         buf = self._buf
         if self._stamp >= 0:
             cdr.STAMP.pack_into(buf, self._stamp, sec, nanosec)
+        if text:
+            if len(text) != self._text_len:
+                raise ValueError(f"CdrTemplate: text {text!r} is not {self._text_len} bytes")
+            buf[self._text:self._text + self._text_len] = text
         if self._run:
             self._pack(buf, self._offsets[0], *values)
         else:
@@ -96,10 +107,62 @@ def wrench_force(data: bytes) -> tuple[int, int, float, float]:
     return got
 
 
-def float64_data(data: bytes) -> tuple[float, ...]:
-    """The data of a raw Float64MultiArray (decoded in full unless little-endian CDR)."""
-    got = cdr.float64_array(data)
-    return tuple(deserialize_message(data, Float64MultiArray).data) if got is None else got
+# The effort names the sample it answers: forward_command_controller reads only ``data``,
+# so the one layout dimension (the joints) carries in its label the header stamp of the
+# joint_states / wrench sample the effort was computed from (fixed width, so the bytes of
+# the effort keep their offsets). An effort without it (any other controller) is matched by
+# arrival order (nodes.stats.Deadlines).
+ANSWERS = "joints; answers "
+_STAMP_TEXT = "{:010d}.{:09d}"
+_NO_SAMPLE = "none".ljust(20)  # the safe effort before any sample ran
+
+
+def answer_label(sec: int | None, nanosec: int = 0) -> bytes:
+    """The stamp part of the effort's label: the sample (sec, nanosec) it answers, or none."""
+    return (_NO_SAMPLE if sec is None else _STAMP_TEXT.format(sec, nanosec)).encode()
+
+
+class EffortTemplate:
+    """The controller's effort (Float64MultiArray, one value per joint, N·m) as bytes,
+    naming the sample it answers (:data:`ANSWERS`)."""
+
+    def __init__(self, n: int) -> None:
+        dim = MultiArrayDimension(label=ANSWERS + _NO_SAMPLE, size=n, stride=n)
+        self._t = CdrTemplate(Float64MultiArray(layout=MultiArrayLayout(dim=[dim]),
+                                                data=[0.0] * n),
+                              [f"data[{i}]" for i in range(n)], text=_NO_SAMPLE)
+
+    def fill(self, tau: Sequence[float], sec: int | None, nanosec: int = 0) -> bytes:
+        """The bytes of effort ``tau`` answering the sample stamped (sec, nanosec) (None:
+        no sample)."""
+        return self._t.fill(tau, text=answer_label(sec, nanosec))
+
+
+def _answered(label: str | bytes) -> tuple[int, int] | None:
+    if isinstance(label, str):
+        label = label.encode()
+    head = len(ANSWERS)
+    if len(label) != head + 20 or not label.startswith(ANSWERS.encode()):
+        return None
+    try:
+        return int(label[head:head + 10]), int(label[head + 11:])
+    except ValueError:  # "none", or not ours
+        return None
+
+
+def effort(data: bytes) -> tuple[tuple[float, ...], tuple[int, int] | None]:
+    """The values of a raw effort and the stamp (sec, nanosec) of the sample it answers, if
+    its first layout dimension names one (:data:`ANSWERS`)."""
+    if data[:2] != cdr.LE:
+        msg = deserialize_message(data, Float64MultiArray)
+        dims = msg.layout.dim
+        return tuple(msg.data), _answered(dims[0].label) if dims else None
+    (dims,) = cdr.U32.unpack_from(data, 4)
+    stamp = None
+    if dims:
+        (n,) = cdr.U32.unpack_from(data, 8)
+        stamp = _answered(data[12:12 + n - 1])  # the label without its NUL
+    return cdr.float64_array(data), stamp
 
 
 class JointStateReader:
