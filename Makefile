@@ -25,12 +25,12 @@ demo: setup
 # The default suite (minutes): every test but those marked `slow`; its soak is 60 s.
 test: setup
 	$(BIN)/ruff check .
-	$(ROS_ENV) $(BIN)/python -m pytest -q -m "not slow" test
+	$(ROS_ENV) $(BIN)/python -m pytest -q -rR -m "not slow" test
 
 # Everything, the slow real-process DDS tests included (the soak still 60 s).
 test-all: setup
 	$(BIN)/ruff check .
-	$(ROS_ENV) $(BIN)/python -m pytest -q test
+	$(ROS_ENV) $(BIN)/python -m pytest -q -rR test
 
 # Only the tests marked `slow`.
 slow: setup

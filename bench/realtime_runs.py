@@ -56,6 +56,8 @@ def one_run(scenario: str, duration: float, composed: bool, priority: int = 0) -
             "sse": None if None in sse else max(sse), "on_time": ros.get("deadline_met_pct"),
             "p99_us": (ros.get("latency_us") or {}).get("p99"),
             "max_latency_ms": ((ros.get("latency_us") or {}).get("max") or 0.0) / 1e3,
+            "claims_missed": [k for k, ok in (out.get("claims_met") or {}).items()
+                              if ok is False],
             "late_ticks": ros.get("late_ticks"), "caught_up": ros.get("caught_up_periods"),
             "controller": {k: v for k, v in (ros.get("controller") or {}).items()
                            if k in ("skipped", "safe_events", "watchdog_stalls")}}

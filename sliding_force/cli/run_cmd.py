@@ -196,7 +196,7 @@ def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
                     div[1] if div else "", float(ps.get("wall_time_s") or 0.0))
     keys = ("mode", "executor", "deadline_misses", "deadline_periods", "deadline_met_pct",
             "latency_us", "effort_period_jitter_us", "realtime_factor", "late_ticks",
-            "caught_up_periods", "rejected_commands", "gc_pause_us")
+            "caught_up_periods", "rejected_commands", "unnamed_efforts", "gc_pause_us")
     cs = nodes[CONTROLLER].summaries.get(CONTROLLER) or {}
     layout = "composed" if nodes[CONTROLLER] is plant else "processes"
     res.extra["ros"] = {k: ps.get(k) for k in keys} | {

@@ -76,6 +76,7 @@ class PlantNode(Node):
                                    or self.scenario.actuation_delay + 1)
         self.wall = WallPeriods(self.scenario.period, time.monotonic)  # realtime ticks
         self.rejected = 0
+        self.unnamed = 0  # efforts naming no sample: matched by arrival order
         self._last_warn = -math.inf
         self._t_effort: float | None = None
         self.latency = Histogram()  # s, sample publish -> the effort answering it
@@ -148,6 +149,7 @@ class PlantNode(Node):
         data, answers = wire.effort(raw)
         stamp = (None if answers is None
                  else runtime.index_of(*answers, self.scenario.control_rate))
+        self.unnamed += stamp is None
         valid = len(data) == 2 and all(math.isfinite(v) for v in data)
         self.handshake.reply(valid, stamp)
         if not valid:
@@ -330,7 +332,8 @@ class PlantNode(Node):
                                  if self.mode == "realtime" and self.k else None),
             "late_ticks": self.wall.late_ticks if self.mode == "realtime" else None,
             "caught_up_periods": self.wall.caught_up if self.mode == "realtime" else None,
-            "rejected_commands": self.rejected, "cpu_s": time.process_time(),
+            "rejected_commands": self.rejected, "unnamed_efforts": self.unnamed,
+            "cpu_s": time.process_time(),
             "latency_us": percentiles(self.latency, 1e6),
             "effort_period_jitter_us": percentiles(self.jitter, 1e6),
             "faults": dict(self.faults.counts), "lockstep_stalls": self.handshake.stalls,
