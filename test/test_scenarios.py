@@ -112,6 +112,20 @@ def test_real_sensor_designs_meet_their_goals(name: str, delay: dict, seed: int)
         assert s["stiffness_error_max_pct"] < 1.0
 
 
+def test_the_dds_timing_is_the_real_sensor_design_with_two_periods_of_actuation_delay() -> None:
+    """example1_real_sensor_dds.yaml (two processes over DDS) differs from
+    example1_real_sensor.yaml only in the declared timing, and meets the same goals."""
+    base = load_scenario(SCENARIOS / "example1_real_sensor.yaml")
+    dds = load_scenario(SCENARIOS / "example1_real_sensor_dds.yaml")
+    differ = {k for k in set(base.values) | set(dds.values)
+              if base.values.get(k) != dds.values.get(k)}
+    assert differ == {"simulation.actuation_delay_periods", "observer.delay_periods"}
+    assert (dds.actuation_delay, dds.values["observer.delay_periods"]) == (2, 3)
+    s = summary(simulate(dds))
+    checks = check_claims(s, dds.claims)
+    assert not s["diverged"] and checks and all(checks.values()), (checks, s["axes"])
+
+
 def test_damping_estimate_meets_the_map_goal_in_the_soft_damped_corner() -> None:
     """k_e = 100 N/m, C_e = 100 N·s/m (docs/robustness.md): without the least-squares Ĉ_e
     the error is still 0.8 % at 10 s, with it under 0.2 % and ĉ within 5 % of C_e."""
