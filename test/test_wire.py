@@ -1,11 +1,13 @@
 """The loop's messages as raw CDR (nodes/wire.py) against rclpy's own serialization: every
 template gives the message ``serialize_message`` gives (same length, same decoded message;
 padding bytes are left as they are), every reader the values of
-``deserialize_message``; a JointState of another shape is read by name."""
+``deserialize_message``; a JointState of another shape is read by name, and big-endian
+messages (made by hand) through the full decode."""
 
 from __future__ import annotations
 
 import random
+import struct
 
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
@@ -102,3 +104,52 @@ def test_a_joint_state_of_another_shape_is_read_by_name():
                                          velocity=[1.0, 2.0])))
     with pytest.raises(IndexError):
         reader.read(serialize(JointState(name=NAMES, position=[1.0], velocity=[1.0])))
+
+
+class _BigEndian:
+    """Hand-made big-endian CDR (Fast DDS here always sends little-endian), to reach the
+    readers' full-decode fallback."""
+
+    def __init__(self) -> None:
+        self.b = bytearray()
+
+    def _align(self, n: int) -> None:
+        self.b += b"\x00" * (-len(self.b) % n)
+
+    def u32(self, v: int) -> _BigEndian:
+        self._align(4)
+        self.b += struct.pack(">I", v)
+        return self
+
+    def text(self, t: str) -> _BigEndian:
+        raw = t.encode() + b"\x00"
+        self.u32(len(raw))
+        self.b += raw
+        return self
+
+    def doubles(self, vs: list[float], counted: bool = True) -> _BigEndian:
+        if counted:
+            self.u32(len(vs))
+        self._align(8)
+        self.b += struct.pack(f">{len(vs)}d", *vs)
+        return self
+
+    def header(self, sec: int, nsec: int, frame: str) -> _BigEndian:
+        return self.u32(sec).u32(nsec).text(frame)
+
+    def bytes(self) -> bytes:
+        return b"\x00\x00\x00\x00" + bytes(self.b)  # CDR_BE encapsulation
+
+
+def test_big_endian_messages_are_decoded_in_full():
+    label = "joints; answers 0000000012.345000000"
+    eff = _BigEndian().u32(1).text(label).u32(2).u32(2).u32(0).doubles([1.5, -2.5]).bytes()
+    assert wire.effort(eff) == ((1.5, -2.5), (12, 345_000_000))
+    w = _BigEndian().header(3, 4, "ft_sensor").doubles([7.0, -8.0, 0.0, 0.0, 0.0, 0.0],
+                                                        counted=False).bytes()
+    assert wire.wrench_force(w) == (3, 4, 7.0, -8.0)
+    b = _BigEndian().header(5, 6, "").u32(3)
+    for name in ("gripper", "joint2", "joint1"):
+        b.text(name)
+    js = b.doubles([9.0, 2.0, 1.0]).doubles([9.0, 20.0, 10.0]).doubles([]).bytes()
+    assert wire.JointStateReader(NAMES).read(js) == (5, 6, (1.0, 2.0), (10.0, 20.0))
