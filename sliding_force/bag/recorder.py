@@ -3,8 +3,9 @@
 Subscriptions are raw (CDR bytes straight into the bag, no deserialisation) with a deep
 history, and adapt to the publishers as `ros2 bag record` does: reliable if every publisher
 is (a lockstep suite is kept whole), else best effort (the sensor-data profile of a realtime
-suite); transient-local if every publisher is (their history is recorded too). Topics given
-relative are resolved as a node resolves them. The log time is the node clock (wall time,
+suite); transient-local if every publisher is (their history is recorded too). A topic asked
+for by name that has only subscribers so far is subscribed at once, adapted to them. Topics
+given relative are resolved as a node resolves them. The log time is the node clock (wall time,
 or /clock with use_sim_time); the chunk in progress is flushed once a second so a killed
 recorder loses at most about a second (the rest is recovered by `bag repair`).
 """
@@ -26,7 +27,9 @@ QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
 
 
 def adapted_qos(publishers: list) -> QoSProfile:
-    """QOS, made best effort / transient-local to match every publisher (TopicEndpointInfo)."""
+    """QOS, made best effort / transient-local to match every publisher (TopicEndpointInfo;
+    or, before any publisher is known, the subscribers: a publisher they match is reliable
+    if they all are reliable, transient-local if they all are)."""
     def every(policy: str, value: object) -> bool:
         return all(getattr(p.qos_profile, policy) == value for p in publishers)
 
@@ -70,8 +73,15 @@ class Recorder(Node):
             if self.wanted is None and (name in SKIP or "/_" in name):
                 continue
             publishers = self.get_publishers_info_by_topic(name)
-            if not publishers:  # seen through a subscriber only: wait for a publisher's QoS
-                continue
+            if not publishers:  # seen through a subscriber only
+                if self.wanted is None:  # wait for a publisher's QoS
+                    continue
+                # asked for by name: subscribe now, so the first messages of a publisher
+                # that appears later (a lockstep run is over in a fraction of a second) are
+                # not lost to the next discovery; its QoS must match these subscribers'
+                publishers = self.get_subscriptions_info_by_topic(name)
+                if not publishers:
+                    continue
             type_name = types[0]
             try:
                 cls = message_class(type_name)
