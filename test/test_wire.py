@@ -10,6 +10,7 @@ import random
 import struct
 
 import pytest
+from builtin_interfaces.msg import Time
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
@@ -58,6 +59,11 @@ def test_wrench_and_arrays_equal_rclpy():
     msg.wrench.force.x, msg.wrench.force.y = f
     assert same_cdr(raw, msg)
     assert wire.wrench_force(raw) == (3, 4_000_000, *f)
+    v3 = wire.CdrTemplate(runtime.vector3(Time(), "environment", (0.0, 0.0)),
+                          ["vector.x", "vector.y"])
+    xy = _values(2)
+    assert same_cdr(v3.fill(xy, 5, 6), runtime.vector3(Time(sec=5, nanosec=6), "environment",
+                                                       xy))
     m = wire.CdrTemplate(runtime.matrix2((0.0,) * 4), [f"data[{i}]" for i in range(4)])
     v = _values(4)
     assert same_cdr(m.fill(v), runtime.matrix2(v))

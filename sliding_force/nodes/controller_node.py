@@ -25,6 +25,7 @@ import sys
 import time
 from typing import Any
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
@@ -89,6 +90,8 @@ class ControllerNode(Node):
         self._effort_msg = wire.EffortTemplate(2)  # bytes, reused; names its sample
         self._matrix = wire.CdrTemplate(runtime.matrix2((0.0,) * 4),
                                         [f"data[{i}]" for i in range(4)])
+        self._vector = wire.CdrTemplate(runtime.vector3(Time(), runtime.SENSOR_FRAME,
+                                                        (0.0, 0.0)), ["vector.x", "vector.y"])
         st, q = "~/state/", runtime.sensor_qos(self.mode)
         self.pub_s = self.create_publisher(Vector3Stamped, st + "sliding_surface", q)
         self.pub_fd = self.create_publisher(Vector3Stamped, st + "desired_force", q)
@@ -243,12 +246,11 @@ class ControllerNode(Node):
         read = self._state_listeners
         if not read:
             return
-        stamp = runtime.stamp_of(k, self.scenario.control_rate)
-        frame = runtime.SENSOR_FRAME
+        sec, nsec = runtime.stamp_parts(k, self.scenario.control_rate)
         for pub, v in ((self.pub_s, out.s), (self.pub_fd, out.F_d), (self.pub_dfs, out.dF_s),
                        (self.pub_err, out.estimator_error)):
             if read.read(pub):  # only what someone reads: each publish costs ~20 µs
-                pub.publish(runtime.vector3(stamp, frame, v))
+                pub.publish(self._vector.fill(v, sec, nsec))
         for pub, m in ((self.pub_khat, out.K_hat), (self.pub_dk, out.D_k)):
             if read.read(pub):
                 pub.publish(self._matrix.fill(m))

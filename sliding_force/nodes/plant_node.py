@@ -21,6 +21,7 @@ import time
 from collections import deque
 from typing import Any
 
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -94,6 +95,10 @@ class PlantNode(Node):
                                                               "wrench.force.y"])
         self._gt_w = wire.CdrTemplate(runtime.wrench_message(), ["wrench.force.x",
                                                                  "wrench.force.y"])
+        self._gt_v = wire.CdrTemplate(runtime.vector3(Time(), "environment", (0.0, 0.0)),
+                                      ["vector.x", "vector.y"])
+        self._gt_m = wire.CdrTemplate(runtime.matrix2((0.0,) * 4),
+                                      [f"data[{i}]" for i in range(4)])
         q = runtime.sensor_qos(self.mode)
         self.pub_js = self.create_publisher(JointState, runtime.JOINT_STATES, q)
         self.pub_wrench = self.create_publisher(WrenchStamped, runtime.WRENCH, q)
@@ -293,14 +298,15 @@ class PlantNode(Node):
         read = self._gt_listeners
         if not read:
             return out is not None
+        sec, nsec = stamp.sec, stamp.nanosec
         if read.read(self.pub_gt_wrench):
-            self.pub_gt_wrench.publish(self._gt_w.fill(F[:2], stamp.sec, stamp.nanosec))
+            self.pub_gt_wrench.publish(self._gt_w.fill(F[:2], sec, nsec))
         if read.read(self.pub_gt_xe):
-            self.pub_gt_xe.publish(runtime.vector3(stamp, "environment", (x[4], x[5])))
+            self.pub_gt_xe.publish(self._gt_v.fill((x[4], x[5]), sec, nsec))
         if read.read(self.pub_gt_dxe):
-            self.pub_gt_dxe.publish(runtime.vector3(stamp, "environment", (x[6], x[7])))
+            self.pub_gt_dxe.publish(self._gt_v.fill((x[6], x[7]), sec, nsec))
         if read.read(self.pub_gt_k):
-            self.pub_gt_k.publish(runtime.matrix2(self.plant.stiffness_matrix(
+            self.pub_gt_k.publish(self._gt_m.fill(self.plant.stiffness_matrix(
                 x, self.faults.stiffness_factor(self.k))))
         return out is not None
 

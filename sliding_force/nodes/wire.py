@@ -2,9 +2,10 @@
 
 A typed ``publish`` converts the Python message to C (5.4 µs of an 11.7 µs publish here,
 bench/publish_cost.py) and a typed subscription converts back; the loop sends six such
-messages a period. Their shapes are fixed for a run (frame, joint names, array layout), only
-the stamp and a few doubles change, so :class:`CdrTemplate` keeps the serialized bytes of
-one message and rewrites those fields; rclpy publishes ``bytes`` as they are
+messages a period, and a recorded run ten more (the diagnostic topics). Their shapes are
+fixed for a run (frame, joint names, array layout), only the stamp and a few doubles
+change, so :class:`CdrTemplate` keeps the serialized bytes of one message and rewrites
+those fields; rclpy publishes ``bytes`` as they are
 (``publish_raw``), and the subscriptions of the nodes take ``raw=True`` and read the doubles
 at their offsets when the message has the expected shape (:class:`JointStateReader`,
 :func:`wrench_force`, :func:`effort`; the CDR reading itself is bag/cdr.py's, which
