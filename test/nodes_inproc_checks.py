@@ -16,6 +16,7 @@ from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
 from ros_helpers import EXAMPLE1, next_domain, use_domain
+from sliding_force.bag import cdr
 from sliding_force.core.law import Sample
 from sliding_force.core.scenario import build_controller, build_scenario, load_scenario
 from sliding_force.core.simulation import build_loop, simulate
@@ -166,7 +167,7 @@ def test_reference_override_lasts_its_timeout(controller_node):
     node = controller_node
     fd: list[tuple[float, float]] = []
     node.pub_fd.get_subscription_count = lambda: 1  # unread state topics are skipped
-    node.pub_fd.publish = lambda m: fd.append((m.vector.x, m.vector.y))
+    node.pub_fd.publish = lambda raw: fd.append(cdr.stamped_xy(raw)[2:])  # raw CDR bytes
     node.pub_effort.publish = lambda m: None
     node.values["reference_timeout_periods"] = 3
     ref = WrenchStamped()
