@@ -26,12 +26,12 @@ QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5000,
                  reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 
 
-def adapted_qos(publishers: list) -> QoSProfile:
+def adapted_qos(endpoints: list) -> QoSProfile:
     """QOS, made best effort / transient-local to match every publisher (TopicEndpointInfo;
     or, before any publisher is known, the subscribers: a publisher they match is reliable
     if they all are reliable, transient-local if they all are)."""
     def every(policy: str, value: object) -> bool:
-        return all(getattr(p.qos_profile, policy) == value for p in publishers)
+        return all(getattr(p.qos_profile, policy) == value for p in endpoints)
 
     return QoSProfile(
         history=HistoryPolicy.KEEP_LAST, depth=QOS.depth,
@@ -72,15 +72,15 @@ class Recorder(Node):
                 continue
             if self.wanted is None and (name in SKIP or "/_" in name):
                 continue
-            publishers = self.get_publishers_info_by_topic(name)
-            if not publishers:  # seen through a subscriber only
+            endpoints = self.get_publishers_info_by_topic(name)
+            if not endpoints:  # seen through a subscriber only
                 if self.wanted is None:  # wait for a publisher's QoS
                     continue
                 # asked for by name: subscribe now, so the first messages of a publisher
                 # that appears later (a lockstep run is over in a fraction of a second) are
                 # not lost to the next discovery; its QoS must match these subscribers'
-                publishers = self.get_subscriptions_info_by_topic(name)
-                if not publishers:
+                endpoints = self.get_subscriptions_info_by_topic(name)
+                if not endpoints:
                     continue
             type_name = types[0]
             try:
@@ -92,7 +92,7 @@ class Recorder(Node):
             self.writer.add_topic(name, type_name)
             self.counts[name] = 0
             self._subs[name] = self.create_subscription(
-                cls, name, self._callback(name), adapted_qos(publishers), raw=True)
+                cls, name, self._callback(name), adapted_qos(endpoints), raw=True)
             self.get_logger().info(f"recording {name} ({type_name})")
 
     def _callback(self, topic: str):

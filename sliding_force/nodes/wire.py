@@ -114,11 +114,14 @@ def wrench_force(data: bytes) -> tuple[int, int, float, float]:
 # the effort keep their offsets). An effort without it (any other controller) is matched by
 # arrival order (nodes.stats.Deadlines).
 ANSWERS = "joints; answers "
-_STAMP_TEXT = "{:010d}.{:09d}"
-_NO_SAMPLE = "none".ljust(20)  # the safe effort before any sample ran
+_PREFIX = ANSWERS.encode()
+_SEC_DIGITS = 10  # int32 seconds
+_STAMP_TEXT = "{:0" + str(_SEC_DIGITS) + "d}.{:09d}"
+_STAMP_WIDTH = len(_STAMP_TEXT.format(0, 0))
+_NO_SAMPLE = "none".ljust(_STAMP_WIDTH)  # the safe effort before any sample ran
 
 
-def answer_label(sec: int | None, nanosec: int = 0) -> bytes:
+def _stamp_text(sec: int | None, nanosec: int = 0) -> bytes:
     """The stamp part of the effort's label: the sample (sec, nanosec) it answers, or none."""
     return (_NO_SAMPLE if sec is None else _STAMP_TEXT.format(sec, nanosec)).encode()
 
@@ -136,17 +139,17 @@ class EffortTemplate:
     def fill(self, tau: Sequence[float], sec: int | None, nanosec: int = 0) -> bytes:
         """The bytes of effort ``tau`` answering the sample stamped (sec, nanosec) (None:
         no sample)."""
-        return self._t.fill(tau, text=answer_label(sec, nanosec))
+        return self._t.fill(tau, text=_stamp_text(sec, nanosec))
 
 
 def _answered(label: str | bytes) -> tuple[int, int] | None:
     if isinstance(label, str):
         label = label.encode()
-    head = len(ANSWERS)
-    if len(label) != head + 20 or not label.startswith(ANSWERS.encode()):
+    head = len(_PREFIX)
+    if len(label) != head + _STAMP_WIDTH or not label.startswith(_PREFIX):
         return None
-    try:
-        return int(label[head:head + 10]), int(label[head + 11:])
+    try:  # seconds, the separator, nanoseconds
+        return int(label[head:head + _SEC_DIGITS]), int(label[head + _SEC_DIGITS + 1:])
     except ValueError:  # "none", or not ours
         return None
 
