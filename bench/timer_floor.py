@@ -7,7 +7,10 @@ this on the same box.
 
 A wake-up more than a period late skips the deadlines it missed (as the plant's ticks do).
 Last lines: ``late_p50_us``, ``late_p99_us``, ``late_max_us``, ``late_over_1ms`` and
-``late_over_5ms`` (counts) and ``periods``.
+``late_over_5ms`` (counts), ``periods``, and ``on_time_pct``: the share of periods a loop
+that only waited would keep under the plant's accounting (a wake-up late by L > T costs the
+sample before it and the ``int(L / T)`` periods it slept through, as ``plant_sim`` counts
+its late ticks and caught-up periods), the ceiling of ``deadline_met_pct`` here.
 """
 
 from __future__ import annotations
@@ -33,6 +36,8 @@ def main() -> None:
         nxt += T
         if now - nxt > T:  # more than a period late: on to the next deadline ahead
             nxt += T * int((now - nxt) / T)
+    missed = sum(1 + int(v / T) for v in late if v > T)
+    total = round(args.duration / T)
     late.sort()
     n = len(late)
     print(f"late_p50_us={late[n // 2] * 1e6:.0f}")
@@ -41,6 +46,7 @@ def main() -> None:
     print(f"late_over_1ms={sum(v > 1e-3 for v in late)}")
     print(f"late_over_5ms={sum(v > 5e-3 for v in late)}")
     print(f"periods={n}")
+    print(f"on_time_pct={100.0 * (1.0 - missed / total):.2f}")
 
 
 if __name__ == "__main__":

@@ -57,3 +57,5 @@ def test_realtime_run_is_paced_by_the_wall_clock_and_counts_its_deadlines(tmp_pa
     assert isinstance(misses, int) and 0 <= misses <= 2000, misses
     assert ros["deadline_met_pct"] == pytest.approx(100.0 * (1.0 - misses / 2000), abs=1e-9)
     assert ros["unnamed_efforts"] == 0  # every effort named its sample across DDS
+    # the plant's joint states are read at their offsets, whatever their padding holds
+    assert ros["controller"]["joint_states_decoded_in_full"] == 0

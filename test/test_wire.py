@@ -97,6 +97,41 @@ def test_the_effort_names_the_sample_it_answers():
             [1.0], text=b"xy")
 
 
+def _padding(raw: bytes, msg_type) -> list[int]:
+    """The offsets of ``raw`` whose value rclpy's decode ignores (alignment padding)."""
+    ref = deserialize_message(raw, msg_type)
+    out = []
+    for i in range(4, len(raw)):
+        b = bytearray(raw)
+        b[i] ^= 0xFF
+        try:
+            if deserialize_message(bytes(b), msg_type) == ref:
+                out.append(i)
+        except Exception:  # noqa: BLE001 - a length or a terminator changed: not padding
+            pass
+    return out
+
+
+def test_a_joint_state_with_any_padding_bytes_is_read_at_its_offsets(monkeypatch):
+    """Padding is unspecified in CDR (rclpy leaves it uninitialised, so the plant's template
+    carries whatever the heap held): it must not send the reader to the full decode."""
+    msg = JointState(name=NAMES, position=[1.5, -2.5], velocity=[3.5, -4.5], effort=[0.0] * 2)
+    msg.header.stamp.sec, msg.header.stamp.nanosec = 12, 345
+    raw = bytearray(serialize_message(msg))
+    pads = _padding(bytes(raw), JointState)
+    assert len(pads) >= 5  # after frame_id, after each name (the doubles are 8-aligned here)
+    for i in pads:
+        raw[i] = 0xAB
+    assert deserialize_message(bytes(raw), JointState) == msg
+
+    def full_decode(*_a):
+        raise AssertionError("decoded in full")
+
+    monkeypatch.setattr(wire, "deserialize_message", full_decode)
+    assert wire.JointStateReader(NAMES).read(bytes(raw)) == (12, 345, (1.5, -2.5),
+                                                                (3.5, -4.5))
+
+
 def test_a_joint_state_of_another_shape_is_read_by_name():
     reader = wire.JointStateReader(NAMES)
     msg = JointState(name=["gripper", "joint2", "joint1"], position=[9.0, 2.0, 1.0],

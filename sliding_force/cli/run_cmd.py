@@ -201,7 +201,8 @@ def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
     layout = "composed" if nodes[CONTROLLER] is plant else "processes"
     res.extra["ros"] = {k: ps.get(k) for k in keys} | {
         "controller": {k: cs.get(k) for k in ("samples", "skipped", "dropped", "safe_events",
-                                              "watchdog_stalls", "gc_pause_us")},
+                                              "watchdog_stalls", "gc_pause_us",
+                                              "joint_states_decoded_in_full")},
         "incomplete_samples": missing, "received": received or {}, "layout": layout,
         "buffered_max": buffered_max}  # most samples + messages run held at once
     return res

@@ -338,6 +338,7 @@ class ControllerNode(Node):
         s = {"samples": self.samples, "skipped": self.skipped, "dropped": self.dropped,
              "safe_events": self.failsafe.safe_events, "watchdog_stalls": self.failsafe.stalls,
              "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time(),
+             "joint_states_decoded_in_full": self._js_reader.full_decodes,
              "gc_pause_us": percentiles(heap.PAUSES.hist, 1e6)}
         self.get_logger().info("summary: " + json.dumps(s))  # `run` reads this line
 

@@ -172,19 +172,29 @@ def effort(data: bytes) -> tuple[tuple[float, ...], tuple[int, int] | None]:
 class JointStateReader:
     """Position and velocity of the joints ``names`` (in that order) from a raw JointState:
     read at their offsets when the message names exactly these joints in this order (or
-    none), else decoded in full and looked up by name."""
+    none), else decoded in full and looked up by name. The name sequence is compared
+    without its alignment padding: CDR leaves those bytes unspecified (rclpy's serializer
+    leaves them uninitialised, so a template's padding is whatever the heap held)."""
 
     def __init__(self, names: Sequence[str]) -> None:
         self.names = list(names)
         n = len(self.names)
-        enc = bytearray(cdr.U32.pack(n))
+        # (offset from the sequence's 4-aligned start, bytes) of each run between paddings
+        self._runs: list[tuple[int, bytes]] = []
+        run = bytearray(cdr.U32.pack(n))
+        at = 0
         for name in self.names:
-            b = name.encode() + b"\x00"
-            enc += cdr.U32.pack(len(b)) + b
-            enc += b"\x00" * (-len(enc) % 4)
-        self._names = bytes(enc)  # the name sequence, from a 4-aligned position
+            run += cdr.U32.pack(len(name.encode()) + 1) + name.encode() + b"\x00"
+            self._runs.append((at, bytes(run)))
+            at += len(run) + (-len(run) % 4)
+            run = bytearray()
+        self._names_len = at if n else 4  # up to the 4-aligned offset after the names
         self._none = cdr.U32.pack(0)
         self._n = n
+        self.full_decodes = 0  # messages read by name (another shape, or big-endian)
+
+    def _named(self, data: bytes, pos: int) -> bool:
+        return all(data.startswith(run, pos + at) for at, run in self._runs)
 
     def read(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
         """(sec, nanosec, positions, velocities); raises ValueError (or IndexError) when the
@@ -193,8 +203,8 @@ class JointStateReader:
             return self._by_name(data)
         sec, nsec, pos = cdr.header_stamp(data)
         pos = cdr.align(pos, 4)
-        if data.startswith(self._names, pos):
-            pos += len(self._names)
+        if self._n and self._named(data, pos):
+            pos += self._names_len
         elif data.startswith(self._none, pos):
             pos += 4
         else:
@@ -206,6 +216,7 @@ class JointStateReader:
         return sec, nsec, q, dq
 
     def _by_name(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
+        self.full_decodes += 1
         msg = deserialize_message(data, JointState)
         idx = (range(self._n) if not msg.name or list(msg.name) == self.names
                else [list(msg.name).index(n) for n in self.names])
