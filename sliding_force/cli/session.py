@@ -146,6 +146,8 @@ class Session:
         return max(0, self._monitor.last_k) / self.scenario.control_rate
 
     def _loop(self, executor, monitor: Monitor) -> int:
+        from sliding_force.nodes.runtime import spin_for  # rclpy's messages: after set-up
+
         self._monitor = monitor
         T_end = self.scenario.duration
         t0 = time.monotonic()
@@ -157,14 +159,14 @@ class Session:
         tty = sys.stderr.isatty()
         plant = self.nodes[PLANT]
         while True:
-            executor.spin_once(timeout_sec=0.02)
+            spin_for(executor, 0.02)
             now = time.monotonic()
             dead = self._dead()
             if dead is not None and not (dead is plant and dead.poll() in (0, 2)):
                 # Let the survivor's fail-safe act (and be recorded) before stopping it.
                 grace_end = time.monotonic() + GRACE_S
                 while time.monotonic() < grace_end:
-                    executor.spin_once(timeout_sec=0.01)
+                    spin_for(executor, 0.01)
                 return self._fail(dead, "died")
             if dead is plant:
                 break
@@ -205,7 +207,7 @@ class Session:
         self.expected = n_last + 1
         last_total, last_change = -1, time.monotonic()
         while time.monotonic() - last_change < DRAIN_TIMEOUT:
-            executor.spin_once(timeout_sec=0.02)
+            spin_for(executor, 0.02)
             if all(n > n_last for n in monitor.received.values()):
                 break
             # efforts keep coming once the controller's watchdog sends the safe effort:

@@ -1,7 +1,12 @@
 """What both nodes share: topic names, QoS, message conversions and the spin loop.
 
-The spin loop drives the chosen executor with ``spin_once`` (``EventsExecutor.spin()`` is
-not used: across processes it delivered nothing here and kept a core busy after Ctrl-C).
+The spin loop drives the events executor with ``spin_until_future_complete`` on a future that
+never completes, 50 ms a call: its queue runs in C++ for that long, where ``spin_once``
+returned to Python after every event and asked ``Context.ok()`` each time (8 % of the composed
+process's samples in py-spy; docs/benchmarks.md). Between calls the loop checks its end, so a
+finished node or Ctrl-C ends the process within 50 ms. ``EventsExecutor.spin()`` is not
+used (no way to stop it from the loop; an earlier session saw it deliver nothing across
+processes). The single-threaded executor keeps ``spin_once``.
 Ctrl-C and an external shutdown end it quietly. :func:`run_nodes` holds several nodes in one
 process on one executor (the composed layout); :func:`apply_scheduling` applies the
 ``thread_priority`` / ``cpu_affinity`` parameters to the process's threads.
@@ -17,6 +22,7 @@ from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 import rclpy
+import rclpy.task
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import WrenchStamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -195,6 +201,19 @@ def make_executor(kind: str) -> rclpy.executors.Executor:
     return SingleThreadedExecutor()
 
 
+_NEVER = rclpy.task.Future()  # completed by no one: spin_for runs until its timeout
+
+
+def spin_for(executor: rclpy.executors.Executor, seconds: float) -> None:
+    """Run ``executor``'s callbacks for up to ``seconds``: the events executor runs its queue
+    in C++ for that long (``spin_until_future_complete`` on a future that never completes);
+    the single-threaded one handles one callback (``spin_once``)."""
+    if isinstance(executor, SingleThreadedExecutor):
+        executor.spin_once(timeout_sec=seconds)
+        return
+    executor.spin_until_future_complete(_NEVER, timeout_sec=seconds)
+
+
 def _threads() -> list[int]:
     """Thread ids of this process (Linux)."""
     try:
@@ -313,8 +332,9 @@ def run_nodes(factories: Sequence[Callable[[], Node]], args: list[str] | None = 
             return rclpy.ok() and all(getattr(n, "finished", None) is None for n in nodes)
 
         try:
-            # one event per spin_once; the full check (a lock, every node) at most every
-            # 5 ms: per event it cost as much as a callback (py-spy)
+            # the end check (a lock, every node) at most every 5 ms: per event it cost as much
+            # as a callback (py-spy). The events executor runs 50 ms a call (a call costs
+            # ~50 µs, so an idle node stays near no CPU); the single one returns per event.
             clock = time.monotonic
             next_check = 0.0
             while not stop:
@@ -322,7 +342,7 @@ def run_nodes(factories: Sequence[Callable[[], Node]], args: list[str] | None = 
                     if not running():
                         break
                     next_check = clock() + 0.005
-                executor.spin_once(timeout_sec=0.1)
+                spin_for(executor, 0.05)
             code = next((c for c in (getattr(n, "finished", None) for n in nodes) if c), 0)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
