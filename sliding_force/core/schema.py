@@ -351,8 +351,8 @@ NODE_SPECS: tuple[ParamSpec, ...] = (
     ParamSpec("mode", "str", "realtime", "", "timing: realtime (wall-clock 1 kHz timer in the "
               "plant) or lockstep (plant publishes /clock, advances when the effort arrived)",
               choices=("realtime", "lockstep"), read_only=True),
-    ParamSpec("executor", "str", "events", "", "rclpy executor: events (EventsExecutor driven "
-              "by spin_once) or single (SingleThreadedExecutor)",
+    ParamSpec("executor", "str", "events", "", "rclpy executor: events (EventsExecutor, its "
+              "queue run 50 ms a call) or single (SingleThreadedExecutor)",
               choices=("events", "single"), read_only=True),
     ParamSpec("thread_priority", "int", 0, "", "SCHED_FIFO priority of every thread of the "
               "node's process (ros2_control's thread_priority; 0: off, the normal scheduler). "
