@@ -31,6 +31,10 @@ def test_run_json_matches_simulate_metrics():
         for key in ("steady_state_error_pct", "settling_time_s", "chattering_pp_N"):
             assert g[key] == pytest.approx(w[key], rel=RTOL, abs=1e-12), key
     np.testing.assert_allclose(got["stiffness_estimate"], want["stiffness_estimate"], rtol=RTOL)
+    # K̂_e's error over the last second: the run's last sample has no estimate, and the true
+    # K_e is not on the topics it reads (it comes from the scenario)
+    for key in ("stiffness_error_mean_pct", "stiffness_error_max_pct"):
+        assert got[key] is not None and got[key] == pytest.approx(want[key], rel=1e-9), key
     assert got["ros"]["mode"] == "lockstep" and got["ros"]["incomplete_samples"] == 0
 
 

@@ -176,3 +176,25 @@ def test_raw_payload_reads_what_the_decoder_reads() -> None:
         stamp, values = raw_payload("js", serialize(js))
         assert (stamp, values) == (1_234_567_891_011, (1.0, 2.0, 3.0, 4.0)), names
     assert raw_payload("F", b"\x01\x00" + serialize(wrench(st, "", (0.0, 0.0)))[2:]) is None
+
+
+def test_stiffness_error_as_run_assembles_the_rows(rows):
+    """As `run` gets them: no true-K_e topic unless it records (the K_* columns NaN), and
+    the last sample never answered (no estimate). K̂_e's error over the last second comes
+    from the scenario's K_e and the rows that have an estimate: the mean and max of
+    100·‖K̂_e − K_e‖/‖K_e‖ over those rows, computed here directly."""
+    from sliding_force.core.metrics import tail_mask
+
+    sc = load_scenario(SCENARIOS / "example1.yaml")
+    khat = [COLUMNS.index(f"Khat_{ij}") for ij in ("11", "12", "21", "22")]
+    k = [COLUMNS.index(f"K_{ij}") for ij in ("11", "12", "21", "22")]
+    ros = rows.copy()
+    ros[:, k] = np.nan
+    ros[-1, khat] = np.nan
+    got = SummaryStream(sc).add(ros).summary(SimResult(sc, ros, False, None, "", 0.0))
+    m = tail_mask(rows[:, 0], 1.0)
+    m[-1] = False
+    err = (100.0 * np.linalg.norm(rows[m][:, khat] - rows[m][:, k], axis=1)
+           / np.linalg.norm(rows[m][:, k], axis=1))
+    assert got["stiffness_error_mean_pct"] == pytest.approx(float(np.mean(err)), rel=1e-12)
+    assert got["stiffness_error_max_pct"] == pytest.approx(float(np.max(err)), rel=1e-12)

@@ -13,7 +13,7 @@ peak-to-peak and the mean and max of K̂_e's relative error.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -144,33 +144,43 @@ def relative_error_pct(t: np.ndarray, estimate: np.ndarray, truth: np.ndarray,
                        window: float = 1.0) -> tuple[float | None, float | None]:
     """(mean, max) over the last ``window`` s of 100·‖estimate − truth‖/‖truth‖ (Frobenius,
     row by row); ``estimate`` and ``truth`` are (n, k) arrays, e.g. K̂_e and K_e row-major.
-    (None, None) if a row there is non-finite or the truth is zero."""
+    Rows without an estimate (NaN: a sample the controller never answered, such as a ROS
+    run's last) are left out; (None, None) if none is left, or the truth there is
+    non-finite or zero."""
     if len(t) == 0:
         return None, None
     m = tail_mask(t, window)
     est, tru = estimate[m], truth[m]
+    has = ~np.isnan(est).any(axis=1)
+    est, tru = est[has], tru[has]
     norm = np.linalg.norm(tru, axis=1)
-    if not (np.all(np.isfinite(est)) and np.all(np.isfinite(tru)) and np.all(norm > 0)):
+    if not (len(est) and np.all(np.isfinite(est)) and np.all(np.isfinite(tru))
+            and np.all(norm > 0)):
         return None, None
     err = 100.0 * np.linalg.norm(est - tru, axis=1) / norm
     return float(np.mean(err)), float(np.max(err))
 
 
 def loop_metrics(t: np.ndarray, col: Callable[[str], np.ndarray], window: float = 1.0,
-                 stiffness: bool = True) -> dict[str, Any]:
+                 stiffness: bool = True, K_true: Sequence[float] | None = None
+                 ) -> dict[str, Any]:
     """What a control engineer reads off the figure, over the last ``window`` s: the
     environment's residual oscillation per axis (peak-to-peak of ẋ_e, m/s, and its dominant
     frequency, Hz), the effort's peak-to-peak per joint (N·m) and, with ``stiffness`` (an
     estimate comparable to the true K_e), the mean and max of K̂_e's error (% of ‖K_e‖).
     ``col(name)`` returns a column of ``simulation.COLUMNS`` (dxe_x, dxe_y, tau_1, tau_2,
-    Khat_*, K_*)."""
+    Khat_*, K_*); ``K_true`` (K_e row-major, N/m), when given, is the truth of the rows whose
+    K_* are NaN (a constant environment: a ROS run assembles K_* only when it records)."""
     env = [{"axis": ax, "velocity_pp_mps": peak_to_peak(t, col(f"dxe_{ax}"), window),
             "frequency_hz": dominant_frequency(t, col(f"dxe_{ax}"), window)} for ax in "xy"]
     mean = worst = None
     if stiffness:
         ij = ("11", "12", "21", "22")
-        mean, worst = relative_error_pct(t, np.column_stack([col(f"Khat_{k}") for k in ij]),
-                                         np.column_stack([col(f"K_{k}") for k in ij]), window)
+        est = np.column_stack([col(f"Khat_{k}") for k in ij])
+        tru = np.column_stack([col(f"K_{k}") for k in ij])
+        if K_true is not None:
+            tru = np.where(np.isnan(tru), np.asarray(K_true, dtype=float), tru)
+        mean, worst = relative_error_pct(t, est, tru, window)
     return {"environment_oscillation": env,
             "effort_pp_Nm": [peak_to_peak(t, col(f"tau_{j}"), window) for j in (1, 2)],
             "stiffness_error_mean_pct": mean, "stiffness_error_max_pct": worst}

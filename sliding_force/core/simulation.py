@@ -236,7 +236,8 @@ class SummaryStream:
             "uncertainty_bound": D_k,
             "estimator_enabled": sliding and sc.controller.estimator.enabled,
             **loop_metrics(self.tail[:, 0], lambda c: self.tail[:, COLUMNS.index(c)],
-                           self.window, sliding and sc.environment.stiffness.constant),
+                           self.window, sliding and sc.environment.stiffness.constant,
+                           None if K_true is None else [v for row in K_true for v in row]),
             "wall_time_s": result.wall_time,
             **result.extra,
         }
