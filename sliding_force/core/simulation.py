@@ -215,8 +215,9 @@ class SummaryStream:
         sliding = sc.controller_type == "sliding"
         K_hat, D_k = (mat("Khat"), mat("Dk")) if sliding else (None, None)
         K_true, rel = None, None
-        if sc.environment.stiffness.constant:
-            Kt = sc.environment.stiffness.matrix_at((0.0, 0.0))
+        Kt = (sc.environment.stiffness.matrix_at((0.0, 0.0))
+              if sc.environment.stiffness.constant else None)  # row-major, N/m
+        if Kt is not None:
             K_true = [[Kt[0], Kt[1]], [Kt[2], Kt[3]]]
             if K_hat is not None:
                 rel = 100.0 * float(np.linalg.norm(np.array(K_hat) - np.array(K_true))
@@ -236,8 +237,7 @@ class SummaryStream:
             "uncertainty_bound": D_k,
             "estimator_enabled": sliding and sc.controller.estimator.enabled,
             **loop_metrics(self.tail[:, 0], lambda c: self.tail[:, COLUMNS.index(c)],
-                           self.window, sliding and sc.environment.stiffness.constant,
-                           None if K_true is None else [v for row in K_true for v in row]),
+                           self.window, sliding and Kt is not None, Kt),
             "wall_time_s": result.wall_time,
             **result.extra,
         }

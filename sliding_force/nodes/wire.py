@@ -184,11 +184,12 @@ class JointStateReader:
         run = bytearray(cdr.U32.pack(n))
         at = 0
         for name in self.names:
-            run += cdr.U32.pack(len(name.encode()) + 1) + name.encode() + b"\x00"
+            b = name.encode() + b"\x00"
+            run += cdr.U32.pack(len(b)) + b
             self._runs.append((at, bytes(run)))
             at += len(run) + (-len(run) % 4)
             run = bytearray()
-        self._names_len = at if n else 4  # up to the 4-aligned offset after the names
+        self._names_len = at  # up to the 4-aligned offset after the names (n > 0)
         self._none = cdr.U32.pack(0)
         self._n = n
         self.full_decodes = 0  # messages read by name (another shape, or big-endian)
