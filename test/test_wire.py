@@ -1,6 +1,6 @@
 """The loop's messages as raw CDR (nodes/wire.py) against rclpy's own serialization: every
-template gives the message ``serialize_message`` gives (same length, same decoded message;
-padding bytes are left as they are), every reader the values of
+template gives the bytes ``serialize`` gives (``serialize_message``'s, trimmed, its
+uninitialised padding zeroed), every reader the values of
 ``deserialize_message``; a JointState of another shape is read by name, and big-endian
 messages (made by hand) through the full decode."""
 
@@ -15,6 +15,7 @@ from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
+from sliding_force.bag import cdr
 from sliding_force.bag.cdr import serialize
 from sliding_force.nodes import runtime, wire
 
@@ -23,10 +24,8 @@ rng = random.Random(7)
 
 
 def same_cdr(raw: bytes, msg) -> bool:
-    """The bytes of ``msg`` as rclpy serializes it, but for alignment padding (whose bytes
-    rclpy leaves uninitialised): same length, same message decoded."""
-    ref = serialize(msg)
-    return len(raw) == len(ref) and deserialize_message(raw, type(msg)) == msg
+    """The bytes of ``msg`` as rclpy serializes it, padding zero, and they decode to it."""
+    return raw == serialize(msg) and deserialize_message(raw, type(msg)) == msg
 
 
 def _values(n: int) -> list[float]:
@@ -110,6 +109,33 @@ def _padding(raw: bytes, msg_type) -> list[int]:
         except Exception:  # noqa: BLE001 - a length or a terminator changed: not padding
             pass
     return out
+
+
+def _loop_messages() -> list:
+    labelled = Float64MultiArray(data=[1.0, 2.0])
+    labelled.layout.dim.append(MultiArrayDimension(label="s12", size=2, stride=2))
+    return [JointState(name=NAMES, position=[1.5, -2.5], velocity=[3.5, -4.5], effort=[0.0] * 2),
+            JointState(name=["a", "bcd", "ef"], position=[1.0, 2.0, 3.0]),
+            runtime.wrench_message(), runtime.vector3(Time(), runtime.SENSOR_FRAME, (1.0, 2.0)),
+            Float64MultiArray(data=[1.0, 2.0, 3.0]), labelled]
+
+
+@pytest.mark.parametrize("msg", _loop_messages(), ids=lambda m: type(m).__name__)
+def test_padding_is_found_by_the_layout_and_written_as_zeros(monkeypatch, msg):
+    """The padding ``cdr.padding`` computes from the fields is exactly what rclpy's decoder
+    ignores; with heap garbage there (rclpy leaves it uninitialised), ``serialize`` and a
+    template built on it send zeros."""
+    raw = bytearray(serialize_message(msg))
+    pads = [i for a, b in cdr.padding(msg) for i in range(a, b)]
+    assert pads == _padding(bytes(raw[:cdr.cdr_size(msg)]), type(msg))  # no tail
+    for i in pads:
+        raw[i] = 0xAB
+    monkeypatch.setattr(cdr, "serialize_message", lambda m: bytes(raw))
+    cdr._verified.pop(type(msg), None)
+    data = cdr.serialize(msg)
+    assert len(data) == cdr.cdr_size(msg) and deserialize_message(data, type(msg)) == msg
+    assert [data[i] for i in pads] == [0] * len(pads)
+    assert cdr._verified[type(msg)]
 
 
 def test_a_joint_state_with_any_padding_bytes_is_read_at_its_offsets(monkeypatch):

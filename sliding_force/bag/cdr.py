@@ -5,7 +5,9 @@
 tail is uninitialised memory. DDS delivers (and rosbag2 records) the exact payload, and strict
 readers such as ``rosbags`` reject data with more than 3 trailing bytes. :func:`serialize`
 computes the real CDR length from the message fields (XCDR1 alignment, 4-byte encapsulation
-header) and cuts the buffer there. For each message class the first trimmed buffer is
+header) and cuts the buffer there; the alignment padding, which the rmw leaves
+uninitialised (heap bytes on the wire and in bags, and equal messages giving unequal bytes),
+is set to zero. For each message class the first trimmed buffer is
 deserialized and compared with the message; if that ever fails (or the class has fields this
 module cannot size, e.g. wstring) buffers of that class are left untrimmed.
 """
@@ -21,8 +23,8 @@ from rosidl_parser import definition as idl
 
 from .msgdefs import UnknownMessageTypeError, message_class
 
-__all__ = ["align", "cdr_size", "doubles", "float64_array", "header_stamp", "serialize",
-           "stamped_xy", "string_end", "strings_end"]
+__all__ = ["align", "cdr_size", "doubles", "float64_array", "header_stamp", "padding",
+           "serialize", "stamped_xy", "string_end", "strings_end"]
 
 _PRIMITIVE_SIZES = {
     "boolean": 1,
@@ -41,16 +43,26 @@ _PRIMITIVE_SIZES = {
 }
 _ENCAPSULATION = 4  # CDR encapsulation header in front of the payload
 
-Walker = Callable[[Any, int], int]  # (message, position in payload) -> position after it
+# (message, position in payload, padding list or None) -> position after it; with a list,
+# every alignment gap skipped is appended to it as (start, end) payload offsets
+Walker = Callable[[Any, int, "list[tuple[int, int]] | None"], int]
 
 
 class _UnsupportedError(Exception):
     pass
 
 
-def _str_end(value: str, pos: int) -> int:
+def _aligned(pos: int, n: int, pads: list[tuple[int, int]] | None) -> int:
+    """``pos`` rounded up to a multiple of ``n`` (a power of two), the gap noted in ``pads``."""
+    a = (pos + n - 1) & -n
+    if pads is not None and a != pos:
+        pads.append((pos, a))
+    return a
+
+
+def _str_end(value: str, pos: int, pads: list[tuple[int, int]] | None) -> int:
     n = len(value) if value.isascii() else len(value.encode("utf-8"))
-    return ((pos + 3) & ~3) + 4 + n + 1
+    return _aligned(pos, 4, pads) + 4 + n + 1
 
 
 def _element(t: Any) -> tuple[str, Any]:
@@ -83,28 +95,28 @@ def _field_walker(attr: str, t: Any) -> Walker:
         if kind == "prim":
             size = arg
 
-            def prim(msg: Any, pos: int) -> int:
-                return ((pos + size - 1) & -size) + size
+            def prim(msg: Any, pos: int, pads: list[tuple[int, int]] | None) -> int:
+                return _aligned(pos, size, pads) + size
 
             return prim
         if kind == "str":
-            return lambda msg, pos: _str_end(getattr(msg, attr), pos)
+            return lambda msg, pos, pads: _str_end(getattr(msg, attr), pos, pads)
         sub: Walker = arg
-        return lambda msg, pos: sub(getattr(msg, attr), pos)
+        return lambda msg, pos, pads: sub(getattr(msg, attr), pos, pads)
 
-    def nested(msg: Any, pos: int) -> int:
+    def nested(msg: Any, pos: int, pads: list[tuple[int, int]] | None) -> int:
         values = getattr(msg, attr)
         if prefixed:
-            pos = ((pos + 3) & ~3) + 4
+            pos = _aligned(pos, 4, pads) + 4
         n = len(values) if prefixed else fixed
         if kind == "prim":
-            return ((pos + arg - 1) & -arg) + n * arg if n else pos
+            return _aligned(pos, arg, pads) + n * arg if n else pos
         if kind == "str":
             for value in values:
-                pos = _str_end(value, pos)
+                pos = _str_end(value, pos, pads)
             return pos
         for value in values:
-            pos = arg(value, pos)
+            pos = arg(value, pos, pads)
         return pos
 
     return nested
@@ -124,9 +136,9 @@ def _walker(cls: type[Any]) -> Walker:
     else:
         parts = [_field_walker(a, t) for a, t in zip(fields, types, strict=True)]
 
-        def walker(msg: Any, pos: int) -> int:
+        def walker(msg: Any, pos: int, pads: list[tuple[int, int]] | None) -> int:
             for part in parts:
-                pos = part(msg, pos)
+                pos = part(msg, pos, pads)
             return pos
 
     _walkers[cls] = walker
@@ -136,26 +148,50 @@ def _walker(cls: type[Any]) -> Walker:
 def cdr_size(message: Any) -> int | None:
     """Exact CDR length in bytes (with the 4-byte header) of an rclpy message, or None."""
     try:
-        return _ENCAPSULATION + _walker(type(message))(message, 0)
+        return _ENCAPSULATION + _walker(type(message))(message, 0, None)
     except _UnsupportedError:
         return None
+
+
+def _layout(message: Any) -> tuple[int, list[tuple[int, int]]] | None:
+    """(CDR length, padding as (start, end) payload offsets), or None."""
+    pads: list[tuple[int, int]] = []
+    try:
+        end = _walker(type(message))(message, 0, pads)
+    except _UnsupportedError:
+        return None
+    return _ENCAPSULATION + end, pads
+
+
+def padding(message: Any) -> list[tuple[int, int]] | None:
+    """The alignment padding of ``message``'s CDR bytes as (start, end) offsets into the
+    buffer (encapsulation header included), or None if this module cannot size it."""
+    layout = _layout(message)
+    if layout is None:
+        return None
+    return [(a + _ENCAPSULATION, b + _ENCAPSULATION) for a, b in layout[1]]
 
 
 _verified: dict[type[Any], bool] = {}  # class -> trimming is known to be correct
 
 
 def serialize(message: Any) -> bytes:
-    """CDR bytes of an rclpy message (``serialize_message``, trimmed to the payload length)."""
+    """CDR bytes of an rclpy message (``serialize_message``, trimmed to the payload length,
+    its padding zero)."""
     data = serialize_message(message)
     cls = type(message)
     ok = _verified.get(cls)
     if ok is False:
         return data
-    size = cdr_size(message)
-    if size is None or size > len(data):
+    layout = _layout(message)
+    if layout is None or layout[0] > len(data):
         _verified[cls] = False
         return data
-    trimmed = data[:size]
+    size, pads = layout
+    trimmed = bytearray(data[:size])
+    for a, b in pads:  # the rmw leaves padding uninitialised (heap bytes): zeros instead
+        trimmed[a + _ENCAPSULATION:b + _ENCAPSULATION] = bytes(b - a)
+    trimmed = bytes(trimmed)
     if ok is None:
         try:
             decoded = deserialize_message(trimmed, cls)
