@@ -89,6 +89,16 @@ def test_lockstep_equals_simulate(runs, tmp_path, name):
     path, bag, r = runs.pop(name, None) or _run_case(tmp_path, name)
     assert r.returncode in (0, 3), r.stderr   # 3: 0.6 s is too short for the claims
     rows, _ = load_run(bag)
+    # every message the nodes say they published arrived (lockstep is reliable): the
+    # sensor's pairs (fewer under a dropout or a sensor delay), the ground truth of every
+    # sample, the controller's state of every sample it ran
+    ros = json.loads(r.stdout)["ros"]
+    pub = ros["published"]
+    assert ros["undelivered"] == {}, (name, ros["undelivered"])
+    assert pub["/joint_states"] == pub["/ft_sensor/wrench"] == ros["received"]["js"], pub
+    assert pub["/plant_sim/ground_truth/wrench"] == rows.shape[0], pub
+    assert (pub["/sliding_force_controller/state/stiffness_estimate"]
+            == ros["controller"]["samples"] == ros["received"]["Khat"]), (pub, ros)
     want = simulate(load_scenario(path), duration=DURATION)
     # the metrics run streams as it goes equal those of the headless series
     got, ref = json.loads(r.stdout), summary(want)

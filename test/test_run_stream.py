@@ -13,6 +13,7 @@ from helpers import SCENARIOS
 from sliding_force.bag.cdr import serialize
 from sliding_force.bag.msgdefs import message_class
 from sliding_force.bag.suite import SUITE, RowAssembler, assemble, payload, raw_payload
+from sliding_force.cli.monitor import undelivered
 from sliding_force.core.metrics import AxisStream, axis_metrics
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import COLUMNS, SimResult, SummaryStream, simulate, summary
@@ -198,3 +199,11 @@ def test_stiffness_error_as_run_assembles_the_rows(rows):
            / np.linalg.norm(rows[m][:, k], axis=1))
     assert got["stiffness_error_mean_pct"] == pytest.approx(float(np.mean(err)), rel=1e-12)
     assert got["stiffness_error_max_pct"] == pytest.approx(float(np.max(err)), rel=1e-12)
+
+
+def test_undelivered_names_the_topics_short_of_what_was_published() -> None:
+    """The nodes' own counts are the reference: a topic a fault or a sensor delay thinned
+    (fewer published) is complete; one this process did not listen to is not judged."""
+    arrived = {"/joint_states": 571, "/a/state": 101, "/b/state": 601}
+    published = {"/joint_states": 571, "/a/state": 601, "/b/state": 601, "/unheard": 601}
+    assert undelivered(arrived, published) == {"/a/state": [101, 601]}

@@ -152,6 +152,11 @@ class Monitor(Node):
 
         return cb
 
+    def arrived(self) -> dict[str, int]:
+        """Messages received per topic (as subscribed)."""
+        return {sub.topic_name: self.received[self.topics[t][1]]
+                for sub, t in zip(self.subs, self.topics, strict=True)}
+
     def connected(self) -> bool:
         """Every topic of the time series has a publisher."""
         return all(s.get_publisher_count() >= 1 for s in self.subs)
@@ -163,6 +168,13 @@ class Monitor(Node):
         """Hand every held sample to the summary; the kept rows (``full``), else none."""
         self._flush(self.assembler.take(finish=True))
         return np.concatenate([np.empty((0, len(COLUMNS))), *self.kept])
+
+
+def undelivered(arrived: dict[str, int], published: dict[str, int]) -> dict[str, list[int]]:
+    """The topics of which fewer messages arrived than their node published (the nodes'
+    summaries say how many): topic -> [arrived, published]. Topics this process did not
+    listen to are left out."""
+    return {t: [arrived[t], n] for t, n in published.items() if t in arrived and arrived[t] < n}
 
 
 def open_recorder(path: str, scenario: Scenario, namespace: str = "/") -> Any:

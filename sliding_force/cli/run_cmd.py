@@ -21,7 +21,7 @@ from typing import Any
 
 from yaml import YAMLError
 
-from sliding_force.cli.exits import UsageError, verdict
+from sliding_force.cli.exits import NOT_MET, UsageError, verdict
 from sliding_force.cli.flags import node_flag, number_flag, scenario_flag
 from sliding_force.cli.launcher import NodeProcess
 from sliding_force.core import schema
@@ -183,12 +183,15 @@ def main(args: argparse.Namespace) -> int:
         _print_metrics(summ, scenario.claims, args.json)
         if code == 0:
             code = verdict(summ, scenario.claims)
+        if code == 0 and getattr(session, "undelivered", None):
+            code = NOT_MET  # the claims were checked on incomplete data
     return code
 
 
 def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
                  missing: int, received: dict[str, int] | None = None,
-                 buffered_max: int = 0) -> SimResult:
+                 buffered_max: int = 0, published: dict[str, int] | None = None,
+                 undelivered: dict[str, list[int]] | None = None) -> SimResult:
     plant = nodes[PLANT]
     div = plant.diverged
     ps = plant.summaries.get(PLANT) or {}
@@ -204,7 +207,9 @@ def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
                                               "watchdog_stalls", "gc_pause_us",
                                               "joint_states_decoded_in_full")},
         "incomplete_samples": missing, "received": received or {}, "layout": layout,
-        "buffered_max": buffered_max}  # most samples + messages run held at once
+        "buffered_max": buffered_max,  # most samples + messages run held at once
+        "published": published or {},  # lockstep: messages per topic, the nodes' counts
+        "undelivered": undelivered or {}}  # lockstep topics short: [arrived, published]
     return res
 
 

@@ -16,7 +16,13 @@ from rclpy.signals import SignalHandlerOptions
 
 from sliding_force.bag.suite import in_namespace
 from sliding_force.cli.launcher import NodeProcess, ros_env
-from sliding_force.cli.monitor import Monitor, Sinks, open_recorder, recorded_topics
+from sliding_force.cli.monitor import (
+    Monitor,
+    Sinks,
+    open_recorder,
+    recorded_topics,
+    undelivered,
+)
 from sliding_force.core.scenario import Scenario
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.core.simulation import SimResult
@@ -60,6 +66,9 @@ class Session:
         self.nodes: dict[str, NodeProcess] = {}
         self.failure = ""
         self.metrics: dict | None = None  # summary() of the run, set by run()
+        # lockstep topics short of what their node published: topic -> [arrived, published]
+        self.undelivered: dict[str, list[int]] = {}
+        self.published: dict[str, int] = {}  # the nodes' own counts, per topic
 
     def run(self) -> tuple[int, SimResult | None]:
         """(exit code, result or None); ``self.metrics`` then holds its summary. The result's
@@ -105,12 +114,15 @@ class Session:
             code = self._loop(executor, monitor)
             self._stop_all()
             data = monitor.finish()
+            if self.mode == "lockstep":
+                self.undelivered = self._undelivered(monitor)
             missing = max(0, getattr(self, "expected", 0) - monitor.stream.rows)
             from sliding_force.cli.run_cmd import build_result
 
             if code == 0 or self.nodes[PLANT].diverged:
                 result = build_result(self.scenario, data, self.nodes, missing,
-                                      dict(monitor.received), monitor.max_held)
+                                      dict(monitor.received), monitor.max_held,
+                                      self.published, self.undelivered)
                 self.metrics = monitor.stream.summary(result)
         except KeyboardInterrupt:
             _err("\nrun: interrupted; stopping the nodes")
@@ -125,6 +137,22 @@ class Session:
         if self.failure:
             _err(self.failure)
         return code, result
+
+    def _undelivered(self, monitor: Monitor) -> dict[str, list[int]]:
+        """Every lockstep stream is reliable, so a topic of which fewer messages arrived than
+        its node published lost them in the transport (seen on a starved 2-core box: a
+        writer's messages stop arriving mid-run and are not repaired within seconds); what
+        is computed from it covers only what arrived. Each is named on stderr."""
+        published = self.published
+        for node in {id(n): n for n in self.nodes.values()}.values():  # composed: one
+            for summ in node.summaries.values():
+                published.update(summ.get("published") or {})
+        short = undelivered(monitor.arrived(), published)
+        for topic, (got, sent) in short.items():
+            _err(f"run: {topic}: {got} of the {sent} messages published arrived (the DDS "
+                 f"transport did not deliver the rest within {DRAIN_TIMEOUT:g} s); the "
+                 "metrics from it cover those only")
+        return short
 
     def _echo(self, name: str, line: str) -> None:
         _err(f"[{name}] {line}")

@@ -250,10 +250,10 @@ class ControllerNode(Node):
         for pub, v in ((self.pub_s, out.s), (self.pub_fd, out.F_d), (self.pub_dfs, out.dF_s),
                        (self.pub_err, out.estimator_error)):
             if read.read(pub):  # only what someone reads: each publish costs ~20 µs
-                pub.publish(self._vector.fill(v, sec, nsec))
+                read.publish(pub, self._vector.fill(v, sec, nsec))
         for pub, m in ((self.pub_khat, out.K_hat), (self.pub_dk, out.D_k)):
             if read.read(pub):
-                pub.publish(self._matrix.fill(m))
+                read.publish(pub, self._matrix.fill(m))
 
     # -- fail-safe ------------------------------------------------------------------------
     def _send(self, tau: tuple[float, float]) -> None:
@@ -339,6 +339,7 @@ class ControllerNode(Node):
              "safe_events": self.failsafe.safe_events, "watchdog_stalls": self.failsafe.stalls,
              "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time(),
              "joint_states_decoded_in_full": self._js_reader.full_decodes,
+             "published": self._state_listeners.sent(),  # `run` checks what arrived
              "gc_pause_us": percentiles(heap.PAUSES.hist, 1e6)}
         self.get_logger().info("summary: " + json.dumps(s))  # `run` reads this line
 

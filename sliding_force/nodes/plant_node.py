@@ -81,6 +81,7 @@ class PlantNode(Node):
         self._last_warn = -math.inf
         self._t_effort: float | None = None
         self.latency = Histogram()  # s, sample publish -> the effort answering it
+        self.sensor_sent = 0  # joint state + wrench pairs published
         self.jitter = Histogram()  # s, |time between effort arrivals - period|
         self._wall0 = 0.0
         self._wall_end: float | None = None  # when the model finished (not the shutdown)
@@ -300,13 +301,13 @@ class PlantNode(Node):
             return out is not None
         sec, nsec = stamp.sec, stamp.nanosec
         if read.read(self.pub_gt_wrench):
-            self.pub_gt_wrench.publish(self._gt_w.fill(F[:2], sec, nsec))
+            read.publish(self.pub_gt_wrench, self._gt_w.fill(F[:2], sec, nsec))
         if read.read(self.pub_gt_xe):
-            self.pub_gt_xe.publish(self._gt_v.fill((x[4], x[5]), sec, nsec))
+            read.publish(self.pub_gt_xe, self._gt_v.fill((x[4], x[5]), sec, nsec))
         if read.read(self.pub_gt_dxe):
-            self.pub_gt_dxe.publish(self._gt_v.fill((x[6], x[7]), sec, nsec))
+            read.publish(self.pub_gt_dxe, self._gt_v.fill((x[6], x[7]), sec, nsec))
         if read.read(self.pub_gt_k):
-            self.pub_gt_k.publish(self._gt_m.fill(self.plant.stiffness_matrix(
+            read.publish(self.pub_gt_k, self._gt_m.fill(self.plant.stiffness_matrix(
                 x, self.faults.stiffness_factor(self.k))))
         return out is not None
 
@@ -315,6 +316,7 @@ class PlantNode(Node):
         sec, nsec = runtime.stamp_parts(out.k, self.scenario.control_rate)
         self.pub_js.publish(self._js.fill(out.joint[:6], sec, nsec))
         self.pub_wrench.publish(self._w.fill(out.wrench[:2], sec, nsec))
+        self.sensor_sent += 1
 
     # -- end ------------------------------------------------------------------------------
     def _publish_done(self) -> None:
@@ -344,6 +346,10 @@ class PlantNode(Node):
             "effort_period_jitter_us": percentiles(self.jitter, 1e6),
             "faults": dict(self.faults.counts), "lockstep_stalls": self.handshake.stalls,
             "gc_pause_us": percentiles(heap.PAUSES.hist, 1e6),
+            # messages published per topic (`run` checks what arrived)
+            "published": {self.pub_js.topic_name: self.sensor_sent,
+                          self.pub_wrench.topic_name: self.sensor_sent,
+                          **self._gt_listeners.sent()},
         }
 
     def on_shutdown(self) -> None:

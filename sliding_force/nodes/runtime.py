@@ -115,6 +115,7 @@ class Listeners:
         self.every = every
         self._n = 0
         self._read: set[int] = {id(p) for p in publishers}  # publishers someone reads
+        self._sent: dict[int, int] = {}  # id(publisher) -> messages published
 
     def __bool__(self) -> bool:
         """True if any publisher of the group has a subscriber (re-checked every ``every``
@@ -127,6 +128,15 @@ class Listeners:
     def read(self, publisher: Any) -> bool:
         """Whether ``publisher`` had a subscriber at the last re-check."""
         return id(publisher) in self._read
+
+    def publish(self, publisher: Any, data: Any) -> None:
+        """``publisher.publish(data)``, counted in :meth:`sent` (ask :meth:`read` first)."""
+        publisher.publish(data)
+        self._sent[id(publisher)] = self._sent.get(id(publisher), 0) + 1
+
+    def sent(self) -> dict[str, int]:
+        """Messages published so far through :meth:`publish`, by topic name."""
+        return {p.topic_name: self._sent.get(id(p), 0) for p in self.publishers}
 
 
 def stamp_parts(k: int, rate: float) -> tuple[int, int]:
