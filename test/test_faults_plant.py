@@ -192,12 +192,11 @@ def _step_scenario(tmp_path: Path, damping: float) -> Path:
     return path
 
 
-def _headless_step(path: Path, duration: float) -> list[float]:
-    """``simulate`` honours the fault section (lockstep equals it): final K̂_e diagonal."""
+def _headless_step(path: Path, duration: float) -> dict:
+    """``simulate``'s summary: it honours the fault section (lockstep equals it)."""
     from sliding_force.core.simulation import simulate, summary
 
-    est = summary(simulate(load_scenario(path, {"simulation.duration": duration})))
-    return [est["stiffness_estimate"][0][0], est["stiffness_estimate"][1][1]]
+    return summary(simulate(load_scenario(path, {"simulation.duration": duration})))
 
 
 # the undamped case is slow (another 12 s lockstep run); the damped one covers the feature
@@ -224,7 +223,16 @@ def test_stiffness_step_x10_mid_run(tmp_path, damping, duration):
     else:
         assert all(abs(k / 1.0e4 - 1.0) < 0.01 for k in k_hat), k_hat
     # lockstep equals the headless loop with the same step (stated tolerance 1e-9)
-    assert k_hat == pytest.approx(_headless_step(path, duration), rel=1e-9)
+    want = _headless_step(path, duration)
+    assert k_hat == pytest.approx([want["stiffness_estimate"][0][0],
+                                   want["stiffness_estimate"][1][1]], rel=1e-9)
+    # K̂_e's error is against the stepped truth, in both (the run does not record: its
+    # monitor takes K_e from the plant because the scenario has a step)
+    assert got["stiffness_true"] == want["stiffness_true"] == [[1.0e4, 0.0], [0.0, 1.0e4]]
+    for key in ("stiffness_error_pct", "stiffness_error_mean_pct", "stiffness_error_max_pct"):
+        assert got[key] == pytest.approx(want[key], rel=1e-9), key
+        if damping > 0.0:
+            assert want[key] < 1.0, (key, want[key])
 
 
 # -- (d) soak -------------------------------------------------------------------------------

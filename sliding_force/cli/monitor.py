@@ -51,8 +51,9 @@ TOPICS: dict[str, tuple[type, str, bool]] = {
     for topic, (type_name, key, stamped, _) in SUITE.items()
 }
 # What summary() needs (true force, final K̂_e and D_k) plus the efforts (loop closed): the
-# set listened to unless recording or ``full``; assembled: these, with loop_metrics' columns
-# (ẋ_e, true K_e) when recording, every topic with ``full`` (light on a realtime loop).
+# set listened to unless recording or ``full`` (and the true K_e under a stiffness step);
+# assembled: these, with loop_metrics' columns (ẋ_e, true K_e) when recording, every topic
+# with ``full`` (light on a realtime loop).
 ESSENTIAL = ("F", "tau", "Khat", "Dk")
 LOOP_METRICS = ("dxe", "K")
 MAX_PENDING = 5000  # samples waiting for their other halves (RowAssembler bound; QoS depth)
@@ -82,8 +83,12 @@ class Monitor(Node):
         self.recorder = recorder
         self.full = full
         listen = full or recorder is not None
-        self.topics = {t: v for t, v in TOPICS.items() if listen or v[1] in ESSENTIAL}
-        keys = (*ESSENTIAL, *(LOOP_METRICS if recorder is not None else ()))
+        # after a stiffness step the truth is no longer the scenario's K_e: take it from the
+        # plant (a step set live during a run that does not record is not seen)
+        truth = ("K",) if scenario.faults.stiffness_step_time >= 0.0 else ()
+        self.topics = {t: v for t, v in TOPICS.items()
+                       if listen or v[1] in ESSENTIAL or v[1] in truth}
+        keys = (*ESSENTIAL, *truth, *(LOOP_METRICS if recorder is not None else ()))
         assembled = {t: v for t, v in self.topics.items() if full or v[1] in keys}
         self.received: dict[str, int] = {key: 0 for _, key, _ in self.topics.values()}
         self.assembler = RowAssembler((v[1] for v in assembled.values()), MAX_PENDING)

@@ -218,7 +218,11 @@ class SummaryStream:
         Kt = (sc.environment.stiffness.matrix_at((0.0, 0.0))
               if sc.environment.stiffness.constant else None)  # row-major, N/m
         if Kt is not None:
-            K_true = [[Kt[0], Kt[1]], [Kt[2], Kt[3]]]
+            # the truth at the last sample: its K_* (after a fault's stiffness step), or the
+            # scenario's where the row has none (a ROS run that does not assemble K_*)
+            now = mat("K")
+            K_true = (now if now is not None and np.isfinite(now).all()
+                      else [[Kt[0], Kt[1]], [Kt[2], Kt[3]]])
             if K_hat is not None:
                 rel = 100.0 * float(np.linalg.norm(np.array(K_hat) - np.array(K_true))
                                     / np.linalg.norm(np.array(K_true)))
