@@ -5,9 +5,11 @@ example{1,2}_real_sensor.yaml with one change undone, headless, 10 s, true force
 
 A delay case "d" is a sensor transport delay of d periods, "d+a" adds a declared actuation
 delay of a periods ("1+1" is the designs as shipped: the realtime loop's timing); the
-observer's prediction horizon is d + a in every row but the one that removes it. Figures
-are the worse axis and the median over the seeds' noise realisations; a row that diverges
-for any seed says so.
+observer's prediction horizon is d + a in every row but the one that removes it. "d+a+x"
+applies x more periods of actuation delay than declared (every effort late: what a held
+effort does to the design, sustained). Figures are the worse axis and the median over the
+seeds' noise realisations; a row that diverges for any seed says so. An override given per
+example ({1: value, 2: value}) leaves the other example's design as it is.
 """
 
 from __future__ import annotations
@@ -38,6 +40,8 @@ ROWS: list[tuple[str, str, dict[str, Any]]] = [
     ("− prediction", "example{ex}_real_sensor", {"observer.delay_periods": 0}),
     ("− layer from the robust term (phi_rate 0)", "example{ex}_real_sensor",
      {"controller.phi_rate": 0.0}),
+    ("− δ = 3000 N/s, K_s N T/δ = 1/6 (example 1's 300 N/s: 1.67)", "example{ex}_real_sensor",
+     {"controller.delta": {1: 300.0}}),
     ("− Λ = 5/s (example 1's published 1.5/s)", "example{ex}_real_sensor",
      {"controller.Lambda": "base"}),
     ("− observer force drift 3e-5 (1e-4 N²/s)", "example{ex}_real_sensor",
@@ -48,9 +52,8 @@ ROWS: list[tuple[str, str, dict[str, Any]]] = [
 
 
 def _delay(case: str) -> dict[str, Any]:
-    d, _, a = case.partition("+")
-    d, a = int(d), int(a or 0)
-    return {"sensor.delay_periods": d, "simulation.actuation_delay_periods": a,
+    d, a, x = ([int(v) for v in case.split("+")] + [0, 0])[:3]
+    return {"sensor.delay_periods": d, "simulation.actuation_delay_periods": a + x,
             "observer.delay_periods": d + a}
 
 
@@ -67,6 +70,7 @@ def measure(stem: str, over: dict[str, Any]) -> dict[str, float] | str:
         "settle": max(99.0 if v is None else v for v in settle),
         "vpp": 1e3 * max(o["velocity_pp_mps"] for o in s["environment_oscillation"]),
         "kerr": s.get("stiffness_error_max_pct") if s["stiffness_true"] else None,
+        "tpp": max(s["effort_pp_Nm"]),
     }
 
 
@@ -77,24 +81,32 @@ def cell(results: list[dict[str, float] | str]) -> str:
     med = {k: statistics.median(r[k] for r in results) if results[0][k] is not None else None
            for k in results[0]}
     text = (f"{med['sse']:.4f} / {med['pp']:.3f} / {med['settle']:.2f} / {med['vpp']:.3f}")
-    return text + (f" / {med['kerr']:.3f}" if med["kerr"] is not None else "")
+    return (text + (f" / {med['kerr']:.3f}" if med["kerr"] is not None else "")
+            + f" / τ {med['tpp']:.3g}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
-    ap.add_argument("--delays", nargs="+", default=["1+1", "1", "2+1"])
+    ap.add_argument("--delays", nargs="+", default=["1+1", "1", "2+1", "1+1+1"])
     args = ap.parse_args()
     print("Cells: steady-state error % / true-force peak-to-peak % of F_d / 2 % settling s / "
-          "ẋ_e peak-to-peak mm/s / K̂_e error % (max over the last second; example 1); "
+          "ẋ_e peak-to-peak mm/s / K̂_e error % (max over the last second; example 1) / "
+          "τ: effort peak-to-peak N·m (the larger joint, last second); "
           f"median over sensor seeds {args.seeds}.\n")
     cols = [(ex, dl) for ex in (1, 2) for dl in args.delays]
-    print("| change | " + " | ".join(f"example {ex}, delay {dl}" for ex, dl in cols) + " |")
+    def head(dl: str) -> str:
+        d, a, x = ([int(v) for v in dl.split("+")] + [0, 0])[:3]
+        return f"delay {d}+{a}" + (f", {x} more undeclared" if x else "") if a else f"delay {d}"
+
+    print("| change | " + " | ".join(f"example {ex}, {head(dl)}" for ex, dl in cols) + " |")
     print("|---|" + "---|" * len(cols))
     for label, stem, over in ROWS:
         cells = []
         for ex, dl in cols:
-            o = {**_delay(dl), **over}
+            o = {**_delay(dl), **{k: v.get(ex) if isinstance(v, dict) else v
+                                  for k, v in over.items()}}
+            o = {k: v for k, v in o.items() if v is not None}
             base = load_scenario(SC / f"example{ex}.yaml")
             if o.get("controller.Lambda") == "base":
                 o["controller.Lambda"] = list(base.controller.lam)

@@ -33,7 +33,7 @@ controller:
   N: [50.0, 50.0]                  # published
   Lambda: [5.0, 5.0]               # real sensor: example 2's published rate (was 1.5)
   G: [[35.0, 0.0], [0.0, 35.0]]    # published
-  delta: 300.0                     # 1 kHz: sized to the period (N/s)
+  delta: 3000.0                    # real sensor: reaching gain K_s N T / delta = 1/6, as example 2 (300: 1.67, docs/real_sensor.md)
   switching: saturation            # 1 kHz: boundary layer instead of sgn
   phi: [1000.0, 1000.0]            # 1 kHz: boundary-layer width (N/s)
   bound: elementwise               # eq. 16 (identical to the paper's for diagonal matrices)
