@@ -175,6 +175,20 @@ def test_a_held_effort_after_settling_leaves_the_real_sensor_design_settled() ->
         assert b["steady_state_error_pct"] < 0.03  # the goal, 1 s after the hold
 
 
+def test_the_real_sensor_design_holds_an_undeclared_period_of_actuation_delay() -> None:
+    """Every effort acting one period later than declared (what late, held efforts do to a
+    realtime loop, sustained) leaves example 1's real-sensor design as it is, because its δ
+    keeps the reaching gain K_s N T/δ at 1/6; with the 1 kHz design's δ = 300 N/s (gain 1.67)
+    the effort chatters at the Nyquist rate across 2,000 N·m (docs/real_sensor.md, step 10)."""
+    path = SCENARIOS / "example1_real_sensor.yaml"
+    late = {"simulation.duration": 6.0, "simulation.actuation_delay_periods": 2}
+    s = summary(simulate(load_scenario(path, late)))
+    assert not s["diverged"] and max(s["effort_pp_Nm"]) < 1.0, s["effort_pp_Nm"]
+    assert max(a["steady_state_error_pct"] for a in s["axes"]) < 0.03
+    edge = summary(simulate(load_scenario(path, {**late, "controller.delta": 300.0})))
+    assert max(edge["effort_pp_Nm"]) > 100.0, edge["effort_pp_Nm"]
+
+
 @pytest.mark.parametrize("name, before", [("paper_example1", 0.5), ("paper_example2", 0.3)])
 def test_published_scenarios_diverge_when_sampled_at_1khz(name: str, before: float) -> None:
     """docs/reproduction.md: with the published values the sampled law leaves physical bounds
