@@ -51,8 +51,19 @@ ROWS: list[tuple[str, str, dict[str, Any]]] = [
 ]
 
 
-def _delay(case: str) -> dict[str, Any]:
+def _periods(case: str) -> tuple[int, int, int]:
+    """A delay case "d[+a[+x]]" as (sensor d, declared actuation a, undeclared x)."""
     d, a, x = ([int(v) for v in case.split("+")] + [0, 0])[:3]
+    return d, a, x
+
+
+def _heading(case: str) -> str:
+    d, a, x = _periods(case)
+    return f"delay {d}+{a}" + (f", {x} more undeclared" if x else "") if a else f"delay {d}"
+
+
+def _delay(case: str) -> dict[str, Any]:
+    d, a, x = _periods(case)
     return {"sensor.delay_periods": d, "simulation.actuation_delay_periods": a + x,
             "observer.delay_periods": d + a}
 
@@ -95,11 +106,8 @@ def main() -> None:
           "τ: effort peak-to-peak N·m (the larger joint, last second); "
           f"median over sensor seeds {args.seeds}.\n")
     cols = [(ex, dl) for ex in (1, 2) for dl in args.delays]
-    def head(dl: str) -> str:
-        d, a, x = ([int(v) for v in dl.split("+")] + [0, 0])[:3]
-        return f"delay {d}+{a}" + (f", {x} more undeclared" if x else "") if a else f"delay {d}"
-
-    print("| change | " + " | ".join(f"example {ex}, {head(dl)}" for ex, dl in cols) + " |")
+    print("| change | " + " | ".join(f"example {ex}, {_heading(dl)}" for ex, dl in cols)
+          + " |")
     print("|---|" + "---|" * len(cols))
     for label, stem, over in ROWS:
         cells = []

@@ -154,22 +154,22 @@ def cdr_size(message: Any) -> int | None:
 
 
 def _layout(message: Any) -> tuple[int, list[tuple[int, int]]] | None:
-    """(CDR length, padding as (start, end) payload offsets), or None."""
+    """(CDR length, padding as (start, end) offsets into the buffer, the encapsulation
+    header included), or None."""
     pads: list[tuple[int, int]] = []
     try:
         end = _walker(type(message))(message, 0, pads)
     except _UnsupportedError:
         return None
-    return _ENCAPSULATION + end, pads
+    return (_ENCAPSULATION + end,
+            [(a + _ENCAPSULATION, b + _ENCAPSULATION) for a, b in pads])
 
 
 def padding(message: Any) -> list[tuple[int, int]] | None:
     """The alignment padding of ``message``'s CDR bytes as (start, end) offsets into the
     buffer (encapsulation header included), or None if this module cannot size it."""
     layout = _layout(message)
-    if layout is None:
-        return None
-    return [(a + _ENCAPSULATION, b + _ENCAPSULATION) for a, b in layout[1]]
+    return None if layout is None else layout[1]
 
 
 _verified: dict[type[Any], bool] = {}  # class -> trimming is known to be correct
@@ -190,7 +190,7 @@ def serialize(message: Any) -> bytes:
     size, pads = layout
     trimmed = bytearray(data[:size])
     for a, b in pads:  # the rmw leaves padding uninitialised (heap bytes): zeros instead
-        trimmed[a + _ENCAPSULATION:b + _ENCAPSULATION] = bytes(b - a)
+        trimmed[a:b] = bytes(b - a)
     trimmed = bytes(trimmed)
     if ok is None:
         try:

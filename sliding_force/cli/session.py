@@ -142,12 +142,12 @@ class Session:
         """Every lockstep stream is reliable, so a topic of which fewer messages arrived than
         its node published lost them in the transport (seen on a starved 2-core box: a
         writer's messages stop arriving mid-run and are not repaired within seconds); what
-        is computed from it covers only what arrived. Each is named on stderr."""
-        published = self.published
-        for node in {id(n): n for n in self.nodes.values()}.values():  # composed: one
-            for summ in node.summaries.values():
-                published.update(summ.get("published") or {})
-        short = undelivered(monitor.arrived(), published)
+        is computed from it covers only what arrived. Each is named on stderr; the nodes' counts
+        are kept in ``published``."""
+        procs = {id(n): n for n in self.nodes.values()}.values()  # composed: one process
+        self.published = {topic: n for proc in procs for summ in proc.summaries.values()
+                          for topic, n in (summ.get("published") or {}).items()}
+        short = undelivered(monitor.arrived(), self.published)
         for topic, (got, sent) in short.items():
             _err(f"run: {topic}: {got} of the {sent} messages published arrived (the DDS "
                  f"transport did not deliver the rest within {DRAIN_TIMEOUT:g} s); the "
