@@ -1,6 +1,8 @@
 """Helpers for the tests that start real node processes over DDS.
 
-Every test gets its own ROS_DOMAIN_ID (120–230) and discovery stays on localhost.
+Every test gets its own ROS_DOMAIN_ID (120–230, or the range ``lo-hi`` in
+``SLIDING_FORCE_TEST_DOMAINS`` so that two suites on one machine stay apart) and discovery
+stays on localhost.
 """
 
 from __future__ import annotations
@@ -34,9 +36,16 @@ def ros_env(domain: int) -> dict[str, str]:
     return env
 
 
+def _domain_range() -> tuple[int, int]:
+    lo, _, hi = os.environ.get("SLIDING_FORCE_TEST_DOMAINS", "120-230").partition("-")
+    return int(lo), int(hi)
+
+
 def next_domain() -> int:
-    """A domain id in 120–230, distinct per test (offset by the pytest process id)."""
-    return 120 + (os.getpid() * 7 + next(_ids)) % 111
+    """A domain id in the test range (default 120–230), distinct per test (offset by the
+    pytest process id)."""
+    lo, hi = _domain_range()
+    return lo + (os.getpid() * 7 + next(_ids)) % (hi - lo + 1)
 
 
 def use_domain(monkeypatch, domain: int) -> None:
