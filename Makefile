@@ -14,7 +14,7 @@ $(STAMP): requirements.txt requirements-dev.txt setup.py
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q -r requirements-dev.txt
 	$(BIN)/python -m pip install -q --no-deps -e .
-	$(BIN)/python -m sliding_force.core.kernel.warmup   # compile the kernel into its cache
+	$(BIN)/python -m sliding_force.core.warmup   # compile the kernel into its cache
 	touch $@
 
 setup: $(STAMP)

@@ -18,6 +18,7 @@ from sensor_msgs.msg import JointState
 from ros_helpers import EXAMPLE1, next_domain, use_domain
 from sliding_force.bag import cdr
 from sliding_force.core.law import Sample
+from sliding_force.core.reference import ReferenceSignal
 from sliding_force.core.scenario import build_controller, build_scenario, load_scenario
 from sliding_force.core.simulation import build_loop, simulate
 from sliding_force.nodes import runtime, wire
@@ -135,7 +136,7 @@ def test_gain_change_keeps_state_and_applies_next_sample(controller_node):
         node._on_joint_states(_js(k, q, dq))
         node._on_wrench(_w(k, F))
         t = k * sc.period
-        want.append(ref_ctrl.update(t, Sample(q, dq, F), sc.reference(t)).tau)
+        want.append(ref_ctrl.update(t, Sample(q, dq, F), ReferenceSignal(sc.reference)(t)).tau)
     assert sent == want
     # each effort names the sample it answers (the plant's deadline matching)
     assert answered == [runtime.stamp_parts(k, sc.control_rate) for k in range(len(rows))]
@@ -178,7 +179,7 @@ def test_reference_override_lasts_its_timeout(controller_node):
             node._on_reference(ref)
         node._on_joint_states(_js(k, q, dq))
         node._on_wrench(_w(k, (0.0, 0.0)))
-    profile = load_scenario(EXAMPLE1).reference
+    profile = ReferenceSignal(load_scenario(EXAMPLE1).reference)
     assert fd[1:4] == [(4.0, -2.0)] * 3
     assert fd[4] == tuple(profile(4 * 1e-3).F_d) and fd[0] == tuple(profile(0.0).F_d)
 

@@ -15,6 +15,7 @@ import pytest
 
 from helpers import ROOT
 from sliding_force.core.kernel import sensor as ksensor
+from sliding_force.core.reference import ReferenceSignal
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import COLUMNS, simulate
 
@@ -131,7 +132,7 @@ def test_sensor_delay_feeds_the_controller_sample_k_minus_d(d):
         out = ctrl.update(j * sc.period, Sample((col["q_1"][j], col["q_2"][j]),
                                                 (col["dq_1"][j], col["dq_2"][j]),
                                                 (col["Fm_x"][j], col["Fm_y"][j])),
-                          sc.reference(j * sc.period))
+                          ReferenceSignal(sc.reference)(j * sc.period))
         assert out.tau == tuple(tau[k]), k
     assert res.extra["faults"]["delayed"] == len(tau) - d
 

@@ -5,6 +5,7 @@ import math
 import pytest
 
 from sliding_force.core.law import SlidingParams
+from sliding_force.core.reference import ReferenceSignal
 from sliding_force.core.safety import (
     EffortLimiter,
     GainBlender,
@@ -101,7 +102,7 @@ def test_live_gain_change_is_blended_without_a_jump() -> None:
     sc = load_scenario(SCENARIOS / "example1.yaml", {"safety.blend_time": 0.05})
     plant, ctrl = build_loop(sc)
     x = plant.initial_state()
-    taus = []
+    taus, reference = [], ReferenceSignal(sc.reference)
     for k in range(3000):
         t = k * sc.period
         if k == 2000:
@@ -109,7 +110,7 @@ def test_live_gain_change_is_blended_without_a_jump() -> None:
 
             ctrl.set_params(replace(sc.controller, lam=(6.0, 6.0)))
         F = plant.contact_force(x)
-        out = ctrl.update(t, Sample((x[0], x[1]), (x[2], x[3]), F), sc.reference(t))
+        out = ctrl.update(t, Sample((x[0], x[1]), (x[2], x[3]), F), reference(t))
         taus.append(out.tau)
         x = plant.advance(x, out.tau, sc.period, sc.integration_step)
     assert ctrl.inner.params.lam == (6.0, 6.0)  # reached after the blend

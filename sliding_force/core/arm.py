@@ -14,33 +14,10 @@ from dataclasses import dataclass
 from .kernel import arm as karm
 from .kernel import layout
 from .mat2 import Mat2, Vec2, mtv, mv, solve
+from .pack import pack_arm
+from .params import MASS_MODELS, ArmParams
 
-MASS_MODELS = ("point", "rod")
-
-
-@dataclass(frozen=True)
-class ArmParams:
-    """Geometry and mass distribution of the 2-link arm.
-
-    mass_model: "point" puts each link's mass at its distal end (no rotational inertia);
-    "rod" treats each link as a uniform rod (centre of mass at l/2, inertia m l²/12).
-    """
-
-    lengths: Vec2 = (1.0, 1.0)
-    masses: Vec2 = (10.0, 10.0)
-    mass_model: str = "point"
-    gravity: Vec2 = (0.0, 0.0)
-    q0: Vec2 = (0.0, math.pi / 2)
-
-    def __post_init__(self) -> None:
-        if min(self.lengths) <= 0.0:
-            raise ValueError(f"link lengths must be positive, got {self.lengths}")
-        if min(self.masses) <= 0.0:
-            raise ValueError(f"link masses must be positive, got {self.masses}")
-        if self.mass_model not in MASS_MODELS:
-            raise ValueError(f"mass_model must be one of {MASS_MODELS}, got {self.mass_model!r}")
-        if abs(math.sin(self.q0[1])) < 1e-3:
-            raise ValueError(f"initial pose q0={self.q0} is singular (q2 = 0 or pi)")
+__all__ = ["MASS_MODELS", "Arm", "ArmParams", "CartesianModel"]
 
 
 class Arm:
@@ -49,7 +26,7 @@ class Arm:
 
     def __init__(self, params: ArmParams) -> None:
         self.params = params
-        self.a = layout.pack_arm(params)
+        self.a = pack_arm(params)
         a = self.a
         self.l1, self.l2, self.m1, self.m2 = a[layout.L1], a[layout.L2], a[layout.M1], a[layout.M2]
         self.lc1, self.lc2 = a[layout.LC1], a[layout.LC2]

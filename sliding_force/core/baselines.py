@@ -46,15 +46,16 @@ the inner loop then holds x_r = x_c, F_s = k_c x_c, i.e. F_s = F_d k_c / (K + k_
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Protocol
 
 from .controller import SampledController
 from .kernel import layout
 from .mat2 import Vec2
+from .params import AdmittanceParams, PIParams
 from .signals import ControlOutput, Reference, Sample
 
-TYPES = layout.TYPE_CODES
+__all__ = ["AdmittanceController", "AdmittanceParams", "ForceController", "PIForceController",
+           "PIParams"]
 
 
 class ForceController(Protocol):
@@ -67,68 +68,11 @@ class ForceController(Protocol):
     def reset(self) -> None: ...
 
 
-def _check_nonneg(name: str, v: Vec2) -> None:
-    if min(v) < 0.0:
-        raise ValueError(f"{name} must be >= 0 on both axes, got {v}")
-
-
-@dataclass(frozen=True)
-class PIParams:
-    """Explicit PI force control gains, per Cartesian axis.
-
-    K_p: proportional force gain (–, N per N). K_i: integral gain (1/s). K_v: active damping
-    on ẋ_r (N·s/m). integral_limit: anti-windup bound on |K_i ∫e| (N).
-    Defaults: see docs/robustness.md ("Gains"); chosen on example 1 at 1 kHz.
-    """
-
-    K_p: Vec2 = (3.0, 3.0)
-    K_i: Vec2 = (10.0, 10.0)
-    K_v: Vec2 = (100.0, 200.0)
-    integral_limit: float = 100.0
-
-    def __post_init__(self) -> None:
-        _check_nonneg("pi.K_p", self.K_p)
-        _check_nonneg("pi.K_i", self.K_i)
-        _check_nonneg("pi.K_v", self.K_v)
-        if self.integral_limit < 0.0:
-            raise ValueError(f"pi.integral_limit must be >= 0, got {self.integral_limit}")
-
-
-@dataclass(frozen=True)
-class AdmittanceParams:
-    """Admittance control: virtual M, D, K driven by F_d − F_s, tracked by a Cartesian PD.
-
-    mass: M (kg, > 0). damping: D (N·s/m). stiffness: K (N/m, 0 = force regulation).
-    K_pd: inner-loop position gain (1/s²). K_dd: inner-loop velocity gain (1/s).
-    Defaults: see docs/robustness.md ("Gains"); chosen on example 1 at 1 kHz.
-    """
-
-    mass: Vec2 = (1.0, 1.0)
-    damping: Vec2 = (200.0, 200.0)
-    stiffness: Vec2 = (0.0, 0.0)
-    K_pd: Vec2 = (2500.0, 2500.0)
-    K_dd: Vec2 = (100.0, 100.0)
-
-    def __post_init__(self) -> None:
-        if min(self.mass) <= 0.0:
-            raise ValueError(f"admittance.mass must be > 0 on both axes, got {self.mass}")
-        _check_nonneg("admittance.damping", self.damping)
-        _check_nonneg("admittance.stiffness", self.stiffness)
-        _check_nonneg("admittance.K_pd", self.K_pd)
-        _check_nonneg("admittance.K_dd", self.K_dd)
-
-
 class PIForceController(SampledController):
     """Explicit PI force control (module docstring); ``update`` once per period T (s)."""
 
     kind = "pi"
 
-    def pack(self, C: Any, p: PIParams) -> None:
-        C[layout.C_KP:layout.C_KP + 2] = p.K_p
-        C[layout.C_KI:layout.C_KI + 2] = p.K_i
-        C[layout.C_KV:layout.C_KV + 2] = p.K_v
-        C[layout.C_ILIM] = p.integral_limit
-        C[layout.C_ALPHA] = 1.0
 
     def set_params(self, params: PIParams) -> None:
         """New gains from the next sample; the integral is kept (clamped to the new limit)."""
@@ -150,13 +94,6 @@ class AdmittanceController(SampledController):
 
     kind = "admittance"
 
-    def pack(self, C: Any, p: AdmittanceParams) -> None:
-        C[layout.C_AM:layout.C_AM + 2] = p.mass
-        C[layout.C_AD:layout.C_AD + 2] = p.damping
-        C[layout.C_AK:layout.C_AK + 2] = p.stiffness
-        C[layout.C_KPD:layout.C_KPD + 2] = p.K_pd
-        C[layout.C_KDD:layout.C_KDD + 2] = p.K_dd
-        C[layout.C_ALPHA] = 1.0
 
     @property
     def x_c(self) -> Vec2:

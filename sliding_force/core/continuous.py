@@ -43,6 +43,7 @@ from .kernel import law as klaw
 from .law import Reference, SlidingForceController, environment_state
 from .mat2 import Mat2, Vec2, inv, mv, solve
 from .plant import Plant, State
+from .reference import ReferenceSignal
 from .scenario import Scenario
 from .simulation import COLUMNS, SimResult, build_loop, check_bounds
 
@@ -106,6 +107,7 @@ class ClosedLoop:
         self.K_s = plant.sensor.K_s
         self.K_s_inv = inv(self.K_s)
         self.H_e = scenario.controller.H_e
+        self.reference = ReferenceSignal(scenario.reference)
         self.C = ctrl.inner.C if hasattr(ctrl, "inner") else ctrl.C  # the law's packed params
         self.nfev = 0
 
@@ -133,7 +135,7 @@ class ClosedLoop:
         x_e, dx_e = environment_state(self.K_s_inv, x_r, dx_r, F, dF)   # eq. 6
         K_hat: Mat2 = (y[8], y[9], y[10], y[11])
         D_k: Mat2 = (y[12], y[13], y[14], y[15])
-        ref = self.scenario.reference(t)
+        ref = self.reference(t)
         u, s = self.ctrl.law(cart, dx_r, F, dF, x_e, dx_e, ref, K_hat, D_k)   # eqs. 4–18
         tau = cart.joint_torque(u)                      # eq. 3
         dx = self.plant.derivative(x, tau)              # eq. 1

@@ -15,7 +15,8 @@ import numpy as np
 from .kernel import law as klaw
 from .kernel import layout
 from .mat2 import Mat2
-from .safety import SafetyParams
+from .pack import controller_state, pack_law, pack_safety, pack_shared
+from .params import SafetyParams
 from .signals import ControlOutput, Reference, Sample
 
 
@@ -28,7 +29,7 @@ def _quad(S: np.ndarray, i: int) -> Mat2:
 
 
 class SampledController:
-    """One controller of ``layout.TYPE_CODES``; ``update`` once per period T (s)."""
+    """One controller of ``layout.CONTROLLER_TYPES``; ``update`` once per period T (s)."""
 
     kind = "sliding"
 
@@ -41,16 +42,16 @@ class SampledController:
         self.params = params
         if C is None:
             C = np.zeros(layout.C_SIZE)
-            layout.pack_shared(C, arm.params, K_s, period)
-            C[layout.C_TYPE] = layout.TYPE_CODES.index(self.kind)
-            layout.pack_safety(C, SafetyParams())
+            pack_shared(C, arm.params, K_s, period)
+            C[layout.C_TYPE] = layout.CONTROLLER_TYPES.index(self.kind)
+            pack_safety(C, SafetyParams())
             self.pack(C, params)
         self.C = C
-        self.S = layout.controller_state(C)
+        self.S = controller_state(C)
 
     def pack(self, C: np.ndarray, params: Any) -> None:
-        """Write ``params`` into the law's slots of C (each law says how)."""
-        raise NotImplementedError(type(self).__name__)
+        """Write ``params`` into the law's slots of C (core/pack.py)."""
+        pack_law(C, self.kind, params)
 
     @property
     def lead_time(self) -> float:
@@ -59,7 +60,7 @@ class SampledController:
         return klaw.lead_periods(self.C) * self.period
 
     def reset(self) -> None:
-        self.S = layout.controller_state(self.C)
+        self.S = controller_state(self.C)
 
     def set_params(self, params: Any) -> None:
         """New gains from the next sample; the law's state (estimates, integrals) is kept."""
@@ -96,4 +97,4 @@ class SampledController:
         self.S[layout.S_LAST_TAU:layout.S_LAST_TAU + 2] = tau
 
     def set_safety(self, params: SafetyParams) -> None:
-        layout.pack_safety(self.C, params)
+        pack_safety(self.C, params)

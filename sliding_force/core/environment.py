@@ -127,3 +127,20 @@ class Environment:
     def estimable(self) -> bool:
         """True where section 3.2's estimator applies: constant K_e and no damping."""
         return self.stiffness.constant and all(v == 0.0 for v in self.damping)
+
+
+def scale_environment(env: Environment, factor: float) -> Environment:
+    """``env`` with K_e scaled by ``factor`` (> 0): the matrix of a linear stiffness; slope,
+    plateau and coupling of the saturating one (the knee stays). Raises NotPassiveError
+    (a ValueError) if the result is not passive."""
+    if not factor > 0.0:
+        raise ValueError(f"stiffness factor must be > 0, got {factor}")
+    s = env.stiffness
+    if isinstance(s, LinearStiffness):
+        m = s.matrix
+        new: LinearStiffness | SaturatingStiffness = LinearStiffness(
+            (factor * m[0], factor * m[1], factor * m[2], factor * m[3]))
+    else:
+        new = SaturatingStiffness(factor * s.slope, s.knee, factor * s.plateau,
+                                  factor * s.coupling)
+    return Environment(env.inertia, env.damping, new)

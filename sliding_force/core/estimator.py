@@ -17,51 +17,16 @@ p = (k11, k22) for a diagonal K̂_e or p = (k11, k12, k22) for a symmetric one
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from .kernel import law as klaw
 from .kernel import layout
 from .mat2 import Mat2, Vec2
+from .pack import pack_estimator
+from .params import EstimatorParams
 
-STRUCTURES = ("diagonal", "symmetric")
+__all__ = ["EstimatorParams", "StiffnessEstimator"]
 
-
-@dataclass(frozen=True)
-class EstimatorParams:
-    """gamma: 1/(m²·s) (plain gradient) or 1/s (normalised); mu: m²; start_time: s;
-    filter_bandwidth: rad/s (0: no filter); k_min, k_max: N/m (projection); damping: the
-    least-squares Ĉ_e beside K̂_e (real-sensor front end only)."""
-
-    enabled: bool = False
-    gamma: float = 100.0
-    normalised: bool = False
-    mu: float = 1.0e-6
-    structure: str = "diagonal"
-    start_time: float = 0.0
-    bound_update: bool = True
-    min_deflection: float = 1.0e-5
-    filter_bandwidth: float = 0.0
-    projection: bool = False
-    k_min: float = 10.0
-    k_max: float = 1.0e6
-    damping: bool = False
-
-    def __post_init__(self) -> None:
-        if self.gamma < 0.0:
-            raise ValueError(f"gamma must be >= 0, got {self.gamma}")
-        if self.mu <= 0.0:
-            raise ValueError(f"mu must be > 0, got {self.mu}")
-        if self.structure not in STRUCTURES:
-            raise ValueError(f"structure must be one of {STRUCTURES}, got {self.structure!r}")
-        if self.min_deflection <= 0.0:
-            raise ValueError("min_deflection must be > 0")
-        if self.filter_bandwidth < 0.0 or not 0.0 <= self.k_min < self.k_max:
-            raise ValueError("filter_bandwidth must be >= 0 and 0 <= k_min < k_max")
-        if self.damping and self.filter_bandwidth <= 0.0:
-            raise ValueError("estimator.damping needs estimator.filter_bandwidth > 0 (its "
-                             "regressor is the filtered deflection rate)")
 
 
 class StiffnessEstimator:
@@ -82,12 +47,8 @@ class StiffnessEstimator:
     @params.setter
     def params(self, p: EstimatorParams) -> None:
         self._params = p
-        C = self.C
-        C[layout.C_HE:layout.C_HE + 4] = self.H_e
-        C[layout.C_E_EN], C[layout.C_E_GAMMA], C[layout.C_E_NORM] = p.enabled, p.gamma, p.normalised
-        C[layout.C_E_MU], C[layout.C_E_STRUCT] = p.mu, layout.STRUCTURE_CODES.index(p.structure)
-        C[layout.C_E_START], C[layout.C_E_BOUND] = p.start_time, p.bound_update
-        C[layout.C_E_XMIN] = p.min_deflection
+        self.C[layout.C_HE:layout.C_HE + 4] = self.H_e
+        pack_estimator(self.C, p, self.C[layout.PERIOD])
 
     def reset(self) -> None:
         self.S = np.zeros(layout.S_SIZE)

@@ -23,70 +23,20 @@ what leaves the FIFO, so no sensor message is ever published inside a dropout wi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
-from .environment import Environment, LinearStiffness, SaturatingStiffness
+from .environment import scale_environment
 from .kernel import faults as kfaults
 from .kernel import layout
 from .mat2 import Vec2
+from .pack import fifo as empty_fifo
+from .pack import first_sample, pack_faults
+from .params import FaultParams
 
-first_sample = layout.first_sample
+__all__ = ["FaultInjector", "FaultParams", "SensorOutput", "first_sample", "scale_environment"]
 
-
-@dataclass(frozen=True)
-class FaultParams:
-    """Times and durations in s of model time (start < 0: that fault off), noise_std in N,
-    delay_periods and nan_spacing in control periods, stiffness_step_factor dimensionless."""
-
-    dropout_start: float = -1.0
-    dropout_duration: float = 0.1
-    noise_start: float = -1.0
-    noise_duration: float = 0.1
-    noise_std: float = 1.0
-    noise_seed: int = 1
-    delay_start: float = -1.0
-    delay_duration: float = 1.0
-    delay_periods: int = 10
-    nan_time: float = -1.0
-    nan_count: int = 1
-    nan_spacing: int = 1
-    stiffness_step_time: float = -1.0
-    stiffness_step_factor: float = 10.0
-
-    def __post_init__(self) -> None:
-        if min(self.dropout_duration, self.noise_duration, self.delay_duration,
-               self.noise_std) < 0.0:
-            raise ValueError("fault durations and noise_std must be >= 0")
-        if self.delay_periods < 0 or self.nan_count < 1 or self.nan_spacing < 1:
-            raise ValueError("delay_periods must be >= 0, nan_count and nan_spacing >= 1")
-        if not self.stiffness_step_factor > 0.0:
-            raise ValueError("stiffness_step_factor must be > 0")
-
-    @classmethod
-    def from_values(cls, values: dict[str, Any]) -> FaultParams:
-        """From dotted schema values (``fault.<field>``); missing keys keep the default."""
-        return cls(**{f.name: values[f"fault.{f.name}"] for f in fields(cls)
-                      if f"fault.{f.name}" in values})
-
-
-def scale_environment(env: Environment, factor: float) -> Environment:
-    """``env`` with K_e scaled by ``factor`` (> 0): the matrix of a linear stiffness; slope,
-    plateau and coupling of the saturating one (the knee stays). Raises NotPassiveError
-    (a ValueError) if the result is not passive."""
-    if not factor > 0.0:
-        raise ValueError(f"stiffness factor must be > 0, got {factor}")
-    s = env.stiffness
-    if isinstance(s, LinearStiffness):
-        m = s.matrix
-        new: LinearStiffness | SaturatingStiffness = LinearStiffness(
-            (factor * m[0], factor * m[1], factor * m[2], factor * m[3]))
-    else:
-        new = SaturatingStiffness(factor * s.slope, s.knee, factor * s.plateau,
-                                  factor * s.coupling)
-    return Environment(env.inertia, env.damping, new)
 
 
 @dataclass(frozen=True)
@@ -116,7 +66,7 @@ class FaultInjector:
         self.P[layout.P_SDELAY] = sensor_delay
         self.FS = np.zeros(layout.FS_SIZE)
         self.fifo = np.zeros((0, layout.FIFO_COLS))
-        self._payload = np.zeros(8)
+        self._sample = np.zeros(layout.FIFO_COLS)
         self._out = np.zeros(layout.FIFO_COLS)
         self._active = dict.fromkeys(self.NAMES, False)
         self.set_params(params)
@@ -125,14 +75,14 @@ class FaultInjector:
         """New settings from the next sample on; the FIFO is kept (trimmed at the next sample
         if the delay shrank, grown in order if it needs more room)."""
         self.params = params
-        layout.pack_faults(self.P, params, self.rate)
-        need = layout.fifo_capacity(self.P)
-        if need > len(self.fifo):
+        pack_faults(self.P, params, self.rate)
+        grown = empty_fifo(self.P)
+        if len(grown) > len(self.fifo):
             head, count = int(self.FS[layout.FS_HEAD]), int(self.FS[layout.FS_COUNT])
             rows = [self.fifo[(head + i) % len(self.fifo)] for i in range(count)]
-            self.fifo = np.zeros((need, layout.FIFO_COLS))
             for i, r in enumerate(rows):
-                self.fifo[i] = r
+                grown[i] = r
+            self.fifo = grown
             self.FS[layout.FS_HEAD] = 0
 
     @property
@@ -162,14 +112,15 @@ class FaultInjector:
     def apply(self, k: int, joint: tuple[float, ...], wrench: Vec2
               ) -> tuple[SensorOutput | None, list[str]]:
         """(what to publish at sample k or None, log lines of faults starting/ending)."""
-        pl = self._payload
-        pl[:6] = joint
-        pl[6], pl[7] = wrench
-        got = kfaults.apply(self.P, self.FS, self.fifo, k, pl, self._out)
+        row = self._sample
+        row[layout.FIFO_JOINT:layout.FIFO_F] = joint
+        row[layout.FIFO_F], row[layout.FIFO_F + 1] = wrench
+        got = kfaults.apply(self.P, self.FS, self.fifo, k, row, self._out)
         out = None
         if got:
             o = self._out.tolist()
-            out = SensorOutput(int(o[0]), tuple(o[1:7]), (o[7], o[8]))
+            out = SensorOutput(int(o[layout.FIFO_K]), tuple(o[layout.FIFO_JOINT:layout.FIFO_F]),
+                               (o[layout.FIFO_F], o[layout.FIFO_F + 1]))
         P = self.P
         now = {"dropout": self.dropout(k), "noise": self.noise(k),
                "delay": kfaults.within(k, P[layout.P_DL_K0], P[layout.P_DL_K1])
@@ -184,7 +135,7 @@ class FaultInjector:
         p, t = self.params, k / self.rate
         if not on:
             return f"fault {name} ended at t={t:.4f} s"
-        end = layout.first_sample(p.dropout_start + p.dropout_duration, self.rate) / self.rate
+        end = first_sample(p.dropout_start + p.dropout_duration, self.rate) / self.rate
         detail = {
             "dropout": f"no joint state / wrench published until t={end:.4f} s",
             "noise": f"extra wrench noise σ={p.noise_std:g} N",

@@ -9,98 +9,16 @@ docs/paper_notes.md.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
-
 from .arm import CartesianModel
 from .controller import SampledController
-from .estimator import EstimatorParams
 from .kernel import law as klaw
 from .kernel import layout
 from .mat2 import Mat2, Vec2
+from .params import EstimatorParams, ObserverParams, SlidingParams
 from .signals import ControlOutput, Reference, Sample
 
-__all__ = ["ControlOutput", "ObserverParams", "Reference", "Sample", "SlidingForceController",
-           "SlidingParams", "environment_state"]
-
-SWITCHING = ("sign", "saturation")
-BOUNDS = ("elementwise", "paper")
-ABSORPTION = ("squared", "paper", "off")
-
-
-@dataclass(frozen=True)
-class ObserverParams:
-    """The real-sensor front end (kernel/observer.py): force_noise N, force_drift N²/s,
-    accel_noise m²/s³, delay_periods (prediction horizon), damping N·s/m (injected)."""
-
-    enabled: bool = False
-    force_noise: float = 0.05
-    force_drift: float = 1.0e-4
-    accel_noise: float = 0.0
-    delay_periods: int = 0
-    damping: float = 0.0
-
-    def __post_init__(self) -> None:
-        if self.force_noise <= 0.0 or min(self.force_drift, self.accel_noise,
-                                          self.damping) < 0.0:
-            raise ValueError("observer: force_noise must be > 0; drift, noise, damping >= 0")
-        if not 0 <= self.delay_periods < layout.UH_ROWS:
-            raise ValueError(f"observer.delay_periods must be in [0, {layout.UH_ROWS - 1}]")
-
-
-@dataclass(frozen=True)
-class SlidingParams:
-    """Gains and model knowledge of the sliding law.
-
-    lam: Λ diagonal (1/s). N: N diagonal (m/s²). G: N·s/m. delta: δ (N/s).
-    K_e_hat: initial K̂_e (N/m). C_e_hat: Ĉ_e (N·s/m). D_k, D_c: uncertainty bounds (–).
-    H_e: the environment (tool) inertia, known (kg).
-    switching: "sign" (eq. 15) or "saturation" (sgn replaced by sat(s_i / phi_i)).
-    phi: saturation boundary-layer width per axis (N/s).
-    bound: "elementwise" (a true bound, ERRATA 3) or "paper" (|a_1| + |a_2| as printed).
-    absorption: "squared" (‖w‖², makes eq. 19 follow), "paper" (‖w‖ as printed) or "off".
-    epsilon: regularisation of the absorption term's denominator (units of ‖w‖²).
-    force_rate_cutoff_hz: low-pass on the Ḟ_s backward difference (0 = none).
-    phi_rate: 1/s; > 0 widens φ to K_s p / phi_rate (the robust term's slope cap).
-    """
-
-    lam: Vec2 = (1.5, 1.5)
-    N: Vec2 = (50.0, 50.0)
-    G: Mat2 = (35.0, 0.0, 0.0, 35.0)
-    delta: float = 1.0e-3
-    K_e_hat: Mat2 = (1.0e4, 0.0, 0.0, 1.0e4)
-    C_e_hat: Mat2 = (0.0, 0.0, 0.0, 0.0)
-    D_k: Mat2 = (3.0, 0.0, 0.0, 3.0)
-    D_c: Mat2 = (0.0, 0.0, 0.0, 0.0)
-    H_e: Mat2 = (1.0, 0.0, 0.0, 1.0)
-    switching: str = "sign"
-    phi: Vec2 = (1.0, 1.0)
-    bound: str = "elementwise"
-    absorption: str = "squared"
-    epsilon: float = 1.0e-9
-    force_rate_cutoff_hz: float = 0.0
-    phi_rate: float = 0.0
-    estimator: EstimatorParams = field(default_factory=EstimatorParams)
-    observer: ObserverParams = field(default_factory=ObserverParams)
-
-    def __post_init__(self) -> None:
-        if min(self.lam) <= 0.0 or min(self.N) < 0.0:
-            raise ValueError("Lambda must be > 0 and N >= 0 on both axes")
-        if self.delta <= 0.0:
-            raise ValueError(f"delta must be > 0, got {self.delta}")
-        if self.switching not in SWITCHING:
-            raise ValueError(f"switching must be one of {SWITCHING}, got {self.switching!r}")
-        if self.bound not in BOUNDS:
-            raise ValueError(f"bound must be one of {BOUNDS}, got {self.bound!r}")
-        if self.absorption not in ABSORPTION:
-            raise ValueError(f"absorption must be one of {ABSORPTION}, got {self.absorption!r}")
-        if min(self.phi) <= 0.0 or self.epsilon < 0.0:
-            raise ValueError("phi must be > 0 and epsilon >= 0")
-        if min(self.D_k + self.D_c) < 0.0:
-            raise ValueError("uncertainty bounds D_k and D_c must be >= 0")
-        if self.force_rate_cutoff_hz < 0.0 or self.phi_rate < 0.0:
-            raise ValueError("force_rate_cutoff_hz and phi_rate must be >= 0")
-
+__all__ = ["ControlOutput", "EstimatorParams", "ObserverParams", "Reference", "Sample",
+           "SlidingForceController", "SlidingParams", "environment_state"]
 
 def environment_state(K_s_inv: Mat2, x_r: Vec2, dx_r: Vec2, F: Vec2, dF: Vec2) -> tuple[Vec2, Vec2]:
     """x_e and ẋ_e from the robot's motion and the sensor (eq. 6)."""
@@ -136,8 +54,6 @@ class SlidingForceController(SampledController):
 
     kind = "sliding"
 
-    def pack(self, C: Any, params: SlidingParams) -> None:
-        layout.pack_sliding(C, params, C[layout.PERIOD])
 
     @property
     def estimator(self) -> EstimatorView:

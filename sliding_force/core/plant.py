@@ -20,6 +20,7 @@ from .environment import Environment
 from .kernel import layout
 from .kernel import plant as kplant
 from .mat2 import Vec2, mtv, solve
+from .pack import pack_limits, pack_physics, substeps
 from .sensor import Sensor
 
 State = tuple[float, float, float, float, float, float, float, float]
@@ -34,9 +35,9 @@ class Plant:
         self.arm, self.sensor, self.env = arm, sensor, environment
         self._He = environment.inertia
         self.P = np.zeros(layout.P_SIZE)
-        layout.pack_physics(self.P, arm.params, sensor.params, environment, 1.0)
+        pack_physics(self.P, arm.params, sensor.params, environment, 1.0)
         if limits is not None:  # divergence bounds (scenario.Limits) for check_bounds
-            layout.pack_limits(self.P, limits)
+            pack_limits(self.P, limits)
 
     def initial_state(self) -> State:
         q0 = self.arm.params.q0
@@ -71,7 +72,7 @@ class Plant:
         """Integrate over ``duration`` s with equal RK4 steps no longer than ``step`` s."""
         y = np.array(x, dtype=float)
         kplant.advance_by(self.P, y, tau[0], tau[1], factor, duration,
-                          layout.substeps(duration, step))
+                          substeps(duration, step))
         return tuple(y.tolist())  # type: ignore[return-value]
 
     def energy(self, x: State) -> float:

@@ -11,7 +11,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import fields, replace
 from typing import Any
 
 import numpy as np
@@ -19,36 +19,12 @@ import numpy as np
 from .kernel import law as klaw
 from .kernel import layout
 from .mat2 import Vec2
+from .pack import pack_safety
+from .params import SAFE_MODES, SafetyParams
 
-SAFE_MODES = ("zero", "hold_decay")
+__all__ = ["SAFE_MODES", "EffortLimiter", "GainBlender", "SafeController", "SafeEffort",
+           "SafetyParams", "Watchdog", "input_problem"]
 
-
-@dataclass(frozen=True)
-class SafetyParams:
-    """max_effort: N·m per joint (inf: none); max_effort_rate: N·m per ms (inf: none);
-    timeout_periods: periods without fresh input before going safe; hold_time, decay_time,
-    blend_time: s; max_force (N) and max_joint_speed (rad/s): beyond them an input is
-    physically impossible."""
-
-    max_effort: Vec2 = (1.0e6, 1.0e6)
-    max_effort_rate: Vec2 = (1.0e6, 1.0e6)
-    timeout_periods: int = 20
-    safe_mode: str = "hold_decay"
-    hold_time: float = 0.01
-    decay_time: float = 0.02
-    blend_time: float = 0.05
-    max_force: float = 1.0e4
-    max_joint_speed: float = 100.0
-
-    def __post_init__(self) -> None:
-        if min(self.max_effort) <= 0 or min(self.max_effort_rate) <= 0:
-            raise ValueError("effort limits must be > 0 (inf for none)")
-        if self.timeout_periods < 1:
-            raise ValueError("timeout_periods must be >= 1")
-        if self.safe_mode not in SAFE_MODES:
-            raise ValueError(f"safe_mode must be one of {SAFE_MODES}")
-        if min(self.hold_time, self.decay_time, self.blend_time) < 0:
-            raise ValueError("hold, decay and blend times must be >= 0")
 
 
 def input_problem(values: tuple[float, ...], limit: float, what: str) -> str:
@@ -116,7 +92,7 @@ class EffortLimiter:
     @params.setter
     def params(self, p: SafetyParams) -> None:
         self._params = p
-        layout.pack_safety(self._C, p)
+        pack_safety(self._C, p)
 
     @property
     def last(self) -> Vec2:

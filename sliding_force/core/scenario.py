@@ -1,8 +1,9 @@
 """Scenario files: YAML with one section per part of the loop (see docs/scenarios.md).
 
 ``load_scenario(path)`` rejects unknown keys, wrong shapes and out-of-range values with a
-``ScenarioError`` that names the file and the key, and builds the model objects so that a
-non-passive environment is refused before anything runs.
+``ScenarioError`` that names the file and the key, and builds the parameter sets
+(core/params.py) and the environment, so that a non-passive environment is refused before
+anything runs. Nothing here imports the kernel: a scenario loads without numba.
 """
 
 from __future__ import annotations
@@ -14,16 +15,20 @@ from typing import Any
 
 import yaml
 
-from .arm import Arm, ArmParams
-from .baselines import AdmittanceParams, PIParams
-from .environment import Environment, LinearStiffness, SaturatingStiffness
-from .estimator import EstimatorParams
-from .faults import FaultParams, scale_environment
-from .law import ObserverParams, SlidingParams
-from .reference import ReferenceProfile
-from .safety import SafetyParams
+from .environment import Environment, LinearStiffness, SaturatingStiffness, scale_environment
+from .params import (
+    AdmittanceParams,
+    ArmParams,
+    EstimatorParams,
+    FaultParams,
+    ObserverParams,
+    PIParams,
+    ReferenceProfile,
+    SafetyParams,
+    SensorParams,
+    SlidingParams,
+)
 from .schema import BY_NAME, SECTIONS, defaults
-from .sensor import SensorParams
 
 TOP_LEVEL = ("name", "description", "claims")
 CLAIM_KEYS = (
@@ -186,7 +191,6 @@ def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = 
                    description: str = "", claims: dict | None = None) -> Scenario:
     """A Scenario from validated dotted values; model errors name their section."""
     arm = _section(where, "arm", lambda: build_arm(values))
-    _section(where, "arm", lambda: Arm(arm))
     environment = _section(where, "environment", lambda: build_environment(values))
     return Scenario(
         name=name,

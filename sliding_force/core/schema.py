@@ -12,7 +12,17 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .kernel.layout import (
+    ABSORPTIONS,
+    BOUNDS,
+    CONTROLLER_TYPES,
+    REFERENCE_KINDS,
+    STIFFNESS_MODELS,
+    STRUCTURES,
+    SWITCHINGS,
+)
 from .mat2 import as_mat2, as_vec2
+from .params import MASS_MODELS, SAFE_MODES
 
 PLANT, CONTROLLER = "plant_sim", "sliding_force_controller"
 BOTH = (PLANT, CONTROLLER)
@@ -126,7 +136,7 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("arm.lengths", "vec2", (1.0, 1.0), "m", "link lengths l1, l2", read_only=True, **POS),
     _p("arm.masses", "vec2", (10.0, 10.0), "kg", "link masses m1, m2", read_only=True, **POS),
     _p("arm.mass_model", "str", "point", "", "point: mass at each link's tip; rod: uniform rods",
-       choices=("point", "rod"), read_only=True),
+       choices=MASS_MODELS, read_only=True),
     _p("arm.gravity", "vec2", (0.0, 0.0), "m/s²", "gravity in the arm's plane ((0, 0): "
        "horizontal plane)", read_only=True),
     _p("arm.initial_joint_positions", "vec2", (0.0, math.pi / 2), "rad",
@@ -152,7 +162,7 @@ SPECS: tuple[ParamSpec, ...] = (
        read_only=True),
     _p("environment.damping", "mat2", (0.0, 0.0, 0.0, 0.0), "N·s/m", "C_e", nodes=(PLANT,)),
     _p("environment.stiffness_model", "str", "linear", "", "linear: constant K_e; saturating: "
-       "section 4.2's f(x) on the diagonal", choices=("linear", "saturating"), nodes=(PLANT,)),
+       "section 4.2's f(x) on the diagonal", choices=STIFFNESS_MODELS, nodes=(PLANT,)),
     _p("environment.stiffness", "mat2", (1.0e3, 0.0, 0.0, 1.0e3), "N/m", "K_e (linear model)",
        nodes=(PLANT,)),
     _p("environment.slope", "float", 5.0e5, "N/m²", "f(x) = slope·|x| below the knee",
@@ -165,7 +175,7 @@ SPECS: tuple[ParamSpec, ...] = (
     # controller (section 3.1)
     _p("controller.type", "str", "sliding", "", "force law: sliding (the paper's, eqs. 4-18), "
        "pi (explicit PI force control) or admittance (core/baselines.py)",
-       choices=("sliding", "pi", "admittance"), nodes=(CONTROLLER,), read_only=True),
+       choices=CONTROLLER_TYPES, nodes=(CONTROLLER,), read_only=True),
     _p("controller.Lambda", "vec2", (1.5, 1.5), "1/s", "Λ, sliding-surface gains (eq. 4)",
        nodes=(CONTROLLER,), **POS),
     _p("controller.N", "vec2", (50.0, 50.0), "m/s²", "N, robust gain (eq. 14)",
@@ -185,13 +195,13 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("controller.H_e", "mat2", (1.0, 0.0, 0.0, 1.0), "kg", "known tool/environment inertia",
        nodes=(CONTROLLER,), read_only=True),
     _p("controller.switching", "str", "sign", "", "sign: eq. 15; saturation: sat(s_i/phi_i)",
-       choices=("sign", "saturation"), nodes=(CONTROLLER,)),
+       choices=SWITCHINGS, nodes=(CONTROLLER,)),
     _p("controller.phi", "vec2", (1.0, 1.0), "N/s", "boundary-layer width of the saturation",
        nodes=(CONTROLLER,), **POS),
     _p("controller.bound", "str", "elementwise", "", "elementwise: |H_e⁻¹|(D|Ĉẋ|+D|K̂x|); "
-       "paper: |a1|+|a2| (eq. 16)", choices=("elementwise", "paper"), nodes=(CONTROLLER,)),
+       "paper: |a1|+|a2| (eq. 16)", choices=BOUNDS, nodes=(CONTROLLER,)),
     _p("controller.absorption", "str", "squared", "", "eq. 18 normalisation: squared (‖w‖²), "
-       "paper (‖w‖) or off", choices=("squared", "paper", "off"), nodes=(CONTROLLER,)),
+       "paper (‖w‖) or off", choices=ABSORPTIONS, nodes=(CONTROLLER,)),
     _p("controller.epsilon", "float", 1.0e-9, "(m/s)²", "ε added to eq. 18's denominator",
        nodes=(CONTROLLER,), **NONNEG),
     _p("controller.force_rate_cutoff_hz", "float", 0.0, "Hz", "low-pass on the Ḟ_s backward "
@@ -224,7 +234,7 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("estimator.mu", "float", 1.0e-6, "m²", "floor of the normalisation",
        nodes=(CONTROLLER,), **POS),
     _p("estimator.structure", "str", "diagonal", "", "parameters of K̂_e: diagonal or symmetric",
-       choices=("diagonal", "symmetric"), nodes=(CONTROLLER,), read_only=True),
+       choices=STRUCTURES, nodes=(CONTROLLER,), read_only=True),
     _p("estimator.start_time", "float", 0.0, "s", "adaptation starts at this model time",
        nodes=(CONTROLLER,), **NONNEG),
     _p("estimator.bound_update", "bool", True, "", "update D_k with eqs. 30–34",
@@ -268,7 +278,7 @@ SPECS: tuple[ParamSpec, ...] = (
        "on ẋ_c − ẋ_r", nodes=(CONTROLLER,), **NONNEG),
     # reference
     _p("reference.kind", "str", "step", "", "desired force profile",
-       choices=("constant", "step", "ramp", "sine"), nodes=(CONTROLLER,)),
+       choices=REFERENCE_KINDS, nodes=(CONTROLLER,)),
     _p("reference.value", "vec2", (10.0, 10.0), "N", "final desired force", nodes=(CONTROLLER,)),
     _p("reference.initial", "vec2", (0.0, 0.0), "N", "desired force before start",
        nodes=(CONTROLLER,)),
@@ -302,7 +312,7 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("safety.timeout_periods", "int", 20, "periods", "an input not refreshed for this many "
        "periods is stale: the effort goes safe", nodes=(CONTROLLER,), min=1),
     _p("safety.safe_mode", "str", "hold_decay", "", "effort while an input is stale: zero, or "
-       "the last effort held for hold_time then decayed", choices=("zero", "hold_decay"),
+       "the last effort held for hold_time then decayed", choices=SAFE_MODES,
        nodes=(CONTROLLER,)),
     _p("safety.hold_time", "float", 0.01, "s", "hold of the last effort before the decay",
        nodes=(CONTROLLER,), **NONNEG),

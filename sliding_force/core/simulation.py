@@ -8,48 +8,29 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from .arm import Arm
 from .baselines import AdmittanceController, PIForceController
-from .faults import FaultParams
 from .kernel import arm as karm
 from .kernel import layout
 from .kernel import loop as kloop
 from .kernel import plant as kplant
+from .kernel.layout import COLUMNS
 from .law import SlidingForceController
-from .metrics import AxisStream, loop_metrics, tail_mask
+from .pack import controller_state, fifo, pack_controller, pack_plant
+from .params import FaultParams
 from .plant import Plant, State
 from .safety import SafeController
 from .scenario import Scenario
 from .sensor import Sensor
+from .summary import SimResult, SummaryStream, summary
 
-# Columns recorded once per control period.
-COLUMNS = (
-    "t", "F_x", "F_y", "Fm_x", "Fm_y", "Fd_x", "Fd_y", "xe_x", "xe_y", "dxe_x", "dxe_y",
-    "s_x", "s_y", "tau_1", "tau_2", "q_1", "q_2", "dq_1", "dq_2",
-    "Khat_11", "Khat_12", "Khat_21", "Khat_22", "Dk_11", "Dk_12", "Dk_21", "Dk_22",
-    "e_x", "e_y", "K_11", "K_12", "K_21", "K_22",
-)
-
-
-@dataclass
-class SimResult:
-    """Time series (one row per control period, see COLUMNS) and the run's outcome."""
-
-    scenario: Scenario
-    data: np.ndarray
-    diverged: bool = False
-    diverged_at: float | None = None
-    divergence_reason: str = ""
-    wall_time: float = 0.0
-    extra: dict[str, Any] = field(default_factory=dict)
-
-    def col(self, name: str) -> np.ndarray:
-        return self.data[:, COLUMNS.index(name)]
+__all__ = ["COLUMNS", "LoopArrays", "SimResult", "SummaryStream", "build_controller_for",
+           "build_loop", "check_bounds", "simulate", "summary"]
 
 
 Controller = SlidingForceController | PIForceController | AdmittanceController
@@ -62,7 +43,7 @@ def build_controller_for(scenario: Scenario) -> Controller:
     (core/baselines.py), over the same packed parameters as the headless loop."""
     cls = CONTROLLERS[scenario.controller_type]
     return cls(Arm(scenario.arm), None, scenario.law_params, scenario.period,
-               C=layout.pack_controller(scenario))
+               C=pack_controller(scenario))
 
 
 def build_loop(scenario: Scenario) -> tuple[Plant, SafeController]:
@@ -119,13 +100,11 @@ class LoopArrays:
 
     @classmethod
     def of(cls, scenario: Scenario) -> LoopArrays:
-        P = layout.pack_plant(scenario)
-        C = layout.pack_controller(scenario)
-        q0 = scenario.arm.q0
-        return cls(P, C, layout.controller_state(C),
-                   np.array([q0[0], q0[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
-                   np.zeros(layout.FS_SIZE),
-                   np.zeros((layout.fifo_capacity(P), layout.FIFO_COLS)))
+        P = pack_plant(scenario)
+        C = pack_controller(scenario)
+        x = np.zeros(layout.X_SIZE)
+        x[layout.X_Q:layout.X_Q + 2] = scenario.arm.q0
+        return cls(P, C, controller_state(C), x, np.zeros(layout.FS_SIZE), fifo(P))
 
 
 def simulate(scenario: Scenario, duration: float | None = None,
@@ -154,94 +133,3 @@ def simulate(scenario: Scenario, duration: float | None = None,
     if a.S[layout.S_DROPPED]:
         extra["dropped_samples"] = int(a.S[layout.S_DROPPED])
     return SimResult(scenario, rows[:m], bool(code), diverged_at, reason, wall, extra)
-
-
-def summary(result: SimResult, window: float = 1.0) -> dict[str, Any]:
-    """The metrics object printed by ``simulate --json`` and ``run --json``."""
-    return SummaryStream(result.scenario, window).add(result.data).summary(result)
-
-
-class SummaryStream:
-    """:func:`summary` of rows (COLUMNS order) fed in pieces, in time order, as a run produces
-    them: per-axis :class:`~.metrics.AxisStream` and the rows of the last ``window`` s (for
-    ``loop_metrics``), not the series."""
-
-    def __init__(self, scenario: Scenario, window: float = 1.0) -> None:
-        self.scenario, self.window = scenario, window
-        self.tail = np.empty((0, len(COLUMNS)))
-        ref = scenario.reference
-        self.axes = [AxisStream(ref.final_value()[i], ref.start, window,
-                                initial=ref.initial[i]) for i in range(2)]
-        self.cols = [COLUMNS.index(f"F_{ax}") for ax in "xy"]
-        self.last: np.ndarray | None = None
-        self.t_end = 0.0
-        self.rows = 0
-
-    def add(self, rows: np.ndarray) -> SummaryStream:
-        """Append rows (shape (n, len(COLUMNS))); returns self."""
-        if len(rows):
-            for axis, c in zip(self.axes, self.cols, strict=True):
-                axis.add(rows[:, 0], rows[:, c])
-            # the final estimates: the newest row that has them (an unanswered sample has none)
-            has = rows[np.isfinite(rows[:, COLUMNS.index("Khat_11")])]
-            if len(has):
-                self.last = np.array(has[-1])
-            elif self.last is None:
-                self.last = np.array(rows[-1])
-            self.t_end = float(rows[-1, 0])
-            self.rows += len(rows)
-            tail = np.concatenate((self.tail, rows))
-            self.tail = tail[tail_mask(tail[:, 0], self.window)]
-        return self
-
-    def summary(self, result: SimResult) -> dict[str, Any]:
-        """The metrics object; ``result`` gives the outcome (divergence, wall time, extra)."""
-        sc = self.scenario
-        axes = []
-        for i, (ax, stream) in enumerate(zip("xy", self.axes, strict=True)):
-            m = stream.result()
-            if result.diverged:
-                m = replace(m, steady_state_error_pct=None, settling_time_s=None)
-            axes.append({"axis": ax, "desired_N": float(sc.reference.final_value()[i]),
-                         **{k: (None if v is None else float(v)) for k, v in m.as_dict().items()}})
-        last = self.last
-
-        def mat(prefix: str) -> list[list[float]] | None:
-            if last is None:
-                return None
-            v = [float(last[COLUMNS.index(f"{prefix}_{ij}")]) for ij in ("11", "12", "21", "22")]
-            return [v[:2], v[2:]]
-
-        sliding = sc.controller_type == "sliding"
-        K_hat, D_k = (mat("Khat"), mat("Dk")) if sliding else (None, None)
-        K_true, rel = None, None
-        Kt = (sc.environment.stiffness.matrix_at((0.0, 0.0))
-              if sc.environment.stiffness.constant else None)  # row-major, N/m
-        if Kt is not None:
-            # the truth at the last sample: its K_* (after a fault's stiffness step), or the
-            # scenario's where the row has none (a ROS run that does not assemble K_*)
-            now = mat("K")
-            K_true = (now if now is not None and np.isfinite(now).all()
-                      else [[Kt[0], Kt[1]], [Kt[2], Kt[3]]])
-            if K_hat is not None:
-                rel = 100.0 * float(np.linalg.norm(np.array(K_hat) - np.array(K_true))
-                                    / np.linalg.norm(np.array(K_true)))
-        return {
-            "scenario": sc.name,
-            **({} if sliding else {"controller_type": sc.controller_type}),
-            "duration_s": self.t_end,
-            "control_rate_hz": sc.control_rate,
-            "diverged": result.diverged,
-            "diverged_at_s": result.diverged_at,
-            "divergence_reason": result.divergence_reason or None,
-            "axes": axes,
-            "stiffness_estimate": K_hat,
-            "stiffness_true": K_true,
-            "stiffness_error_pct": rel,
-            "uncertainty_bound": D_k,
-            "estimator_enabled": sliding and sc.controller.estimator.enabled,
-            **loop_metrics(self.tail[:, 0], lambda c: self.tail[:, COLUMNS.index(c)],
-                           self.window, sliding and Kt is not None, Kt),
-            "wall_time_s": result.wall_time,
-            **result.extra,
-        }

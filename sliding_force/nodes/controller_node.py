@@ -37,6 +37,7 @@ from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
 from sliding_force.core.failsafe import FailSafe
 from sliding_force.core.law import Reference, Sample
+from sliding_force.core.reference import ReferenceSignal
 from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
 from sliding_force.nodes import heap, params, runtime, wire
@@ -63,7 +64,7 @@ class ControllerNode(Node):
         self.scenario = self._scenario(self.values)
         _, self.ctrl = simulation.build_loop(self.scenario)
         runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
-        self.reference = self.scenario.reference
+        self.reference = ReferenceSignal(self.scenario.reference)
         self.mode, self.executor_kind = params.start_validation(
             self, self.specs, self.values, self._rebuild)
         names = self.values["arm.joint_names"]
@@ -135,7 +136,7 @@ class ControllerNode(Node):
             self.ctrl.set_params(scen.law_params)  # the selected law's parameters, blended
             self.ctrl.set_safety(scen.safety)
             self.failsafe.set_params(scen.safety)
-            self.reference = scen.reference
+            self.reference = ReferenceSignal(scen.reference)
             self.scenario = scen
 
         return install

@@ -38,6 +38,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from sliding_force.core import simulation
 from sliding_force.core.law import Sample
+from sliding_force.core.reference import ReferenceSignal
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.messages import matrix2, vector3  # noqa: F401 - re-exported for the nodes
 from sliding_force.nodes import heap
@@ -173,7 +174,8 @@ def warm_up(scenario: Any) -> None:
     first periods, or a sensor's first samples, would be lost to it)."""
     plant, ctrl = simulation.build_loop(scenario)
     x = plant.initial_state()
-    ctrl.update(0.0, Sample((x[0], x[1]), (x[2], x[3]), (0.0, 0.0)), scenario.reference(0.0))
+    ref = ReferenceSignal(scenario.reference)(0.0)
+    ctrl.update(0.0, Sample((x[0], x[1]), (x[2], x[3]), (0.0, 0.0)), ref)
     plant.advance(x, (0.0, 0.0), scenario.period, min(scenario.integration_step, scenario.period))
 
 

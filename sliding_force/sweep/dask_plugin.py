@@ -14,6 +14,6 @@ class WarmKernel(WorkerPlugin):
 
     def setup(self, worker: Any) -> None:
         import sliding_force.sweep.runner  # noqa: F401  (what every task unpickles)
-        from sliding_force.core.kernel.warmup import warm_simulate
+        from sliding_force.core.warmup import warm_simulate
 
         warm_simulate()

@@ -7,7 +7,8 @@ Every path runs these functions: ``simulate`` and the sweeps call :func:`loop.ru
 (``Plant``, ``SlidingForceController``, ...) are thin layers over them.
 
 Parameters travel as float64 arrays packed once from a :class:`~sliding_force.core.scenario.
-Scenario` (``layout.pack_plant``, ``layout.pack_controller``), state as preallocated float64
-arrays; indices are the constants of :mod:`.layout`. ``NUMBA_DISABLE_JIT=1`` runs the same
-source interpreted (for debugging, and for the test that the two agree).
+Scenario` (core/pack.py: ``pack_plant``, ``pack_controller``), state as preallocated float64
+arrays; every slot is declared in :mod:`.layout`. The kernel imports nothing from the rest
+of the package. ``NUMBA_DISABLE_JIT=1`` runs the same source interpreted (for debugging, and
+for the test that the two agree).
 """

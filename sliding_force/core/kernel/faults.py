@@ -18,6 +18,8 @@ import math
 from .jit import jit
 from .layout import (
     FIFO_COLS,
+    FIFO_F,
+    FIFO_K,
     FS_COUNT,
     FS_DELAYED,
     FS_DISCARDED,
@@ -100,10 +102,10 @@ def stiffness_factor(P, k: int) -> float:
 
 
 @jit
-def apply(P, FS, fifo, k: int, payload, out) -> bool:
-    """Sample k's payload (q1, q2, q̇1, q̇2, τ1, τ2, F1, F2) in; True and ``out`` (a FIFO row)
-    filled if a sample leaves at k. Counters in FS."""
-    w1, w2 = payload[6], payload[7]
+def apply(P, FS, fifo, k: int, sample, out) -> bool:
+    """Sample k in (a FIFO row: joint state, effort, measured wrench; its index is set here);
+    True and ``out`` (a FIFO row) filled if a sample leaves at k. Counters in FS."""
+    w1, w2 = sample[FIFO_F], sample[FIFO_F + 1]
     if noise_burst(P, k):
         s, seed = P[P_NB_STD], int(P[P_NB_SEED])
         w1 += s * gauss(seed, k, 2)
@@ -115,10 +117,10 @@ def apply(P, FS, fifo, k: int, payload, out) -> bool:
     cap = fifo.shape[0]
     head, count = int(FS[FS_HEAD]), int(FS[FS_COUNT])
     row = (head + count) % cap
-    fifo[row, 0] = k
-    for i in range(6):
-        fifo[row, 1 + i] = payload[i]
-    fifo[row, 7], fifo[row, 8] = w1, w2
+    for i in range(FIFO_COLS):
+        fifo[row, i] = sample[i]
+    fifo[row, FIFO_K] = k
+    fifo[row, FIFO_F], fifo[row, FIFO_F + 1] = w1, w2
     count += 1
     d = delay(P, k)
     while count > d + 1:
@@ -131,7 +133,7 @@ def apply(P, FS, fifo, k: int, payload, out) -> bool:
             out[i] = fifo[head, i]
         head = (head + 1) % cap
         count -= 1
-        if out[0] != k:
+        if out[FIFO_K] != k:
             FS[FS_DELAYED] += 1
     FS[FS_HEAD], FS[FS_COUNT] = head, count
     if dropout(P, k):

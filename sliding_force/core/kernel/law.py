@@ -24,6 +24,9 @@ import math
 from .arm import cartesian, displacement, inv2, mm2
 from .jit import jit
 from .layout import (
+    ABSORB_OFF,
+    ABSORB_SQUARED,
+    BOUND_ELEMENTWISE,
     C_ABSORB,
     C_AD,
     C_AHEI,
@@ -69,35 +72,46 @@ from .layout import (
     C_SVF_W,
     C_SWITCH,
     C_TYPE,
+    CLS_P,
+    CLS_SIZE,
+    CLS_THETA,
+    DIAGONAL,
+    DIFF_HAS,
+    DIFF_LAST,
+    DIFF_RATE,
+    DIFF_T,
     KS,
     KSI,
+    OBS_SIZE,
+    OBS_Z,
     PERIOD,
+    PI,
     S_CHAT,
     S_CLS,
     S_DELTA,
     S_DF,
+    S_DIFF_F,
+    S_DIFF_V,
     S_DK,
     S_DXE,
     S_ERR,
-    S_F_LAST,
     S_FD,
     S_INT,
     S_KHAT,
     S_LAST_TAU,
     S_OBS,
-    S_OBS_AXIS,
     S_OBS_HAS,
     S_PREV,
     S_S,
     S_TAU,
     S_U,
-    S_V_LAST,
     S_VC,
     S_XC,
     S_XE,
+    SLIDING,
+    SWITCH_SIGN,
 )
 from .observer import (
-    Z,
     damping_model,
     observer_start,
     observer_step,
@@ -107,26 +121,25 @@ from .observer import (
     svf_filtered,
 )
 
-SLIDING, PI, ADMITTANCE = range(3)
-
 
 # -- signals ---------------------------------------------------------------------------------
 @jit
 def differentiate(S, i: int, y0: float, y1: float, t: float, period: float, alpha: float
                   ) -> tuple[float, float]:
-    """Backward difference of a sampled 2-vector, low-passed with ``alpha`` (1: none).
-    S[i:i+6] holds last (2), last t, has-last, rate (2)."""
-    if S[i + 3] != 0.0:
+    """Backward difference of a sampled 2-vector, low-passed with ``alpha`` (1: none);
+    S[i:] is a differentiator block (layout.DIFF_*)."""
+    last, rate = i + DIFF_LAST, i + DIFF_RATE
+    if S[i + DIFF_HAS] != 0.0:
         T = period
-        gap = t - S[i + 2]
+        gap = t - S[i + DIFF_T]
         if gap > 1.5 * T:  # samples were lost: the slope over the whole gap
             T = gap
-        r0 = (y0 - S[i]) / T
-        r1 = (y1 - S[i + 1]) / T
-        S[i + 4] += alpha * (r0 - S[i + 4])
-        S[i + 5] += alpha * (r1 - S[i + 5])
-    S[i], S[i + 1], S[i + 2], S[i + 3] = y0, y1, t, 1.0
-    return (S[i + 4], S[i + 5])
+        r0 = (y0 - S[last]) / T
+        r1 = (y1 - S[last + 1]) / T
+        S[rate] += alpha * (r0 - S[rate])
+        S[rate + 1] += alpha * (r1 - S[rate + 1])
+    S[last], S[last + 1], S[i + DIFF_T], S[i + DIFF_HAS] = y0, y1, t, 1.0
+    return (S[rate], S[rate + 1])
 
 
 @jit
@@ -150,7 +163,7 @@ def _sgn(v: float) -> float:
 @jit
 def uncertainty_bound(C, cx, kx, D_k) -> tuple[float, float]:
     """p of eq. 16 (m/s²) for Ĉ_e ẋ_e = cx and K̂_e x_e = kx (N)."""
-    if C[C_BOUND] == 0:  # elementwise: a true bound (ERRATA 3)
+    if C[C_BOUND] == BOUND_ELEMENTWISE:  # elementwise: a true bound (ERRATA 3)
         dc = _mv(C[C_DC:C_DC + 4], abs(cx[0]), abs(cx[1]))
         dk = _mv(D_k, abs(kx[0]), abs(kx[1]))
         return _mv(C[C_AHEI:C_AHEI + 4], dc[0] + dk[0], dc[1] + dk[1])
@@ -188,7 +201,7 @@ def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, 
     delta = C[C_DELTA]
     sig0, sig1 = s0 / (ns + delta), s1 / (ns + delta)
     pb = uncertainty_bound(C, cx, kx, D_k)
-    if C[C_SWITCH] == 0:
+    if C[C_SWITCH] == SWITCH_SIGN:
         m0, m1 = pb[0] * _sgn(s0), pb[1] * _sgn(s1)
     else:
         m0 = pb[0] * max(-1.0, min(1.0, s0 / phi[0]))
@@ -197,7 +210,7 @@ def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, 
     # eq. 18
     kd0, kd1 = 0.0, 0.0
     mode = C[C_ABSORB]
-    if mode != 2:
+    if mode != ABSORB_OFF:
         Hi = inv2(H_r[0], H_r[1], H_r[2], H_r[3])
         Hs = _mv(Hi, s0, s1)
         w0, w1 = Hs[0] + dx_r[0], Hs[1] + dx_r[1]
@@ -206,7 +219,7 @@ def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, 
         b1 = uh1 - Qs[1] - F[1] - g_r[1] + Gx[1]
         phi = dx_r[0] * b0 + dx_r[1] * b1
         w2 = w0 * w0 + w1 * w1
-        den = w2 + C[C_EPS] if mode == 0 else math.sqrt(w2) + C[C_EPS]
+        den = w2 + C[C_EPS] if mode == ABSORB_SQUARED else math.sqrt(w2) + C[C_EPS]
         if den != 0.0:
             kd0, kd1 = w0 * phi / den, w1 * phi / den
     return (uh0 - Qs[0] - kd0, uh1 - Qs[1] - kd1), (s0, s1)
@@ -235,14 +248,14 @@ def estimator_rates(C, t: float, x_e, ddx_e, F, K_hat, D_k):
     if C[C_E_NORM] != 0:
         g = g / (C[C_E_MU] + x1 * x1 + x2 * x2)
     # eq. 26: ṗ = −γ Yᵀ e
-    if C[C_E_STRUCT] == 0:
+    if C[C_E_STRUCT] == DIAGONAL:
         dK = (-g * x1 * e[0], 0.0, 0.0, -g * x2 * e[1])
     else:
         dk12 = -g * (x2 * e[0] + x1 * e[1])
         dK = (-g * x1 * e[0], dk12, dk12, -g * x2 * e[1])
     if C[C_E_BOUND] != 0:
         xmin = C[C_E_XMIN]
-        if C[C_E_STRUCT] == 0:
+        if C[C_E_STRUCT] == DIAGONAL:
             for i in range(2):
                 j = 3 * i
                 xi = x_e[i]
@@ -302,9 +315,10 @@ def damping_update(C, S, t: float, x_e, dx_e, y) -> None:
     if C[C_E_EN] == 0 or t < C[C_E_START]:
         return
     for i in range(2):
-        j = S_CLS + 5 * i
+        j = S_CLS + CLS_SIZE * i + CLS_THETA
+        pj = S_CLS + CLS_SIZE * i + CLS_P
         R = C[C_OBS_R + i] * C[KS + 3 * i] * C[KS + 3 * i]  # the force's variance, N²
-        p0, p1, p2 = S[j + 2], S[j + 3], S[j + 4]
+        p0, p1, p2 = S[pj], S[pj + 1], S[pj + 2]
         x, v = x_e[i], dx_e[i]
         if abs(x) < C[C_E_XMIN]:  # held, as eq. 34's bound update, near x_e = 0
             continue
@@ -313,7 +327,7 @@ def damping_update(C, S, t: float, x_e, dx_e, y) -> None:
         r = y[i] - (S[j] * x + S[j + 1] * v)
         S[j] += g0 * r / den
         S[j + 1] += g1 * r / den
-        S[j + 2], S[j + 3], S[j + 4] = p0 - g0 * g0 / den, p1 - g0 * g1 / den, p2 - g1 * g1 / den
+        S[pj], S[pj + 1], S[pj + 2] = p0 - g0 * g0 / den, p1 - g0 * g1 / den, p2 - g1 * g1 / den
         S[S_CHAT + i] = max(0.0, S[j + 1])
 
 
@@ -404,7 +418,7 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
         observer_start(C, S, y0, y1, K[0], K[3], m0, m1)
         S[S_OBS_HAS] = 1.0
     else:
-        b0, b1 = S_OBS + Z, S_OBS + S_OBS_AXIS + Z
+        b0, b1 = S_OBS + OBS_Z, S_OBS + OBS_SIZE + OBS_Z
         pxr0, pxr1, pvr0, pvr1 = S[S_PREV], S[S_PREV + 1], S[S_PREV + 2], S[S_PREV + 3]
         cross0, cross1 = K[1] * S[b1 + 1], K[2] * S[b0 + 1]   # k̂_12 ẋ_e2, k̂_21 ẋ_e1
         xm0 = 0.5 * (pxr0 + x_r[0]) + T * (pvr0 - dx_r[0]) / 12.0  # mean x_r over the period
@@ -412,7 +426,7 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
         observer_step(C, S, 0, xm0, y0, K[0], cross0, m0)
         observer_step(C, S, 1, xm1, y1, K[3], cross1, m1)
     S[S_PREV], S[S_PREV + 1], S[S_PREV + 2], S[S_PREV + 3] = x_r[0], x_r[1], dx_r[0], dx_r[1]
-    b0, b1 = S_OBS + Z, S_OBS + S_OBS_AXIS + Z
+    b0, b1 = S_OBS + OBS_Z, S_OBS + OBS_SIZE + OBS_Z
     xe0, ve0, fe0 = S[b0], S[b0 + 1], S[b0 + 2]
     xe1, ve1, fe1 = S[b1], S[b1 + 1], S[b1 + 2]
     # estimator (eqs. 24-34) on filtered regressors, or on the observer's signals
@@ -491,7 +505,7 @@ def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float
     dx_r = (J[0] * dq1 + J[1] * dq2, J[2] * dq1 + J[3] * dq2)
     F = (F1, F2)
     kind = int(C[C_TYPE])
-    dF = differentiate(S, S_F_LAST, F1, F2, t, T, C[C_ALPHA])
+    dF = differentiate(S, S_DIFF_F, F1, F2, t, T, C[C_ALPHA])
     x_e, dx_e = environment_state(C[KSI:KSI + 4], x_r[0], x_r[1], dx_r[0], dx_r[1], F1, F2,
                                   dF[0], dF[1])
     s = (0.0, 0.0)
@@ -499,7 +513,7 @@ def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float
         u, s, F, dF, x_e, dx_e, Fd = observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r,
                                                       F1, F2, Fd, dFd, ddFd)
     elif kind == SLIDING:
-        ddx_e = differentiate(S, S_V_LAST, dx_e[0], dx_e[1], t, T, C[C_ALPHA])
+        ddx_e = differentiate(S, S_DIFF_V, dx_e[0], dx_e[1], t, T, C[C_ALPHA])
         estimator_update(C, S, t, x_e, ddx_e, F)
         K = S[S_KHAT:S_KHAT + 4]
         D = S[S_DK:S_DK + 4]

@@ -33,11 +33,17 @@ from .layout import (
     C_SVF_BD,
     C_SVF_W,
     KS,
+    OBS_AD,
+    OBS_BD,
+    OBS_KMODEL,
+    OBS_P,
+    OBS_QD,
+    OBS_SIZE,
+    OBS_Z,
     PERIOD,
     S_CHAT,
     S_CMODEL,
     S_OBS,
-    S_OBS_AXIS,
     S_SVF_F,
     S_SVF_HAS,
     S_SVF_X,
@@ -45,9 +51,6 @@ from .layout import (
     S_UH_HEAD,
     UH_ROWS,
 )
-
-# offsets inside one axis's observer block
-Z, PC, KMODEL, AD, BD, QD = 0, 3, 12, 13, 22, 25
 
 
 @jit
@@ -87,44 +90,45 @@ def _model(C, S, b: int, ks: float, m: float, k: float, cd: float = 0.0) -> None
     Ad, Gd = expm_taylor(A, T)
     qc1, qc2 = C[C_OBS_SV], C[C_OBS_SF]
     for r in range(3):
-        S[b + BD + r] = Gd[r, 1] * ks / m
+        S[b + OBS_BD + r] = Gd[r, 1] * ks / m
         if cd != 0.0:
-            S[b + BD + r] += Gd[r, 2] * cd * ks / m
+            S[b + OBS_BD + r] += Gd[r, 2] * cd * ks / m
         for c in range(3):
-            S[b + AD + 3 * r + c] = Ad[r, c]
-            S[b + QD + 3 * r + c] = (Gd[r, 1] * qc1 * Gd[c, 1] + Gd[r, 2] * qc2 * Gd[c, 2]) / T
-    S[b + KMODEL] = k
+            S[b + OBS_AD + 3 * r + c] = Ad[r, c]
+            S[b + OBS_QD + 3 * r + c] = (Gd[r, 1] * qc1 * Gd[c, 1] + Gd[r, 2] * qc2 * Gd[c, 2]) / T
+    S[b + OBS_KMODEL] = k
 
 
 @jit
 def _predict_cov(S, b: int) -> None:
     """P ← Ad P Adᵀ + Qd for axis block b."""
+    ad, pc = b + OBS_AD, b + OBS_P
     P = np.empty((3, 3))
     for r in range(3):
         for c in range(3):
             acc = 0.0
             for m in range(3):
                 for n in range(3):
-                    acc += S[b + AD + 3 * r + m] * S[b + PC + 3 * m + n] * S[b + AD + 3 * c + n]
-            P[r, c] = acc + S[b + QD + 3 * r + c]
+                    acc += S[ad + 3 * r + m] * S[pc + 3 * m + n] * S[ad + 3 * c + n]
+            P[r, c] = acc + S[b + OBS_QD + 3 * r + c]
     for r in range(3):
         for c in range(3):
-            S[b + PC + 3 * r + c] = P[r, c]
+            S[b + OBS_P + 3 * r + c] = P[r, c]
 
 
 @jit
 def _update_cov(S, b: int, R: float):
     """Kalman gain on the first state and P ← P − L P[0, :]; returns L."""
-    den = S[b + PC] + R
+    den = S[b + OBS_P] + R
     L = np.empty(3)
     for r in range(3):
-        L[r] = S[b + PC + 3 * r] / den
+        L[r] = S[b + OBS_P + 3 * r] / den
     row0 = np.empty(3)
     for c in range(3):
-        row0[c] = S[b + PC + c]
+        row0[c] = S[b + OBS_P + c]
     for r in range(3):
         for c in range(3):
-            S[b + PC + 3 * r + c] -= L[r] * row0[c]
+            S[b + OBS_P + 3 * r + c] -= L[r] * row0[c]
     return L
 
 
@@ -139,25 +143,25 @@ def observer_start(C, S, y0: float, y1: float, k0: float, k1: float, m0: float,
                    m1: float) -> None:
     """z = (y, 0, k̂ y) per axis; P from the steady state of the filter with k = 0."""
     for i in range(2):
-        b = S_OBS + S_OBS_AXIS * i
+        b = S_OBS + OBS_SIZE * i
         ks = C[KS + 3 * i]
         m = m0 if i == 0 else m1
         R = C[C_OBS_R + i]
         _model(C, S, b, ks, m, 0.0)
         for j in range(9):
-            S[b + PC + j] = 0.0
-        S[b + PC], S[b + PC + 4], S[b + PC + 8] = 1e-6, 1e-6, 1e-6
+            S[b + OBS_P + j] = 0.0
+        S[b + OBS_P], S[b + OBS_P + 4], S[b + OBS_P + 8] = 1e-6, 1e-6, 1e-6
         last = 0.0
         for _ in range(20000):
             _predict_cov(S, b)
             _update_cov(S, b, R)
-            if abs(S[b + PC + 8] - last) <= 1e-14 * abs(last):
+            if abs(S[b + OBS_P + 8] - last) <= 1e-14 * abs(last):
                 break
-            last = S[b + PC + 8]
+            last = S[b + OBS_P + 8]
         y = y0 if i == 0 else y1
         k = k0 if i == 0 else k1
-        S[b + Z], S[b + Z + 1], S[b + Z + 2] = y, 0.0, k * y
-        S[b + KMODEL] = math.nan  # re-discretise at the first step
+        S[b + OBS_Z], S[b + OBS_Z + 1], S[b + OBS_Z + 2] = y, 0.0, k * y
+        S[b + OBS_KMODEL] = math.nan  # re-discretise at the first step
 
 
 @jit
@@ -166,25 +170,25 @@ def observer_step(C, S, i: int, xm: float, y: float, k: float, cross: float, m: 
     """One period of axis i: time update with the mean x_r over it (m), the estimator's
     k̂_ii (N/m), ĉ_ii (N·s/m, estimator.damping) and the cross-axis drift k̂_ij ẋ_ej (N/s),
     then the measurement y (m)."""
-    b = S_OBS + S_OBS_AXIS * i
+    b = S_OBS + OBS_SIZE * i
     ks = C[KS + 3 * i]
-    km = S[b + KMODEL]
+    km = S[b + OBS_KMODEL]
     c, cm = damping_model(C, S, i), S[S_CMODEL + i]
     if not (abs(k - km) <= 1e-3 * max(abs(km), 1.0)
             and abs(c - cm) <= 1e-3 * max(abs(cm), 1.0)):
         _model(C, S, b, ks, m, k, c)
         S[S_CMODEL + i] = c
-    z0, z1, z2 = S[b + Z], S[b + Z + 1], S[b + Z + 2]
+    z0, z1, z2 = S[b + OBS_Z], S[b + OBS_Z + 1], S[b + OBS_Z + 2]
     zn = np.empty(3)
     for r in range(3):
-        zn[r] = (S[b + AD + 3 * r] * z0 + S[b + AD + 3 * r + 1] * z1
-                 + S[b + AD + 3 * r + 2] * z2 + S[b + BD + r] * xm)
+        zn[r] = (S[b + OBS_AD + 3 * r] * z0 + S[b + OBS_AD + 3 * r + 1] * z1
+                 + S[b + OBS_AD + 3 * r + 2] * z2 + S[b + OBS_BD + r] * xm)
     zn[2] += C[PERIOD] * cross
     _predict_cov(S, b)
     L = _update_cov(S, b, C[C_OBS_R + i])
     innov = y - zn[0]
     for r in range(3):
-        S[b + Z + r] = zn[r] + L[r] * innov
+        S[b + OBS_Z + r] = zn[r] + L[r] * innov
 
 
 @jit

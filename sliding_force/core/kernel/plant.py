@@ -24,6 +24,7 @@ from .layout import (
     KS,
     L1,
     L2,
+    LINEAR,
     P_CE,
     P_COUPLING,
     P_HEI,
@@ -38,6 +39,10 @@ from .layout import (
     P_SMODEL,
     PERIOD,
     X0,
+    X_DQ,
+    X_Q,
+    X_SIZE,
+    X_XE,
 )
 
 # check_bounds codes
@@ -49,7 +54,7 @@ def stiffness_matrix(P, xe1: float, xe2: float, factor: float
                      ) -> tuple[float, float, float, float]:
     """K_e(x_e) (N/m): the constant matrix, or section 4.2's saturating f(x) on the diagonal
     (f = slope·|x| up to the knee, plateau beyond) with a constant coupling."""
-    if P[P_SMODEL] == 0:
+    if P[P_SMODEL] == LINEAR:
         return (factor * P[P_KE], factor * P[P_KE + 1], factor * P[P_KE + 2],
                 factor * P[P_KE + 3])
     knee = P[P_KNEE]
@@ -102,7 +107,8 @@ def derivative(P, x0, x1, x2, x3, x4, x5, x6, x7, tau1, tau2, factor):
 
 @jit
 def advance_by(P, x, tau1: float, tau2: float, factor: float, duration: float, n: int) -> None:
-    """Integrate x in place over ``duration`` s with ``n`` equal RK4 steps."""
+    """Integrate x in place over ``duration`` s with ``n`` equal RK4 steps (x in the order
+    of layout.X_*, as :func:`derivative` takes it)."""
     h = duration / n
     h2, h6 = 0.5 * h, h / 6.0
     y0, y1, y2, y3, y4, y5, y6, y7 = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]
@@ -138,16 +144,17 @@ def advance(P, x, tau1: float, tau2: float, factor: float) -> None:
 def check_bounds(P, x, F1: float, F2: float) -> int:
     """OK if the state is physical, else which bound it broke (NON_FINITE, JOINT_SPEED,
     DISPLACEMENT, FORCE: the codes of this module)."""
-    for i in range(8):
+    for i in range(X_SIZE):
         if not math.isfinite(x[i]):
             return NON_FINITE
     if not (math.isfinite(F1) and math.isfinite(F2)):
         return NON_FINITE
-    if max(abs(x[2]), abs(x[3])) > P[P_LIM_DQ]:
+    if max(abs(x[X_DQ]), abs(x[X_DQ + 1])) > P[P_LIM_DQ]:
         return JOINT_SPEED
-    xr0 = P[L1] * math.cos(x[0]) + P[L2] * math.cos(x[0] + x[1]) - P[X0]
-    xr1 = P[L1] * math.sin(x[0]) + P[L2] * math.sin(x[0] + x[1]) - P[X0 + 1]
-    if max(math.hypot(xr0, xr1), math.hypot(x[4], x[5])) > P[P_LIM_X]:
+    q1, q2 = x[X_Q], x[X_Q + 1]
+    xr0 = P[L1] * math.cos(q1) + P[L2] * math.cos(q1 + q2) - P[X0]
+    xr1 = P[L1] * math.sin(q1) + P[L2] * math.sin(q1 + q2) - P[X0 + 1]
+    if max(math.hypot(xr0, xr1), math.hypot(x[X_XE], x[X_XE + 1])) > P[P_LIM_X]:
         return DISPLACEMENT
     if math.hypot(F1, F2) > P[P_LIM_F]:
         return FORCE

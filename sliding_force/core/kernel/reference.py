@@ -10,9 +10,18 @@ from __future__ import annotations
 import math
 
 from .jit import jit
-from .layout import C_RAMP, C_RFREQ, C_RINIT, C_RKIND, C_RRAMP, C_RSTART, C_RVAL
-
-CONSTANT, STEP, RAMP, SINE = range(4)
+from .layout import (
+    C_RAMP,
+    C_RFREQ,
+    C_RINIT,
+    C_RKIND,
+    C_RRAMP,
+    C_RSTART,
+    C_RVAL,
+    REF_CONSTANT,
+    REF_RAMP,
+    REF_STEP,
+)
 
 
 @jit
@@ -24,9 +33,9 @@ def reference(C, t: float):
     kind = int(C[C_RKIND])
     v = (C[C_RVAL], C[C_RVAL + 1])
     tau = t - C[C_RSTART]
-    if kind == CONSTANT or kind == STEP:
+    if kind == REF_CONSTANT or kind == REF_STEP:
         return v, z, z
-    if kind == RAMP:
+    if kind == REF_RAMP:
         T = C[C_RRAMP]
         if tau >= T:
             return v, z, z

@@ -2,7 +2,7 @@
 that no command, node or test process pays for the compilation (docs/benchmarks.md,
 "Start-up"). Every entry point the library calls from Python runs once on a tiny input.
 
-    python -m sliding_force.core.kernel.warmup
+    python -m sliding_force.core.warmup
 """
 
 from __future__ import annotations
@@ -11,13 +11,14 @@ import shutil
 import time
 from pathlib import Path
 
-from ..faults import FaultInjector, FaultParams
-from ..law import Sample
-from ..scenario import load_scenario
-from ..simulation import build_loop, check_bounds, simulate
-from .jit import stale_caches
+from .faults import FaultInjector, FaultParams
+from .kernel.jit import stale_caches
+from .law import Sample
+from .reference import ReferenceSignal
+from .scenario import load_scenario
+from .simulation import build_loop, check_bounds, simulate
 
-SCENARIOS = Path(__file__).resolve().parents[3] / "config" / "scenarios"
+SCENARIOS = Path(__file__).resolve().parents[2] / "config" / "scenarios"
 
 
 def warm_simulate() -> None:
@@ -37,7 +38,7 @@ def main() -> None:
     check_bounds(x, F, sc, plant)
     Fm = plant.sensor.measure(F, 0)
     FaultInjector(FaultParams(), sc.control_rate, 1).apply(0, (*x[:4], 0.0, 0.0), Fm)
-    ctrl.update(0.0, Sample(x[:2], x[2:4], Fm), sc.reference(ctrl.lead_time))
+    ctrl.update(0.0, Sample(x[:2], x[2:4], Fm), ReferenceSignal(sc.reference)(ctrl.lead_time))
     plant.advance(x, (0.0, 0.0), sc.period, sc.integration_step)
     plant.stiffness_matrix(x)
     print(f"kernel compiled and cached in {time.perf_counter() - t0:.1f} s")
