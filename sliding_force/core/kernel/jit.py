@@ -38,4 +38,4 @@ def stale_caches() -> list[Path]:
     """The cache folders of other kernel sources beside :data:`CACHE_DIR`."""
     return [p for p in Path(_ROOT).glob("kernel-*") if str(p) != CACHE_DIR and p.is_dir()]
 
-jit = njit(cache=True, nogil=True)
+jit = njit(cache=True, nogil=True, error_model="numpy")

@@ -137,6 +137,7 @@ OBS_KMODEL = _o()    # the k̂ the matrices below were made for, N/m
 OBS_AD = _o(9)       # discrete transition, 3×3
 OBS_BD = _o(3)       # input column (mean x_r)
 OBS_QD = _o(9)       # process noise, 3×3
+OBS_WORK = _o(9)     # room for the covariance's time update (no allocation per period)
 OBS_SIZE = _o.size
 
 _l = Slots()         # the least squares of (k, c) of one axis (law.damping_update)

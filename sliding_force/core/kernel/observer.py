@@ -39,6 +39,7 @@ from .layout import (
     OBS_P,
     OBS_QD,
     OBS_SIZE,
+    OBS_WORK,
     OBS_Z,
     PERIOD,
     S_CHAT,
@@ -102,33 +103,28 @@ def _model(C, S, b: int, ks: float, m: float, k: float, cd: float = 0.0) -> None
 @jit
 def _predict_cov(S, b: int) -> None:
     """P ← Ad P Adᵀ + Qd for axis block b."""
-    ad, pc = b + OBS_AD, b + OBS_P
-    P = np.empty((3, 3))
+    ad, pc, work = b + OBS_AD, b + OBS_P, b + OBS_WORK
     for r in range(3):
         for c in range(3):
             acc = 0.0
             for m in range(3):
                 for n in range(3):
                     acc += S[ad + 3 * r + m] * S[pc + 3 * m + n] * S[ad + 3 * c + n]
-            P[r, c] = acc + S[b + OBS_QD + 3 * r + c]
-    for r in range(3):
-        for c in range(3):
-            S[b + OBS_P + 3 * r + c] = P[r, c]
+            S[work + 3 * r + c] = acc + S[b + OBS_QD + 3 * r + c]
+    for j in range(9):
+        S[pc + j] = S[work + j]
 
 
 @jit
 def _update_cov(S, b: int, R: float):
     """Kalman gain on the first state and P ← P − L P[0, :]; returns L."""
-    den = S[b + OBS_P] + R
-    L = np.empty(3)
-    for r in range(3):
-        L[r] = S[b + OBS_P + 3 * r] / den
-    row0 = np.empty(3)
-    for c in range(3):
-        row0[c] = S[b + OBS_P + c]
+    pc = b + OBS_P
+    den = S[pc] + R
+    L = (S[pc] / den, S[pc + 3] / den, S[pc + 6] / den)
+    row0 = (S[pc], S[pc + 1], S[pc + 2])
     for r in range(3):
         for c in range(3):
-            S[b + OBS_P + 3 * r + c] -= L[r] * row0[c]
+            S[pc + 3 * r + c] -= L[r] * row0[c]
     return L
 
 
@@ -179,32 +175,27 @@ def observer_step(C, S, i: int, xm: float, y: float, k: float, cross: float, m: 
         _model(C, S, b, ks, m, k, c)
         S[S_CMODEL + i] = c
     z0, z1, z2 = S[b + OBS_Z], S[b + OBS_Z + 1], S[b + OBS_Z + 2]
-    zn = np.empty(3)
-    for r in range(3):
-        zn[r] = (S[b + OBS_AD + 3 * r] * z0 + S[b + OBS_AD + 3 * r + 1] * z1
-                 + S[b + OBS_AD + 3 * r + 2] * z2 + S[b + OBS_BD + r] * xm)
-    zn[2] += C[PERIOD] * cross
+    ad, bd = b + OBS_AD, b + OBS_BD
+    n0 = S[ad] * z0 + S[ad + 1] * z1 + S[ad + 2] * z2 + S[bd] * xm
+    n1 = S[ad + 3] * z0 + S[ad + 4] * z1 + S[ad + 5] * z2 + S[bd + 1] * xm
+    n2 = S[ad + 6] * z0 + S[ad + 7] * z1 + S[ad + 8] * z2 + S[bd + 2] * xm
+    n2 += C[PERIOD] * cross
     _predict_cov(S, b)
     L = _update_cov(S, b, C[C_OBS_R + i])
-    innov = y - zn[0]
-    for r in range(3):
-        S[b + OBS_Z + r] = zn[r] + L[r] * innov
+    innov = y - n0
+    S[b + OBS_Z], S[b + OBS_Z + 1], S[b + OBS_Z + 2] = (n0 + L[0] * innov, n1 + L[1] * innov,
+                                                        n2 + L[2] * innov)
 
 
 @jit
-def svf_step(C, S, base: int, y0: float, y1: float):
-    """ω²/(s + ω)² of a 2-vector (ZOH-exact): ((y_f), (ẏ_f), (ÿ_f)) per axis."""
+def svf_step(C, S, j: int, y: float) -> tuple[float, float, float]:
+    """ω²/(s + ω)² of one signal (ZOH-exact), its state at S[j:j+2]: (y_f, ẏ_f, ÿ_f)."""
     w = C[C_SVF_W]
-    out = np.empty((3, 2))
-    for i in range(2):
-        y = y0 if i == 0 else y1
-        j = base + 2 * i
-        a, v = S[j], S[j + 1]
-        a2 = C[C_SVF_AD] * a + C[C_SVF_AD + 1] * v + C[C_SVF_BD] * y
-        v2 = C[C_SVF_AD + 2] * a + C[C_SVF_AD + 3] * v + C[C_SVF_BD + 1] * y
-        S[j], S[j + 1] = a2, v2
-        out[0, i], out[1, i], out[2, i] = a2, v2, w * w * (y - a2) - 2.0 * w * v2
-    return out
+    a, v = S[j], S[j + 1]
+    a2 = C[C_SVF_AD] * a + C[C_SVF_AD + 1] * v + C[C_SVF_BD] * y
+    v2 = C[C_SVF_AD + 2] * a + C[C_SVF_AD + 3] * v + C[C_SVF_BD + 1] * y
+    S[j], S[j + 1] = a2, v2
+    return a2, v2, w * w * (y - a2) - 2.0 * w * v2
 
 
 @jit
@@ -216,10 +207,11 @@ def svf_filtered(C, S, x0: float, x1: float, F0: float, F1: float):
             S[S_SVF_X + 2 * i], S[S_SVF_X + 2 * i + 1] = (x0, 0.0) if i == 0 else (x1, 0.0)
             S[S_SVF_F + 2 * i], S[S_SVF_F + 2 * i + 1] = (F0, 0.0) if i == 0 else (F1, 0.0)
         S[S_SVF_HAS] = 1.0
-    xs = svf_step(C, S, S_SVF_X, x0, x1)
-    fs = svf_step(C, S, S_SVF_F, F0, F1)
-    return ((xs[0, 0], xs[0, 1]), (xs[2, 0], xs[2, 1]), (fs[0, 0], fs[0, 1]),
-            (xs[1, 0], xs[1, 1]))
+    x0f, v0f, a0f = svf_step(C, S, S_SVF_X, x0)
+    x1f, v1f, a1f = svf_step(C, S, S_SVF_X + 2, x1)
+    f0f = svf_step(C, S, S_SVF_F, F0)[0]
+    f1f = svf_step(C, S, S_SVF_F + 2, F1)[0]
+    return (x0f, x1f), (a0f, a1f), (f0f, f1f), (v0f, v1f)
 
 
 @jit
