@@ -69,11 +69,19 @@ from .kernel.layout import (
     C_PROJ,
     C_RAMP,
     C_RFREQ,
+    C_RFREQ1,
+    C_RHOLD,
     C_RINIT,
     C_RKIND,
     C_RRAMP,
+    C_RREL,
     C_RSTART,
+    C_RSWEEP,
     C_RVAL,
+    C_RWP_F,
+    C_RWP_M,
+    C_RWP_N,
+    C_RWP_T,
     C_SIZE,
     C_SMAXDQ,
     C_SMAXF,
@@ -99,6 +107,7 @@ from .kernel.layout import (
     LINEAR,
     M1,
     M2,
+    MAX_WAYPOINTS,
     P_ADELAY,
     P_BIAS,
     P_CE,
@@ -390,11 +399,46 @@ def pack_safety(C: np.ndarray, sf: SafetyParams) -> None:
 
 
 def pack_reference(C: np.ndarray, r: ReferenceProfile) -> None:
+    """The profile's slots; for piecewise, the knot slopes of its interpolation."""
     C[C_RKIND] = REFERENCE_KINDS.index(r.kind)
     _put(C, C_RVAL, tuple(r.value))
     _put(C, C_RINIT, tuple(r.initial))
     C[C_RSTART], C[C_RRAMP], C[C_RFREQ] = r.start, r.ramp_time, r.frequency_hz
     _put(C, C_RAMP, tuple(r.amplitude))
+    C[C_RFREQ1], C[C_RSWEEP] = r.frequency_end_hz, r.sweep_time
+    C[C_RHOLD], C[C_RREL] = r.hold_time, r.release_time
+    wp = r.waypoints
+    C[C_RWP_N] = len(wp)
+    C[C_RWP_T:C_RWP_T + MAX_WAYPOINTS] = 0.0
+    C[C_RWP_F:C_RWP_F + 2 * MAX_WAYPOINTS] = 0.0
+    C[C_RWP_M:C_RWP_M + 2 * MAX_WAYPOINTS] = 0.0
+    times = [w[0] for w in wp]
+    C[C_RWP_T:C_RWP_T + len(wp)] = times
+    for axis in range(2):
+        f = [w[1 + axis] for w in wp]
+        C[C_RWP_F + MAX_WAYPOINTS * axis:C_RWP_F + MAX_WAYPOINTS * axis + len(wp)] = f
+        C[C_RWP_M + MAX_WAYPOINTS * axis:C_RWP_M + MAX_WAYPOINTS * axis + len(wp)] = (
+            knot_slopes(times, f))
+
+
+def knot_slopes(t: list[float], f: list[float]) -> list[float]:
+    """Slopes (N/s) at the waypoints for kernel/reference.py's quintic Hermite: 0 at both
+    ends and where the data turn or flatten, else the weighted harmonic mean of the two
+    secants (Fritsch–Butland, as PCHIP) held within twice the smaller one, the region where
+    a quintic Hermite with zero knot curvature stays monotone (so no overshoot)."""
+    n = len(t)
+    m = [0.0] * n
+    d = [(f[i + 1] - f[i]) / (t[i + 1] - t[i]) for i in range(n - 1)]
+    for i in range(1, n - 1):
+        a, b = d[i - 1], d[i]
+        if a * b <= 0.0:
+            continue
+        h0, h1 = t[i] - t[i - 1], t[i + 1] - t[i]
+        w0, w1 = 2.0 * h1 + h0, h1 + 2.0 * h0
+        mi = (w0 + w1) / (w0 / a + w1 / b)
+        cap = 2.0 * min(abs(a), abs(b))
+        m[i] = max(-cap, min(cap, mi))
+    return m
 
 
 def pack_controller(sc: Scenario, law: Any = None, safety: SafetyParams | None = None,

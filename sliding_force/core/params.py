@@ -15,6 +15,7 @@ from typing import Any
 from .kernel.layout import (
     ABSORPTIONS,
     BOUNDS,
+    MAX_WAYPOINTS,
     REFERENCE_KINDS,
     STRUCTURES,
     SWITCHINGS,
@@ -244,13 +245,23 @@ class AdmittanceParams:
 
 
 # -- the task -------------------------------------------------------------------------------------
+Waypoint = tuple[float, float, float]  # (t after start (s), F_x (N), F_y (N))
+SETPOINT_KINDS = ("constant", "step", "ramp")  # references that end at a held value
+
+
 @dataclass(frozen=True)
 class ReferenceProfile:
     """A desired force profile (kernel/reference.py evaluates it: core/reference.py).
 
-    Before ``start`` every profile holds ``initial`` (N). After it: constant / step hold
-    ``value``; ramp is a quintic smoothstep from ``initial`` to ``value`` over ``ramp_time``
-    (s); sine is ``value + amplitude·sin(2π f (t − start))`` (N, Hz)."""
+    Before ``start`` every profile but piecewise holds ``initial`` (N). After it: constant /
+    step hold ``value``; ramp is a quintic smoothstep from ``initial`` to ``value`` over
+    ``ramp_time`` (s); sine is ``value + amplitude·sin(2π f (t − start))`` (N, Hz); chirp
+    sweeps f from ``frequency_hz`` to ``frequency_end_hz`` over ``sweep_time`` (s), both
+    faded in from ``initial`` over ``ramp_time`` (no step at start); trapezoid
+    ramps to ``value``, holds ``hold_time`` and ramps back to ``initial`` over
+    ``release_time``; piecewise passes through ``waypoints`` (t after start, F_x, F_y), C²
+    and without overshoot between them. ``blend_time`` (s): a live change of the profile
+    crosses over from the old one in this time (a step at once)."""
 
     kind: str = "step"
     value: Vec2 = (10.0, 10.0)
@@ -259,6 +270,12 @@ class ReferenceProfile:
     ramp_time: float = 1.0
     amplitude: Vec2 = (0.0, 0.0)
     frequency_hz: float = 0.5
+    frequency_end_hz: float = 5.0
+    sweep_time: float = 10.0
+    hold_time: float = 3.0
+    release_time: float = 1.0
+    waypoints: tuple[Waypoint, ...] = ()
+    blend_time: float = 0.5
 
     def __post_init__(self) -> None:
         if self.kind not in REFERENCE_KINDS:
@@ -266,10 +283,53 @@ class ReferenceProfile:
                              f"got {self.kind!r}")
         if self.start < 0.0 or self.ramp_time <= 0.0 or self.frequency_hz < 0.0:
             raise ValueError("reference needs start >= 0, ramp_time > 0 and frequency >= 0")
+        if (self.frequency_end_hz < 0.0 or self.sweep_time <= 0.0 or self.hold_time < 0.0
+                or self.release_time <= 0.0 or self.blend_time < 0.0):
+            raise ValueError("reference needs frequency_end_hz >= 0, sweep_time > 0, "
+                             "hold_time >= 0, release_time > 0 and blend_time >= 0")
+        wp = self.waypoints
+        if len(wp) > MAX_WAYPOINTS:
+            raise ValueError(f"at most {MAX_WAYPOINTS} waypoints, got {len(wp)}")
+        if any(len(w) != 3 for w in wp):
+            raise ValueError("a waypoint is [t, F_x, F_y] (s, N, N)")
+        if any(b[0] <= a[0] for a, b in zip(wp, wp[1:], strict=False)):
+            raise ValueError("waypoint times must increase")
+        if wp and wp[0][0] < 0.0:
+            raise ValueError("waypoint times are after start: >= 0")
+        if self.kind == "piecewise" and len(wp) < 2:
+            raise ValueError("a piecewise reference needs at least 2 waypoints")
+
+    @property
+    def setpoint(self) -> bool:
+        """True for the kinds that end at a held value (constant, step, ramp)."""
+        return self.kind in SETPOINT_KINDS
+
+    @property
+    def periodic(self) -> bool:
+        """True for a sine: one frequency, whose lag the metrics report."""
+        return self.kind == "sine"
 
     def final_value(self) -> Vec2:
-        """The value the force should settle to (the mean for a sine)."""
+        """The value the force should end at: ``value`` (the mean of a sine or chirp),
+        ``initial`` after a trapezoid's release, the last waypoint."""
+        if self.kind == "trapezoid":
+            return self.initial
+        if self.kind == "piecewise":
+            return (self.waypoints[-1][1], self.waypoints[-1][2])
         return self.value
+
+    def scale(self) -> Vec2:
+        """Per axis, the force (N) that tracking errors are a percentage of: |value| of a
+        set-point, the amplitude of a sine or chirp, the largest excursion from ``initial``
+        of a trapezoid, the largest |F| of the waypoints."""
+        if self.kind in ("sine", "chirp"):
+            return (abs(self.amplitude[0]), abs(self.amplitude[1]))
+        if self.kind == "trapezoid":
+            return (abs(self.value[0] - self.initial[0]), abs(self.value[1] - self.initial[1]))
+        if self.kind == "piecewise":
+            return (max(abs(w[1]) for w in self.waypoints),
+                    max(abs(w[2]) for w in self.waypoints))
+        return (abs(self.value[0]), abs(self.value[1]))
 
 
 # -- safety and faults ----------------------------------------------------------------------------

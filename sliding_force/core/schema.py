@@ -26,7 +26,7 @@ from .params import MASS_MODELS, SAFE_MODES
 
 PLANT, CONTROLLER = "plant_sim", "sliding_force_controller"
 BOTH = (PLANT, CONTROLLER)
-KINDS = ("float", "int", "bool", "str", "vec2", "mat2", "strlist", "intlist")
+KINDS = ("float", "int", "bool", "str", "vec2", "mat2", "strlist", "intlist", "waypoints")
 
 
 @dataclass(frozen=True)
@@ -89,6 +89,8 @@ class ParamSpec:
             for v in value:
                 self._check_range(float(v))
             return tuple(value)
+        if k == "waypoints":
+            return self._waypoints(value)
         if k == "int":
             if isinstance(value, bool) or not isinstance(value, int):
                 raise ValueError(f"expected an integer, got {value!r}")
@@ -116,6 +118,21 @@ class ParamSpec:
                 raise ValueError(f"must be finite, got {value!r}")
             self._check_range(v)
         return out
+
+    def _waypoints(self, value: Any) -> tuple[tuple[float, float, float], ...]:
+        """A list of [t, F_x, F_y] (s, N, N), times increasing."""
+        shape = "a list of [t, F_x, F_y]"
+        if not isinstance(value, list | tuple):
+            raise ValueError(f"expected {shape}, got {value!r}")
+        rows = []
+        for w in value:
+            if (not isinstance(w, list | tuple) or len(w) != 3
+                    or any(isinstance(x, bool) or not isinstance(x, int | float) for x in w)):
+                raise ValueError(f"expected {shape}, got {w!r} in it")
+            if not all(math.isfinite(x) for x in w):
+                raise ValueError(f"must be finite, got {w!r}")
+            rows.append((float(w[0]), float(w[1]), float(w[2])))
+        return tuple(rows)
 
     def _check_range(self, v: float) -> None:
         if self.min is not None and (v <= self.min if self.exclusive_min else v < self.min):
@@ -286,8 +303,23 @@ SPECS: tuple[ParamSpec, ...] = (
        **NONNEG),
     _p("reference.ramp_time", "float", 1.0, "s", "duration of the smooth ramp",
        nodes=(CONTROLLER,), **POS),
-    _p("reference.amplitude", "vec2", (0.0, 0.0), "N", "sine amplitude", nodes=(CONTROLLER,)),
-    _p("reference.frequency_hz", "float", 0.5, "Hz", "sine frequency", nodes=(CONTROLLER,),
+    _p("reference.amplitude", "vec2", (0.0, 0.0), "N", "sine and chirp amplitude",
+       nodes=(CONTROLLER,)),
+    _p("reference.frequency_hz", "float", 0.5, "Hz", "sine frequency; the chirp's first",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("reference.frequency_end_hz", "float", 5.0, "Hz", "the chirp's last frequency",
+       nodes=(CONTROLLER,), **NONNEG),
+    _p("reference.sweep_time", "float", 10.0, "s", "the chirp's sweep from frequency_hz to "
+       "frequency_end_hz (then held)", nodes=(CONTROLLER,), **POS),
+    _p("reference.hold_time", "float", 3.0, "s", "trapezoid: time at value between the ramp "
+       "up and the release", nodes=(CONTROLLER,), **NONNEG),
+    _p("reference.release_time", "float", 1.0, "s", "trapezoid: the smooth ramp back to "
+       "initial", nodes=(CONTROLLER,), **POS),
+    _p("reference.waypoints", "waypoints", ((0.0, 0.0, 0.0), (1.0, 10.0, 10.0)), "s, N, N",
+       "piecewise: [t after start, F_x, F_y] per waypoint (at most 16, t increasing), joined "
+       "C² without overshoot", nodes=(CONTROLLER,)),
+    _p("reference.blend_time", "float", 0.5, "s", "a live change of the reference crosses "
+       "over from the old profile in this time (a step kind at once)", nodes=(CONTROLLER,),
        **NONNEG),
     # simulation
     _p("simulation.control_rate", "float", 1000.0, "Hz", "controller sample rate",

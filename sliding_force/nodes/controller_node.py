@@ -136,7 +136,9 @@ class ControllerNode(Node):
             self.ctrl.set_params(scen.law_params)  # the selected law's parameters, blended
             self.ctrl.set_safety(scen.safety)
             self.failsafe.set_params(scen.safety)
-            self.reference = ReferenceSignal(scen.reference)
+            if scen.reference != self.scenario.reference:  # crossed over from the old one
+                now = max(self._last_k, 0) * self.scenario.period + self.ctrl.lead_time
+                self.reference = self.reference.change(scen.reference, now)
             self.scenario = scen
 
         return install

@@ -36,10 +36,11 @@ ROS_TYPE = {
     "vec2": ParameterType.PARAMETER_DOUBLE_ARRAY, "mat2": ParameterType.PARAMETER_DOUBLE_ARRAY,
     "strlist": ParameterType.PARAMETER_STRING_ARRAY,
     "intlist": ParameterType.PARAMETER_INTEGER_ARRAY,
+    "waypoints": ParameterType.PARAMETER_DOUBLE_ARRAY,
 }
 TYPE_NAME = {"float": "double", "int": "integer", "bool": "bool", "str": "string",
              "vec2": "double[2]", "mat2": "double[4] (row-major 2x2)", "strlist": "string[2]",
-             "intlist": "integer[]"}
+             "intlist": "integer[]", "waypoints": "double[3n] (t, F_x, F_y per waypoint)"}
 
 
 def node_specs(node: str) -> list[ParamSpec]:
@@ -55,6 +56,8 @@ def to_ros(spec: ParamSpec, value: Any) -> Any:
         return [str(v) for v in value]
     if spec.kind == "intlist":
         return [int(v) for v in value]
+    if spec.kind == "waypoints":
+        return [float(x) for w in value for x in w]
     return value
 
 
@@ -65,6 +68,11 @@ def from_ros(spec: ParamSpec, value: Any) -> Any:
         if len(v) != 4:
             raise ValueError(f"expected 4 numbers (row-major 2x2), got {len(v)}")
         return [[v[0], v[1]], [v[2], v[3]]]
+    if spec.kind == "waypoints":
+        v = list(value)
+        if len(v) % 3:
+            raise ValueError(f"expected 3 numbers per waypoint (t, F_x, F_y), got {len(v)}")
+        return [v[i:i + 3] for i in range(0, len(v), 3)]
     if spec.kind in ("vec2", "strlist", "intlist"):
         return list(value)
     return value

@@ -29,8 +29,10 @@ ABSORPTIONS = ("squared", "paper", "off")
 ABSORB_SQUARED, ABSORB_PAPER, ABSORB_OFF = codes(ABSORPTIONS)
 STRUCTURES = ("diagonal", "symmetric")
 DIAGONAL, SYMMETRIC = codes(STRUCTURES)
-REFERENCE_KINDS = ("constant", "step", "ramp", "sine")
-REF_CONSTANT, REF_STEP, REF_RAMP, REF_SINE = codes(REFERENCE_KINDS)
+REFERENCE_KINDS = ("constant", "step", "ramp", "sine", "chirp", "trapezoid", "piecewise")
+(REF_CONSTANT, REF_STEP, REF_RAMP, REF_SINE, REF_CHIRP, REF_TRAPEZOID,
+ REF_PIECEWISE) = codes(REFERENCE_KINDS)
+MAX_WAYPOINTS = 16  # of a piecewise reference
 STIFFNESS_MODELS = ("linear", "saturating")
 LINEAR, SATURATING = codes(STIFFNESS_MODELS)
 
@@ -105,8 +107,14 @@ C_SMAXF, C_SMAXDQ = _c(), _c()
 C_RKIND = _c()       # REFERENCE_KINDS
 C_RVAL, C_RINIT = _c(2), _c(2)      # N
 C_RSTART, C_RRAMP = _c(), _c()      # s
-C_RAMP = _c(2)       # sine amplitude, N
-C_RFREQ = _c()       # Hz
+C_RAMP = _c(2)       # sine and chirp amplitude, N
+C_RFREQ = _c()       # sine frequency, the chirp's first; Hz
+C_RFREQ1, C_RSWEEP = _c(), _c()     # the chirp's last frequency (Hz), its sweep time (s)
+C_RHOLD, C_RREL = _c(), _c()        # the trapezoid's hold and release times, s
+C_RWP_N = _c()       # waypoints of a piecewise profile
+C_RWP_T = _c(MAX_WAYPOINTS)          # their times after start, s
+C_RWP_F = _c(2 * MAX_WAYPOINTS)      # their forces, axis i at C_RWP_F + i·MAX_WAYPOINTS, N
+C_RWP_M = _c(2 * MAX_WAYPOINTS)      # the slopes there, N/s
 # real-sensor front end (kernel/observer.py)
 C_OBS_EN = _c()      # contact observer on
 C_OBS_R = _c(2)      # measurement variance of the deflection per axis, m²
