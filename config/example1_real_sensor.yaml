@@ -129,6 +129,12 @@
       ramp_time: 1.0
       amplitude: [0.0, 0.0]
       frequency_hz: 0.5
+      frequency_end_hz: 5.0
+      sweep_time: 10.0
+      hold_time: 3.0
+      release_time: 1.0
+      waypoints: [0.0, 0.0, 0.0, 1.0, 10.0, 10.0]
+      blend_time: 0.5
     simulation:
       control_rate: 1000.0
       actuation_delay_periods: 1

@@ -20,7 +20,7 @@ import pytest
 from ros_helpers import DDS_TIMING, EXAMPLE1, cli, next_domain
 from sliding_force.bag.suite import load_run
 from sliding_force.core.scenario import load_scenario, read_yaml
-from sliding_force.core.simulation import COLUMNS, simulate, summary
+from sliding_force.core.simulation import COLUMNS, SimResult, simulate, summary
 
 pytestmark = DDS_TIMING
 RTOL = 1e-12
@@ -100,11 +100,24 @@ def test_lockstep_equals_simulate(runs, tmp_path, name):
     assert (pub["/sliding_force_controller/state/stiffness_estimate"]
             == ros["controller"]["samples"] == ros["received"]["Khat"]), (pub, ros)
     want = simulate(load_scenario(path), duration=DURATION)
-    # the metrics run streams as it goes equal those of the headless series
-    got, ref = json.loads(r.stdout), summary(want)
+    # the desired force the controller published is the profile at each sample it ran
+    # (not its prediction lead); the samples it did not run (a dropout, the last under a
+    # delay) have none
+    fd = [COLUMNS.index("Fd_x"), COLUMNS.index("Fd_y")]
+    asked = np.isfinite(rows[:, fd[0]])
+    np.testing.assert_array_equal(rows[asked][:, fd], want.data[asked][:, fd], err_msg=name)
+    # the metrics run streams as it goes equal those of the headless series, judged on the
+    # same desired force
+    seen = want.data.copy()
+    seen[~asked, fd[0]:fd[1] + 1] = np.nan
+    got, ref = json.loads(r.stdout), summary(SimResult(want.scenario, seen))
     for g, w in zip(got["axes"], ref["axes"], strict=True):
-        for key in ("steady_state_error_pct", "chattering_pp_N", "overshoot_pct"):
-            assert g[key] == pytest.approx(w[key], rel=RTOL, abs=1e-12), (name, key)
+        for key in ("steady_state_error_pct", "chattering_pp_N", "overshoot_pct",
+                    "desired_N", "tracking_rms_N", "tracking_max_N"):
+            if w[key] is None:  # 0.6 s: the ramp still moves, no set-point metric yet
+                assert g[key] is None, (name, key, g[key])
+            else:
+                assert g[key] == pytest.approx(w[key], rel=RTOL, abs=1e-12), (name, key)
     assert not want.diverged and rows.shape == want.data.shape
     # the normal end is no fault, sensor delay or not: the controller never went safe
     assert got["ros"]["controller"]["safe_events"] == 0, (name, got["ros"]["controller"])

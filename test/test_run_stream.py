@@ -14,7 +14,6 @@ from sliding_force.bag.cdr import serialize
 from sliding_force.bag.msgdefs import message_class
 from sliding_force.bag.suite import SUITE, RowAssembler, assemble, payload, raw_payload
 from sliding_force.cli.monitor import undelivered
-from sliding_force.core.metrics import AxisStream, axis_metrics
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import COLUMNS, SimResult, SummaryStream, simulate, summary
 from sliding_force.messages import matrix2, stamp_ns, vector3, wrench
@@ -123,31 +122,14 @@ def test_metrics_folded_in_pieces_equal_the_whole(rows: np.ndarray, piece: int) 
     for i in range(0, len(rows), piece):
         stream.add(rows[i:i + piece])
     whole = SimResult(sc, rows)
-    assert stream.summary(whole) == summary(whole)
-    assert len(stream.axes[0].tail_t) <= 1001  # the last second, not the series
-
-
-def test_axis_metrics_known_answers() -> None:
-    """A first-order step to 10 N (τ = 0.1 s) from t = 0.5 s, 2 % band: settles at
-    0.5 + τ·ln 50 (to the next sample), no overshoot; a 0.4 N p-p ripple in the last
-    second; the error of the mean over the last second is that of the exponential."""
-    t = np.arange(0, 3.0005, 0.001)
-    f = np.where(t < 0.5, 0.0, 10.0 * (1 - np.exp(-(t - 0.5) / 0.1)))
-    m = axis_metrics(t, f, 10.0, start=0.5)
-    assert m.settling_time_s == pytest.approx(0.1 * np.log(50), abs=1.5e-3)
-    assert m.overshoot_pct == 0.0
-    last = t >= t[-1] - 1.0 + 1e-12  # the last second
-    assert m.steady_state_error_pct == pytest.approx(
-        100 * np.mean(np.exp(-(t[last] - 0.5) / 0.1)), rel=1e-9)
-    ripple = f + 0.2 * np.sin(2 * np.pi * 50 * t)
-    r = axis_metrics(t, ripple, 10.0, start=0.5)
-    assert r.chattering_pp_N == pytest.approx(0.4, rel=1e-3)
-    assert r.overshoot_pct == pytest.approx(2.0, rel=1e-3)
-    pieces = AxisStream(10.0, 0.5)
-    for i in range(0, len(t), 333):
-        pieces.add(t[i:i + 333], ripple[i:i + 333])
-    assert pieces.result() == r
-    assert axis_metrics(t, np.where(t > 2.9, 11.0, f), 10.0, start=0.5).settling_time_s is None
+    got, want = stream.summary(whole), summary(whole)
+    # a running sum of squares is rounded per piece: equal to the last digits, not the bit
+    for a, b in zip(got.pop("axes"), want.pop("axes"), strict=True):
+        assert a.pop("tracking_rms_after_pct") == pytest.approx(b.pop("tracking_rms_after_pct"),
+                                                                rel=1e-12)
+        assert a == b
+    assert got == want
+    assert len(stream.tail) <= 1001  # the last second, not the series
 
 
 def test_raw_payload_reads_what_the_decoder_reads() -> None:

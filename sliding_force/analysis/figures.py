@@ -2,7 +2,8 @@
 panels a control engineer zooms into.
 
 Row 1: desired (dashed) and achieved (solid) force per axis (Figs. 3–4, 10–11).
-Row 2: force error F_s − F_d per axis in % of the final |F_d|, zoomed on its second half.
+Row 2: tracking error F_s − F_d per axis in % of the reference's scale (|F_d| of a
+set-point, the amplitude of a sine), zoomed on its second half.
 Row 3: environment velocity per axis (Figs. 5–6, 12–13).
 Row 4: the diagonal of D_k (Figs. 7–8) and of K̂_e against the true stiffness.
 Row 5: K̂_e's error ‖K̂_e − K_e‖/‖K_e‖ (%, log scale) and the joint efforts.
@@ -41,10 +42,15 @@ def _pct(v: float, _pos: object = None) -> str:
     return f"{v:g} %"
 
 
-def _force_error(a: plt.Axes, t: np.ndarray, F: np.ndarray, Fd: np.ndarray) -> None:
-    scale = abs(float(Fd[-1])) if len(Fd) and np.isfinite(Fd[-1]) else 0.0
-    if scale == 0.0:
-        a.text(0.5, 0.5, "no final F_d to scale by", ha="center", transform=a.transAxes)
+def _force_error(a: plt.Axes, t: np.ndarray, F: np.ndarray, Fd: np.ndarray,
+                 scale: float | None) -> None:
+    """The tracking error F − F_d in % of ``scale`` (N; None: the last finite |F_d|), on its
+    own scale: the y range fits the second half."""
+    if scale is None:
+        held = Fd[np.isfinite(Fd)]
+        scale = abs(float(held[-1])) if len(held) else 0.0
+    if not scale:
+        a.text(0.5, 0.5, "no F_d to scale by", ha="center", transform=a.transAxes)
         return
     err = 100.0 * (F - Fd) / scale
     a.plot(t, err, "C0", lw=0.8)
@@ -77,8 +83,11 @@ def _stiffness_error(a: plt.Axes, t: np.ndarray, series: Mapping[str, np.ndarray
     a.yaxis.set_minor_formatter(NullFormatter())
 
 
-def paper_figure(series: Mapping[str, np.ndarray], title: str, path: str | Path) -> Path:
-    """Write the figure for time series keyed like simulation.COLUMNS; return the path."""
+def paper_figure(series: Mapping[str, np.ndarray], title: str, path: str | Path,
+                 scale: tuple[float, float] | None = None) -> Path:
+    """Write the figure for time series keyed like simulation.COLUMNS; return the path.
+    ``scale`` (N per axis): what the tracking error is a percentage of (the reference's
+    ``scale()``; default the last |F_d|)."""
     t = series["t"]
     fig, axes = plt.subplots(6, 2, figsize=(11, 17), sharex=True)
     for j, ax_name in enumerate("xy"):
@@ -89,9 +98,10 @@ def paper_figure(series: Mapping[str, np.ndarray], title: str, path: str | Path)
         a.legend(loc="lower right")
         a.set_title(f"Desired and achieved force along {ax_name}")
         a = axes[1, j]
-        _force_error(a, t, series[f"F_{ax_name}"], series[f"Fd_{ax_name}"])
-        a.set_ylabel("$F_s - F_d$ (% of $F_d$)")
-        a.set_title(f"Force error along {ax_name} (zoomed on the second half)")
+        _force_error(a, t, series[f"F_{ax_name}"], series[f"Fd_{ax_name}"],
+                     None if scale is None else scale[j])
+        a.set_ylabel("$F_s - F_d$ (% of the scale)")
+        a.set_title(f"Tracking error along {ax_name} (zoomed on the second half)")
         a = axes[2, j]
         a.plot(t, series[f"dxe_{ax_name}"], "C1", lw=1.0)
         a.set_ylabel(f"$\\dot x_e$ {ax_name} (m/s)")

@@ -1,51 +1,78 @@
-"""The metrics table printed by `simulate` and `run`, next to the scenario's claims."""
+"""The metrics table printed by `simulate` and `run`, next to the scenario's claims.
+
+Each judged claim is an upper bound on the worse axis (or joint), measured over the last
+``claims.window_s`` s (default 1 s): ``steady_state_error_pct`` (%), ``settling_time_s``
+(s, ≤), ``chattering_pct`` (force p-p, % of the final F_d), ``stiffness_error_pct`` (K̂_e,
+max over the window, % of ‖K_e‖), ``tracking_rms_pct`` and ``tracking_max_pct`` (F − F_d,
+% of the reference's scale), ``effort_pp_Nm`` (N·m), ``effort_rate_max`` (N·m/s),
+``environment_velocity_pp`` (ẋ_e p-p, m/s). A stated claim the run has no value for (a
+set-point metric of a moving reference, a metric of an axis that never settled) is not
+met: a run is a success only if every claim it states was checked and held.
+"""
 
 from __future__ import annotations
 
 from typing import Any
+
+NOTES = ("source", "window_s", "D_k_final")  # core/scenario.py CLAIM_NOTES
 
 
 def _fmt(v: float | None, digits: int = 4) -> str:
     return "—" if v is None else f"{v:.{digits}g}"
 
 
-def check_claims(summary: dict[str, Any], claims: dict[str, Any]) -> dict[str, bool | None]:
-    """Which claims the run meets (None where the run has no value to compare)."""
+def _worst(values: list[float | None]) -> float | None:
+    return None if not values or any(v is None for v in values) else max(values)
+
+
+def claim_values(summary: dict[str, Any]) -> dict[str, float | None]:
+    """The measured value each claim key is judged on (the worse axis or joint)."""
     axes = summary["axes"]
-    out: dict[str, bool | None] = {}
 
-    def worst(key: str, scale: float = 1.0) -> float | None:
-        vals = [a[key] for a in axes]
-        if any(v is None for v in vals):
-            return None
-        return max(v * scale / max(abs(a["desired_N"]), 1e-12) if scale != 1.0 else v
-                   for v, a in zip(vals, axes, strict=True))
+    def ax(key: str) -> list[float | None]:
+        return [a.get(key) for a in axes]
 
+    def pct_of_desired(a: dict[str, Any]) -> float | None:
+        c, d = a.get("chattering_pp_N"), a.get("desired_N")
+        return None if c is None or not d else 100.0 * c / abs(d)
+
+    env = summary.get("environment_oscillation") or []
+    return {
+        "steady_state_error_pct": _worst(ax("steady_state_error_pct")),
+        "settling_time_s": _worst(ax("settling_time_s")),
+        "chattering_pct": _worst([pct_of_desired(a) for a in axes]),
+        "stiffness_error_pct": summary.get("stiffness_error_max_pct",
+                                           summary.get("stiffness_error_pct")),
+        "tracking_rms_pct": _worst(ax("tracking_rms_pct")),
+        "tracking_max_pct": _worst(ax("tracking_max_pct")),
+        "effort_pp_Nm": _worst(list(summary.get("effort_pp_Nm") or [None])),
+        "effort_rate_max": _worst(list(summary.get("effort_rate_max_Nm_per_s") or [None])),
+        "environment_velocity_pp": _worst([e.get("velocity_pp_mps") for e in env] or [None]),
+    }
+
+
+def check_claims(summary: dict[str, Any], claims: dict[str, Any]) -> dict[str, bool | None]:
+    """Per judged claim: True (held), False (not), None (no value to compare: not met)."""
+    judged = [k for k in claims if k not in NOTES]
     if summary.get("incomplete"):  # data missing: nothing can be said to be met
-        return {k: None for k in claims if k not in ("source", "D_k_final")}
+        return dict.fromkeys(judged)
     if summary["diverged"]:
-        return {k: False for k in claims if k != "source"}
-    if "steady_state_error_pct" in claims:
-        v = worst("steady_state_error_pct")
-        out["steady_state_error_pct"] = None if v is None else v < claims["steady_state_error_pct"]
-    if "settling_time_s" in claims:
-        v = worst("settling_time_s")
-        out["settling_time_s"] = False if v is None else v <= claims["settling_time_s"]
-    if "chattering_pct" in claims:
-        v = worst("chattering_pp_N", 100.0)
-        out["chattering_pct"] = None if v is None else v < claims["chattering_pct"]
-    if "stiffness_error_pct" in claims:  # the worst of the last window, not the last sample
-        v = summary.get("stiffness_error_max_pct", summary.get("stiffness_error_pct"))
-        out["stiffness_error_pct"] = None if v is None else v < claims["stiffness_error_pct"]
+        return dict.fromkeys(judged, False)
+    values = claim_values(summary)
+    out: dict[str, bool | None] = {}
+    for k in judged:
+        v = values[k]
+        out[k] = None if v is None else (v <= claims[k] if k == "settling_time_s"
+                                         else v < claims[k])
     return out
 
 
 def claims_met(summary: dict[str, Any], checks: dict[str, bool | None]) -> bool:
-    """True if the run completed (no divergence, complete data) and no checked claim failed;
-    a claim that could not be checked on incomplete data does not count as met."""
+    """True if the run completed (no divergence, complete data) and every stated claim was
+    checked and held."""
     if summary["diverged"] or summary.get("incomplete"):
         return False
-    return not any(v is False for v in checks.values())
+    return all(v is True for v in checks.values())
 
 
 def format_table(summary: dict[str, Any], claims: dict[str, Any] | None = None) -> str:
@@ -56,50 +83,60 @@ def format_table(summary: dict[str, Any], claims: dict[str, Any] | None = None) 
     rows: list[tuple[str, str, str, str, str]] = []
 
     def mark(key: str) -> str:
-        v = checks.get(key)
-        unknown = "unverified" if summary.get("incomplete") else "—"
-        return "" if key not in checks else {True: "met", False: "NOT met", None: unknown}[v]
+        if key not in checks:
+            return ""
+        unknown = "unverified" if summary.get("incomplete") else "NOT met (no value)"
+        return {True: "met", False: "NOT met", None: unknown}[checks[key]]
+
+    def bound(key: str, op: str = "<", unit: float = 1.0) -> str:
+        return f"{op} {claims[key] * unit:g}" if key in claims else ""
+
+    def row(label: str, x: float | None, y: float | None, key: str = "", op: str = "<",
+            unit: float = 1.0, digits: int = 4) -> None:
+        rows.append((label, _fmt(x, digits), _fmt(y, digits), bound(key, op, unit) if key
+                     else "", mark(key) if key else ""))
+
+    def both(key: str) -> tuple[float | None, float | None]:
+        return ax[0].get(key), ax[1].get(key)
 
     def pct_of_desired(a: dict[str, Any]) -> float | None:
-        c = a["chattering_pp_N"]
-        return None if c is None or a["desired_N"] == 0 else 100.0 * c / abs(a["desired_N"])
+        c, d = a["chattering_pp_N"], a.get("desired_N")
+        return None if c is None or not d else 100.0 * c / abs(d)
 
-    rows.append(("steady-state error (%)", _fmt(ax[0]["steady_state_error_pct"]),
-                 _fmt(ax[1]["steady_state_error_pct"]),
-                 f"< {claims['steady_state_error_pct']}" if "steady_state_error_pct" in claims
-                 else "", mark("steady_state_error_pct")))
-    rows.append(("2 % settling time (s)", _fmt(ax[0]["settling_time_s"]),
-                 _fmt(ax[1]["settling_time_s"]),
-                 f"<= {claims['settling_time_s']}" if "settling_time_s" in claims else "",
-                 mark("settling_time_s")))
-    rows.append(("overshoot (%)", _fmt(ax[0]["overshoot_pct"]), _fmt(ax[1]["overshoot_pct"]),
-                 "", ""))
-    rows.append(("chattering p-p (N)", _fmt(ax[0]["chattering_pp_N"]),
-                 _fmt(ax[1]["chattering_pp_N"]), "", ""))
-    rows.append(("chattering (% of F_d)", _fmt(pct_of_desired(ax[0])), _fmt(pct_of_desired(ax[1])),
-                 f"< {claims['chattering_pct']}" if "chattering_pct" in claims else "",
-                 mark("chattering_pct")))
+    row("steady-state error (%)", *both("steady_state_error_pct"), "steady_state_error_pct")
+    row("2 % settling time (s)", *both("settling_time_s"), "settling_time_s", "<=")
+    row("overshoot (%)", *both("overshoot_pct"))
+    row("chattering p-p (N)", *both("chattering_pp_N"))
+    row("chattering (% of F_d)", pct_of_desired(ax[0]), pct_of_desired(ax[1]), "chattering_pct")
+    if any(a.get("tracking_rms_N") is not None for a in ax):
+        row("tracking error RMS (N)", *both("tracking_rms_N"))
+        row("tracking error RMS (% of scale)", *both("tracking_rms_pct"), "tracking_rms_pct")
+        row("tracking error max (% of scale)", *both("tracking_max_pct"), "tracking_max_pct")
+        row("  … max since first within 2 % (%)", *both("tracking_max_after_pct"))
+        if any(a.get("lag_s") is not None for a in ax):
+            row("lag of F behind F_d (ms)", *(None if v is None else 1e3 * v
+                                               for v in both("lag_s")))
     env = summary.get("environment_oscillation")
     if env:
         mm = [None if e["velocity_pp_mps"] is None else 1e3 * e["velocity_pp_mps"] for e in env]
-        rows.append(("env. velocity ẋ_e p-p (mm/s)", _fmt(mm[0]), _fmt(mm[1]), "", ""))
-        rows.append(("env. oscillation (Hz)", _fmt(env[0]["frequency_hz"], 3),
-                     _fmt(env[1]["frequency_hz"], 3), "", ""))
+        row("env. velocity ẋ_e p-p (mm/s)", mm[0], mm[1], "environment_velocity_pp", "<", 1e3)
+        row("env. oscillation (Hz)", env[0]["frequency_hz"], env[1]["frequency_hz"], digits=3)
     tau = summary.get("effort_pp_Nm")
     if tau:
-        rows.append(("effort p-p, joints 1/2 (N·m)", _fmt(tau[0]), _fmt(tau[1]), "", ""))
+        row("effort p-p, joints 1/2 (N·m)", tau[0], tau[1], "effort_pp_Nm")
+    rate = summary.get("effort_rate_max_Nm_per_s")
+    if rate:
+        row("effort rate max, joints 1/2 (N·m/s)", rate[0], rate[1], "effort_rate_max")
     K, D = summary.get("stiffness_estimate"), summary.get("uncertainty_bound")
     if summary.get("estimator_enabled") and K is not None:
-        rows.append(("final K̂_e diagonal (N/m)", _fmt(K[0][0], 7), _fmt(K[1][1], 7), "", ""))
+        row("final K̂_e diagonal (N/m)", K[0][0], K[1][1], digits=7)
         if summary.get("stiffness_error_pct") is not None:
-            rows.append(("K̂_e error, last (% of ‖K_e‖)", _fmt(summary["stiffness_error_pct"]),
-                         "", "", ""))
-        if summary.get("stiffness_error_max_pct") is not None:
-            rows.append(("K̂_e error, mean/max (%)", _fmt(summary["stiffness_error_mean_pct"]),
-                         _fmt(summary["stiffness_error_max_pct"]),
-                         f"max < {claims['stiffness_error_pct']}"
-                         if "stiffness_error_pct" in claims else "",
-                         mark("stiffness_error_pct")))
+            row("K̂_e error, last (% of ‖K_e‖)", summary["stiffness_error_pct"], None)
+        if summary.get("stiffness_error_max_pct") is not None or "stiffness_error_pct" in claims:
+            rows.append(("K̂_e error, mean/max (%)", _fmt(summary.get("stiffness_error_mean_pct")),
+                         _fmt(summary.get("stiffness_error_max_pct")),
+                         f"max {bound('stiffness_error_pct')}" if "stiffness_error_pct" in claims
+                         else "", mark("stiffness_error_pct")))
         if D is not None:
             dk = claims.get("D_k_final")
             rows.append(("final D_k diagonal", _fmt(D[0][0]), _fmt(D[1][1]),
@@ -114,9 +151,11 @@ def format_table(summary: dict[str, Any], claims: dict[str, Any] | None = None) 
     if summary.get("incomplete"):
         status = "INCOMPLETE DATA, claims unverified"
     wall = summary.get("wall_time_s") or 0.0  # 0: unknown (a run read back from a bag)
+    window = summary.get("window_s", 1.0)
     lines.append(f"{summary['scenario']}: {summary['duration_s']:.4g} s of model time at "
                  f"{summary['control_rate_hz']:g} Hz, {status}"
-                 + (f", wall {wall:.3g} s" if wall > 0 else ""))
+                 + (f", wall {wall:.3g} s" if wall > 0 else "")
+                 + f"; window: the last {window:g} s")
     lines += [f"incomplete: {why}" for why in summary.get("incomplete") or ()]
     if claims.get("source"):
         lines.append(f"claims: {claims['source']}")

@@ -50,11 +50,11 @@ TOPICS: dict[str, tuple[type, str, bool]] = {
     topic: (message_class(type_name), key, stamped)
     for topic, (type_name, key, stamped, _) in SUITE.items()
 }
-# What summary() needs (true force, final K̂_e and D_k) plus the efforts (loop closed): the
+# What summary() needs (true and desired force, final K̂_e and D_k) plus the efforts: the
 # set listened to unless recording or ``full`` (and the true K_e under a stiffness step);
 # assembled: these, with loop_metrics' columns (ẋ_e, true K_e) when recording, every topic
 # with ``full`` (light on a realtime loop).
-ESSENTIAL = ("F", "tau", "Khat", "Dk")
+ESSENTIAL = ("F", "Fd", "tau", "Khat", "Dk")
 LOOP_METRICS = ("dxe", "K")
 MAX_PENDING = 5000  # samples waiting for their other halves (RowAssembler bound; QoS depth)
 FLUSH_ROWS = 200  # complete rows handed to the summary at a time

@@ -66,7 +66,8 @@ def main(args: argparse.Namespace) -> int:
     series = {c: run.data[:, i] for i, c in enumerate(COLUMNS)}
     name = run.scenario.name if run.scenario else bag.name
     with outputs.atomic_file(out) as tmp:
-        paper_figure(series, f"{name} (from {bag.name})", tmp)
+        paper_figure(series, f"{name} (from {bag.name})", tmp,
+                     run.scenario.reference.scale() if run.scenario else None)
     if gif is not None:
         with outputs.atomic_file(gif) as tmp:
             frames = animate_run(series, Arm(run.scenario.arm), tmp, f"{name} (from {bag.name})")

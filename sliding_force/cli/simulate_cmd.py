@@ -66,7 +66,7 @@ def write_outputs(result: SimResult, out: Path, figure: bool = True,
         series = {c: result.col(c) for c in COLUMNS}
         title = f"{result.scenario.name} at {result.scenario.control_rate:g} Hz"
         with outputs.atomic_file(targets["figure"]) as tmp:
-            paper_figure(series, title, tmp)
+            paper_figure(series, title, tmp, result.scenario.reference.scale())
         written["figure"] = str(targets["figure"])
     if bag:
         from sliding_force.bag.suite import write_result_bag

@@ -274,7 +274,7 @@ class ReferenceProfile:
     sweep_time: float = 10.0
     hold_time: float = 3.0
     release_time: float = 1.0
-    waypoints: tuple[Waypoint, ...] = ()
+    waypoints: tuple[Waypoint, ...] = ((0.0, 0.0, 0.0), (1.0, 10.0, 10.0))
     blend_time: float = 0.5
 
     def __post_init__(self) -> None:

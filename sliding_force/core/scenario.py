@@ -32,9 +32,12 @@ from .schema import BY_NAME, SECTIONS, defaults
 
 TOP_LEVEL = ("name", "description", "claims")
 CLAIM_KEYS = (
-    "source", "steady_state_error_pct", "settling_time_s", "chattering_pct",
-    "stiffness_error_pct", "D_k_final",
+    "source", "window_s", "steady_state_error_pct", "settling_time_s", "chattering_pct",
+    "stiffness_error_pct", "D_k_final", "tracking_rms_pct", "tracking_max_pct", "effort_pp_Nm",
+    "effort_rate_max", "environment_velocity_pp",
 )
+# informational: printed, never judged (window_s sets the window of the judged ones)
+CLAIM_NOTES = ("source", "window_s", "D_k_final")
 
 
 class _Loader(yaml.SafeLoader):

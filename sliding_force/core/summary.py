@@ -5,13 +5,20 @@ computes it without numba.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+import math
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from .kernel.layout import COLUMNS
-from .metrics import AxisStream, loop_metrics, tail_mask
+from .kernel.layout import COLUMNS, R_F, R_FD, R_KHAT, R_T
+from .metrics import (
+    AxisMetrics,
+    SetpointStream,
+    TrackingStream,
+    fundamental_lag,
+    loop_metrics,
+)
 from .scenario import Scenario
 
 
@@ -31,54 +38,112 @@ class SimResult:
         return self.data[:, COLUMNS.index(name)]
 
 
-def summary(result: SimResult, window: float = 1.0) -> dict[str, Any]:
-    """The metrics object printed by ``simulate --json`` and ``run --json``."""
+def claims_window(scenario: Scenario) -> float:
+    """The window (s) over which a scenario's claims are measured: ``claims.window_s``, else
+    the last second."""
+    return float(scenario.claims.get("window_s", 1.0))
+
+
+def summary(result: SimResult, window: float | None = None) -> dict[str, Any]:
+    """The metrics object printed by ``simulate --json`` and ``run --json``; ``window`` (s,
+    default the scenario's claims window) is the end of the run the window metrics cover."""
     return SummaryStream(result.scenario, window).add(result.data).summary(result)
 
 
 class SummaryStream:
     """:func:`summary` of rows (COLUMNS order) fed in pieces, in time order, as a run produces
-    them: per-axis :class:`~.metrics.AxisStream` and the rows of the last ``window`` s (for
-    ``loop_metrics``), not the series."""
+    them: per-axis set-point and tracking streams (core/metrics.py) and the rows of the last
+    ``window`` s, not the series. The desired force is the rows' ``Fd`` (what the controller
+    was asked); rows without one (a sample it did not answer) are left out, and a run with
+    none at all (a bag recorded without the controller's state topics) is judged against
+    the profile's final value."""
 
-    def __init__(self, scenario: Scenario, window: float = 1.0) -> None:
-        self.scenario, self.window = scenario, window
+    def __init__(self, scenario: Scenario, window: float | None = None) -> None:
+        self.scenario = scenario
+        self.window = claims_window(scenario) if window is None else window
         self.tail = np.empty((0, len(COLUMNS)))
         ref = scenario.reference
-        self.axes = [AxisStream(ref.final_value()[i], ref.start, window,
-                                initial=ref.initial[i]) for i in range(2)]
-        self.cols = [COLUMNS.index(f"F_{ax}") for ax in "xy"]
+        self.scale = ref.scale()
+        self.setpoints = [SetpointStream(ref.start) for _ in range(2)]
+        self.profile_setpoints = [SetpointStream(ref.start) for _ in range(2)]  # no Fd at all
+        self.tracking = [TrackingStream(self.scale[i], ref.start) for i in range(2)]
+        self.final = ref.final_value()
+        self.fd_seen = False
+        self.finite = True
         self.last: np.ndarray | None = None
         self.t_end = 0.0
         self.rows = 0
 
     def add(self, rows: np.ndarray) -> SummaryStream:
         """Append rows (shape (n, len(COLUMNS))); returns self."""
-        if len(rows):
-            for axis, c in zip(self.axes, self.cols, strict=True):
-                axis.add(rows[:, 0], rows[:, c])
-            # the final estimates: the newest row that has them (an unanswered sample has none)
-            has = rows[np.isfinite(rows[:, COLUMNS.index("Khat_11")])]
-            if len(has):
-                self.last = np.array(has[-1])
-            elif self.last is None:
-                self.last = np.array(rows[-1])
-            self.t_end = float(rows[-1, 0])
-            self.rows += len(rows)
-            tail = np.concatenate((self.tail, rows))
-            self.tail = tail[tail_mask(tail[:, 0], self.window)]
+        if not len(rows):
+            return self
+        t = rows[:, R_T]
+        for i in range(2):
+            F, fd = rows[:, R_F + i], rows[:, R_FD + i]
+            self.finite = self.finite and bool(np.all(np.isfinite(F)))
+            has = np.isfinite(fd)
+            if has.all():
+                self.setpoints[i].add(t, F, fd)
+            elif has.any():
+                self.setpoints[i].add(t[has], F[has], fd[has])
+            self.fd_seen = self.fd_seen or bool(has.any())
+            if not self.fd_seen:
+                self.profile_setpoints[i].add(t, F, np.full(len(t), self.final[i]))
+            self.tracking[i].add(t, F - fd)
+        # the final estimates: the newest row that has them (an unanswered sample has none)
+        has = np.flatnonzero(np.isfinite(rows[:, R_KHAT]))
+        if len(has):
+            self.last = np.array(rows[has[-1]])
+        elif self.last is None:
+            self.last = np.array(rows[-1])
+        self.t_end = float(t[-1])
+        self.rows += len(rows)
+        tail = np.concatenate((self.tail, rows)) if len(self.tail) else rows
+        cut = np.searchsorted(tail[:, R_T], tail[-1, R_T] - self.window + 1e-12)
+        self.tail = tail[cut:].copy() if tail is rows else tail[cut:]
         return self
+
+    def axis(self, i: int, diverged: bool) -> AxisMetrics:
+        """The metrics of axis i (0: x, 1: y)."""
+        if self.rows < 2 or not self.finite:
+            return AxisMetrics(None, None, None, None)
+        tail = self.tail
+        t, F, fd = tail[:, R_T], tail[:, R_F + i], tail[:, R_FD + i]
+        stream = self.setpoints[i] if self.fd_seen else self.profile_setpoints[i]
+        settle, over, target = stream.result()
+        held = fd[np.isfinite(fd)] if self.fd_seen else np.full(1, target)
+        sse = None
+        if (len(held) and np.all(held == target) and target != 0.0 and math.isfinite(target)
+                and not diverged):
+            sse = 100.0 * abs(float(np.mean(F)) - target) / abs(target)
+        chat = float(np.max(F) - np.min(F))
+        scale = self.scale[i]
+        m: dict[str, Any] = {"scale_N": scale}
+        if self.fd_seen:
+            e = (F - fd)[np.isfinite(fd)]
+            if len(e):
+                m["tracking_rms_N"] = float(np.sqrt(np.mean(e * e)))
+                m["tracking_max_N"] = float(np.max(np.abs(e)))
+            since, rms, peak = self.tracking[i].result()
+            m["tracking_from_s"] = since
+            if scale > 0.0:
+                pct = {"tracking_rms_pct": m.get("tracking_rms_N"),
+                       "tracking_max_pct": m.get("tracking_max_N"),
+                       "tracking_rms_after_pct": rms, "tracking_max_after_pct": peak}
+                m.update({k: None if v is None else 100.0 * v / scale for k, v in pct.items()})
+            ref = self.scenario.reference
+            if ref.periodic:
+                m["lag_s"] = fundamental_lag(t, F, fd, ref.frequency_hz)
+        return AxisMetrics(sse, None if diverged else settle, over, chat,
+                           None if not math.isfinite(target) else target, **m)
 
     def summary(self, result: SimResult) -> dict[str, Any]:
         """The metrics object; ``result`` gives the outcome (divergence, wall time, extra)."""
         sc = self.scenario
-        axes = []
-        for i, (ax, stream) in enumerate(zip("xy", self.axes, strict=True)):
-            m = stream.result()
-            if result.diverged:
-                m = replace(m, steady_state_error_pct=None, settling_time_s=None)
-            axes.append({"axis": ax, "desired_N": float(sc.reference.final_value()[i]),
-                         **{k: (None if v is None else float(v)) for k, v in m.as_dict().items()}})
+        axes = [{"axis": ax, **{k: (None if v is None else float(v))
+                                for k, v in self.axis(i, result.diverged).as_dict().items()}}
+                for i, ax in enumerate("xy")]
         last = self.last
 
         def mat(prefix: str) -> list[list[float]] | None:
@@ -106,6 +171,7 @@ class SummaryStream:
             **({} if sliding else {"controller_type": sc.controller_type}),
             "duration_s": self.t_end,
             "control_rate_hz": sc.control_rate,
+            "window_s": self.window,
             "diverged": result.diverged,
             "diverged_at_s": result.diverged_at,
             "divergence_reason": result.divergence_reason or None,

@@ -2,7 +2,9 @@
 
 Subscribes ``joint_states`` and ``ft_sensor/wrench``; when both carry the same stamp (one
 sample), runs ``controller.update`` once and publishes ``effort_controller/commands``
-(Float64MultiArray, N·m per joint) and its state on ``~/state/...`` (see docs/nodes.md).
+(Float64MultiArray, N·m per joint) and its state on ``~/state/...`` (see docs/nodes.md);
+``~/state/desired_force`` is the force asked for the sample's own time (the profile, a live
+change crossing over, or the override), not the law's internal, predicted one.
 The model time of a sample is its stamp; the period is ``simulation.control_rate``.
 ``~/reference`` (WrenchStamped, force.x/y in N) overrides the reference profile until
 ``reference_timeout_periods`` samples pass without a new message.
@@ -237,7 +239,9 @@ class ControllerNode(Node):
             why = self.failsafe.resume()
             self.get_logger().info(f"inputs fresh again after {why}: resuming")
             self._publish_diagnostics()
-        ref = self._reference(t + self.ctrl.lead_time)  # when the effort acts
+        override = self._override_now()
+        ref = override or self.reference(t + self.ctrl.lead_time)  # when the effort acts
+        asked = override.F_d if override else self.reference(t).F_d  # what sample k asks
         out = self.ctrl.update(t, Sample(q, dq, F), ref)
         tau = self.failsafe.blend(out.tau)
         if not all(map(math.isfinite, tau)):  # never reaches the actuators
@@ -250,7 +254,7 @@ class ControllerNode(Node):
         if not read:
             return
         sec, nsec = runtime.stamp_parts(k, self.scenario.control_rate)
-        for pub, v in ((self.pub_s, out.s), (self.pub_fd, out.F_d), (self.pub_dfs, out.dF_s),
+        for pub, v in ((self.pub_s, out.s), (self.pub_fd, asked), (self.pub_dfs, out.dF_s),
                        (self.pub_err, out.estimator_error)):
             if read.read(pub):  # only what someone reads: each publish costs ~20 µs
                 read.publish(pub, self._vector.fill(v, sec, nsec))
@@ -322,14 +326,15 @@ class ControllerNode(Node):
         arr.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)
 
-    def _reference(self, t: float) -> Reference:
+    def _override_now(self) -> Reference | None:
+        """The ~/reference override for this sample, while it lasts; else None."""
         if self._override is not None:
             if self._override_left > 0:
                 self._override_left -= 1
                 return self._override
             self._override = None
             self.get_logger().info("~/reference timed out: back to the reference profile")
-        return self.reference(t)
+        return None
 
     def on_shutdown(self) -> None:
         # Leave the actuators with no force command rather than the last one (an effort
