@@ -1,0 +1,184 @@
+"""core/plant.Plant against MuJoCo (test/tools/mujoco_plant.py), an independent engine
+modelling eq. 1 exactly: the same effort sequence through both, joint angles and the true
+contact force compared sample by sample (issue 24, item 5; goal: 1 s, friction off,
+1e-6 rad and 1e-4 N).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "tools"))
+
+from engine_runs import (  # noqa: E402
+    applied_efforts,
+    max_differences,
+    open_loop_efforts,
+    recorded,
+    run_mujoco,
+    run_ours,
+)
+from mujoco_plant import POINT_INERTIA, MujocoPlant, mjcf  # noqa: E402
+from sliding_force.core.arm import Arm  # noqa: E402
+from sliding_force.core.scenario import Scenario, load_scenario  # noqa: E402
+from sliding_force.core.simulation import simulate  # noqa: E402
+
+SCENARIOS = Path(__file__).resolve().parents[1] / "config" / "scenarios"
+ANGLE_TOL, FORCE_TOL = 1e-6, 1e-4  # rad, N: issue 24's goal
+DURATION = 1.0  # s
+GRAVITY_ROD = {"arm.mass_model": "rod", "arm.gravity": [0.0, -9.81]}  # vertical plane
+DAMPED = {"environment.damping": [[30.0, 0.0], [0.0, 30.0]],
+          "environment.inertia": [[1.0, 0.0], [0.0, 1.5]]}  # C_e > 0, H_e not scalar
+ROTATED_SENSOR = {"sensor.stiffness": [1.0e4, 2.0e4], "sensor.angle": 0.3}
+
+
+def example(name: str = "example1", **overrides: object) -> Scenario:
+    return load_scenario(SCENARIOS / f"{name}.yaml", dict(overrides) or None)
+
+
+def open_loop(sc: Scenario) -> np.ndarray:
+    """Steps and sines, on top of the gravity torque at q0 so the arm stays near its pose."""
+    return open_loop_efforts(DURATION, sc.period, Arm(sc.arm).gravity_torque(sc.arm.q0))
+
+
+def differences(sc: Scenario, efforts: np.ndarray, mj_sc: Scenario | None = None,
+                **mj: object) -> tuple[float, float]:
+    """(max |Δq| rad, max |ΔF_s| N) between our plant of ``sc`` and MuJoCo's of ``mj_sc``."""
+    mj_plant = MujocoPlant(sc if mj_sc is None else mj_sc, **mj)
+    return max_differences(run_ours(sc, efforts), run_mujoco(mj_plant, efforts, sc.period))
+
+
+@pytest.mark.parametrize(("overrides", "spring"), [
+    ({}, "tendon"),
+    ({}, "callback"),
+    (GRAVITY_ROD, "auto"),
+    (DAMPED, "auto"),
+    (ROTATED_SENSOR, "callback"),
+], ids=["example1-tendon", "example1-callback", "gravity-rod", "damped", "rotated-sensor"])
+def test_open_loop_efforts_give_the_same_trajectory(overrides, spring):
+    sc = example(**overrides)
+    dq, dF = differences(sc, open_loop(sc), spring=spring)
+    assert dq < ANGLE_TOL and dF < FORCE_TOL, (dq, dF)
+
+
+@pytest.mark.parametrize(("name", "overrides"), [
+    ("example1", {}),
+    ("example1_real_sensor", {}),
+    ("example1_real_sensor", GRAVITY_ROD),
+    ("example1_real_sensor", {"environment.damping": [[30.0, 0.0], [0.0, 30.0]]}),
+], ids=["example1", "real-sensor", "real-sensor-gravity-rod", "real-sensor-damped"])
+def test_closed_loop_efforts_give_the_same_trajectory(name, overrides):
+    sc = example(name, **overrides)
+    result = simulate(sc, duration=DURATION)
+    assert not result.diverged
+    efforts = applied_efforts(result)
+    # what the plant applied, replayed through our plant, is the closed loop bit for bit
+    ours = run_ours(sc, efforts)
+    assert max_differences(ours, recorded(result)) == (0.0, 0.0)
+    dq, dF = max_differences(ours, run_mujoco(MujocoPlant(sc), efforts, sc.period))
+    assert dq < ANGLE_TOL and dF < FORCE_TOL, (dq, dF)
+
+
+def test_same_step_difference_is_roundoff_while_rk4_error_shrinks_at_fourth_order():
+    """Both engines run the same RK4 on the same equations: halving both steps shrinks each
+    one's distance to a fine-step solution 16-fold, and their mutual difference stays far
+    below that integration error at every step."""
+    sc = example()
+    efforts = open_loop(sc)
+    reference = run_ours(sc, efforts, step=sc.integration_step / 32)
+    errors = {"ours": [], "mujoco": []}
+    for s in (1, 2, 4):
+        h = sc.integration_step / s
+        ours = run_ours(sc, efforts, step=h)
+        mj = run_mujoco(MujocoPlant(sc, step=h), efforts, sc.period)
+        e_ours, e_mj = max_differences(ours, reference), max_differences(mj, reference)
+        errors["ours"].append(e_ours)
+        errors["mujoco"].append(e_mj)
+        dq, dF = max_differences(ours, mj)
+        assert dq < 0.01 * min(e_ours[0], e_mj[0]) and dF < 0.01 * min(e_ours[1], e_mj[1])
+    for engine, e in errors.items():
+        for coarse, fine in zip(e, e[1:], strict=False):
+            orders = [math.log2(c / f) for c, f in zip(coarse, fine, strict=True)]
+            assert all(3.5 < p < 4.5 for p in orders), (engine, orders)
+
+
+def test_point_masses_negligible_inertia_is_below_the_tolerance():
+    """MuJoCo needs a positive inertia: the effect grows linearly with it, so a million
+    times POINT_INERTIA still stays under the tolerance and POINT_INERTIA is ~1e-6 of that."""
+    sc = example()
+    efforts = open_loop(sc)
+    big = [differences(sc, efforts, point_inertia=i) for i in (1e6 * POINT_INERTIA,
+                                                                1e7 * POINT_INERTIA)]
+    assert big[0][0] < ANGLE_TOL and big[0][1] < FORCE_TOL
+    assert big[1][0] / big[0][0] == pytest.approx(10.0, rel=0.01)
+    assert big[1][1] / big[0][1] == pytest.approx(10.0, rel=0.01)
+
+
+ONE_PERCENT_OFF = {  # example1's values × 1.01, one at a time
+    "link masses": {"arm.masses": [10.1, 10.1]},
+    "link 2 length": {"arm.lengths": [1.0, 1.01]},
+    "sensor stiffness": {"sensor.stiffness": [1.01e4, 1.01e4]},
+    "tool inertia": {"environment.inertia": [[1.01, 0.0], [0.0, 1.01]]},
+    "environment stiffness": {"environment.stiffness": [[1010.0, 0.0], [0.0, 1010.0]]},
+}
+
+
+@pytest.mark.parametrize("what", list(ONE_PERCENT_OFF))
+def test_the_comparison_catches_a_one_percent_model_error(what):
+    sc = example()
+    dq, dF = differences(sc, open_loop(sc), mj_sc=example(**ONE_PERCENT_OFF[what]))
+    assert dq > ANGLE_TOL or dF > FORCE_TOL, (what, dq, dF)
+
+
+def test_the_comparison_catches_replaying_the_commanded_instead_of_the_applied_efforts():
+    sc = example("example1_real_sensor")
+    result = simulate(sc, duration=DURATION)
+    commanded = np.column_stack((result.col("tau_1"), result.col("tau_2")))[:-1]
+    _, dF = max_differences(run_ours(sc, commanded), recorded(result))
+    assert dF > FORCE_TOL
+
+
+@pytest.mark.parametrize("mass_model", ["point", "rod"])
+def test_mujoco_mass_matrix_and_gravity_are_the_arms(mass_model):
+    sc = example(**DAMPED, **{"arm.mass_model": mass_model, "arm.gravity": [3.0, -9.81]})
+    arm, mj = Arm(sc.arm), MujocoPlant(sc)
+    M = np.zeros((4, 4))
+    for q in [(0.0, math.pi / 2), (0.7, -1.1), (-2.0, 2.5)]:
+        mj.data.qpos[:2], mj.data.qvel[:] = q, 0.0
+        mujoco.mj_forward(mj.model, mj.data)
+        mujoco.mj_fullM(mj.model, mj.data, M)
+        H = np.array(arm.mass_matrix(q)).reshape(2, 2)
+        inertia = POINT_INERTIA * np.array([[2.0, 1.0], [1.0, 1.0]]) if mass_model == "point" \
+            else 0.0
+        np.testing.assert_allclose(M[:2, :2], H + inertia, rtol=1e-13, atol=1e-13)
+        np.testing.assert_allclose(M[2:, 2:], np.diag([1.0, 1.5]), rtol=1e-15)
+        np.testing.assert_allclose(mj.data.qfrc_bias[:2], arm.gravity_torque(q),
+                                   rtol=1e-13, atol=1e-12)
+        # the tool's weight is compensated: eq. 1's environment has none
+        np.testing.assert_allclose(mj.data.qfrc_gravcomp[2:], mj.data.qfrc_bias[2:],
+                                   rtol=0.0, atol=1e-15)
+
+
+def test_models_outside_eq1s_linear_diagonal_form_are_refused():
+    with pytest.raises(ValueError, match="saturating"):
+        mjcf(example("example2"))
+    with pytest.raises(ValueError, match="diagonal"):
+        mjcf(example(**{"environment.stiffness": [[1.0e3, 10.0], [10.0, 1.0e3]]}))
+    with pytest.raises(ValueError, match="isotropic"):
+        mjcf(example(**ROTATED_SENSOR), spring="tendon")
+
+
+def test_mujoco_stays_a_test_and_bench_dependency():
+    root = Path(__file__).resolve().parents[1]
+    assert "mujoco" not in (root / "requirements.txt").read_text()
+    assert "mujoco" in (root / "requirements-dev.txt").read_text()
+    imports = re.compile(r"^\s*(import|from)\s+mujoco\b", re.MULTILINE)
+    for path in (root / "sliding_force").rglob("*.py"):
+        assert not imports.search(path.read_text()), path
