@@ -18,34 +18,26 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent / "tools"))
 
 from engine_runs import (  # noqa: E402
-    applied_efforts,
+    CLOSED_LOOP_CASES,
+    DAMPED,
+    OPEN_LOOP_CASES,
+    ROTATED_SENSOR,
+    case_run,
+    convergence,
+    example,
     max_differences,
-    open_loop_efforts,
+    open_loop,
     recorded,
     run_mujoco,
     run_ours,
 )
 from mujoco_plant import POINT_INERTIA, MujocoPlant, mjcf  # noqa: E402
 from sliding_force.core.arm import Arm  # noqa: E402
-from sliding_force.core.scenario import Scenario, load_scenario  # noqa: E402
+from sliding_force.core.scenario import Scenario  # noqa: E402
 from sliding_force.core.simulation import simulate  # noqa: E402
 
-SCENARIOS = Path(__file__).resolve().parents[1] / "config" / "scenarios"
 ANGLE_TOL, FORCE_TOL = 1e-6, 1e-4  # rad, N: issue 24's goal
 DURATION = 1.0  # s
-GRAVITY_ROD = {"arm.mass_model": "rod", "arm.gravity": [0.0, -9.81]}  # vertical plane
-DAMPED = {"environment.damping": [[30.0, 0.0], [0.0, 30.0]],
-          "environment.inertia": [[1.0, 0.0], [0.0, 1.5]]}  # C_e > 0, H_e not scalar
-ROTATED_SENSOR = {"sensor.stiffness": [1.0e4, 2.0e4], "sensor.angle": 0.3}
-
-
-def example(name: str = "example1", **overrides: object) -> Scenario:
-    return load_scenario(SCENARIOS / f"{name}.yaml", dict(overrides) or None)
-
-
-def open_loop(sc: Scenario) -> np.ndarray:
-    """Steps and sines, on top of the gravity torque at q0 so the arm stays near its pose."""
-    return open_loop_efforts(DURATION, sc.period, Arm(sc.arm).gravity_torque(sc.arm.q0))
 
 
 def differences(sc: Scenario, efforts: np.ndarray, mj_sc: Scenario | None = None,
@@ -55,34 +47,22 @@ def differences(sc: Scenario, efforts: np.ndarray, mj_sc: Scenario | None = None
     return max_differences(run_ours(sc, efforts), run_mujoco(mj_plant, efforts, sc.period))
 
 
-@pytest.mark.parametrize(("overrides", "spring"), [
-    ({}, "tendon"),
-    ({}, "callback"),
-    (GRAVITY_ROD, "auto"),
-    (DAMPED, "auto"),
-    (ROTATED_SENSOR, "callback"),
-], ids=["example1-tendon", "example1-callback", "gravity-rod", "damped", "rotated-sensor"])
-def test_open_loop_efforts_give_the_same_trajectory(overrides, spring):
-    sc = example(**overrides)
-    dq, dF = differences(sc, open_loop(sc), spring=spring)
+@pytest.mark.parametrize("name", list(OPEN_LOOP_CASES))
+def test_open_loop_efforts_give_the_same_trajectory(name):
+    sc, efforts, _ = case_run(OPEN_LOOP_CASES[name], False, DURATION)
+    dq, dF = differences(sc, efforts, spring=OPEN_LOOP_CASES[name][2])
     assert dq < ANGLE_TOL and dF < FORCE_TOL, (dq, dF)
 
 
-@pytest.mark.parametrize(("name", "overrides"), [
-    ("example1", {}),
-    ("example1_real_sensor", {}),
-    ("example1_real_sensor", GRAVITY_ROD),
-    ("example1_real_sensor", {"environment.damping": [[30.0, 0.0], [0.0, 30.0]]}),
-], ids=["example1", "real-sensor", "real-sensor-gravity-rod", "real-sensor-damped"])
-def test_closed_loop_efforts_give_the_same_trajectory(name, overrides):
-    sc = example(name, **overrides)
-    result = simulate(sc, duration=DURATION)
+@pytest.mark.parametrize("name", list(CLOSED_LOOP_CASES))
+def test_closed_loop_efforts_give_the_same_trajectory(name):
+    sc, efforts, result = case_run(CLOSED_LOOP_CASES[name], True, DURATION)
     assert not result.diverged
-    efforts = applied_efforts(result)
     # what the plant applied, replayed through our plant, is the closed loop bit for bit
     ours = run_ours(sc, efforts)
     assert max_differences(ours, recorded(result)) == (0.0, 0.0)
-    dq, dF = max_differences(ours, run_mujoco(MujocoPlant(sc), efforts, sc.period))
+    mj = run_mujoco(MujocoPlant(sc, CLOSED_LOOP_CASES[name][2]), efforts, sc.period)
+    dq, dF = max_differences(ours, mj)
     assert dq < ANGLE_TOL and dF < FORCE_TOL, (dq, dF)
 
 
@@ -90,30 +70,21 @@ def test_same_step_difference_is_roundoff_while_rk4_error_shrinks_at_fourth_orde
     """Both engines run the same RK4 on the same equations: halving both steps shrinks each
     one's distance to a fine-step solution 16-fold, and their mutual difference stays far
     below that integration error at every step."""
-    sc = example()
-    efforts = open_loop(sc)
-    reference = run_ours(sc, efforts, step=sc.integration_step / 32)
-    errors = {"ours": [], "mujoco": []}
-    for s in (1, 2, 4):
-        h = sc.integration_step / s
-        ours = run_ours(sc, efforts, step=h)
-        mj = run_mujoco(MujocoPlant(sc, step=h), efforts, sc.period)
-        e_ours, e_mj = max_differences(ours, reference), max_differences(mj, reference)
-        errors["ours"].append(e_ours)
-        errors["mujoco"].append(e_mj)
-        dq, dF = max_differences(ours, mj)
+    sc = example("example1")
+    rows = convergence(sc, open_loop(sc, DURATION))
+    for _, e_ours, e_mj, (dq, dF) in rows:
         assert dq < 0.01 * min(e_ours[0], e_mj[0]) and dF < 0.01 * min(e_ours[1], e_mj[1])
-    for engine, e in errors.items():
-        for coarse, fine in zip(e, e[1:], strict=False):
-            orders = [math.log2(c / f) for c, f in zip(coarse, fine, strict=True)]
+    for engine in (1, 2):
+        for coarse, fine in zip(rows, rows[1:], strict=False):
+            orders = [math.log2(c / f) for c, f in zip(coarse[engine], fine[engine], strict=True)]
             assert all(3.5 < p < 4.5 for p in orders), (engine, orders)
 
 
 def test_point_masses_negligible_inertia_is_below_the_tolerance():
     """MuJoCo needs a positive inertia: the effect grows linearly with it, so a million
     times POINT_INERTIA still stays under the tolerance and POINT_INERTIA is ~1e-6 of that."""
-    sc = example()
-    efforts = open_loop(sc)
+    sc = example("example1")
+    efforts = open_loop(sc, DURATION)
     big = [differences(sc, efforts, point_inertia=i) for i in (1e6 * POINT_INERTIA,
                                                                 1e7 * POINT_INERTIA)]
     assert big[0][0] < ANGLE_TOL and big[0][1] < FORCE_TOL
@@ -132,8 +103,9 @@ ONE_PERCENT_OFF = {  # example1's values × 1.01, one at a time
 
 @pytest.mark.parametrize("what", list(ONE_PERCENT_OFF))
 def test_the_comparison_catches_a_one_percent_model_error(what):
-    sc = example()
-    dq, dF = differences(sc, open_loop(sc), mj_sc=example(**ONE_PERCENT_OFF[what]))
+    sc = example("example1")
+    dq, dF = differences(sc, open_loop(sc, DURATION),
+                         mj_sc=example("example1", ONE_PERCENT_OFF[what]))
     assert dq > ANGLE_TOL or dF > FORCE_TOL, (what, dq, dF)
 
 
@@ -147,7 +119,8 @@ def test_the_comparison_catches_replaying_the_commanded_instead_of_the_applied_e
 
 @pytest.mark.parametrize("mass_model", ["point", "rod"])
 def test_mujoco_mass_matrix_and_gravity_are_the_arms(mass_model):
-    sc = example(**DAMPED, **{"arm.mass_model": mass_model, "arm.gravity": [3.0, -9.81]})
+    sc = example("example1", {**DAMPED, "arm.mass_model": mass_model,
+                              "arm.gravity": [3.0, -9.81]})
     arm, mj = Arm(sc.arm), MujocoPlant(sc)
     M = np.zeros((4, 4))
     for q in [(0.0, math.pi / 2), (0.7, -1.1), (-2.0, 2.5)]:
@@ -170,9 +143,9 @@ def test_models_outside_eq1s_linear_diagonal_form_are_refused():
     with pytest.raises(ValueError, match="saturating"):
         mjcf(example("example2"))
     with pytest.raises(ValueError, match="diagonal"):
-        mjcf(example(**{"environment.stiffness": [[1.0e3, 10.0], [10.0, 1.0e3]]}))
+        mjcf(example("example1", {"environment.stiffness": [[1.0e3, 10.0], [10.0, 1.0e3]]}))
     with pytest.raises(ValueError, match="isotropic"):
-        mjcf(example(**ROTATED_SENSOR), spring="tendon")
+        mjcf(example("example1", ROTATED_SENSOR), spring="tendon")
 
 
 def test_mujoco_stays_a_test_and_bench_dependency():

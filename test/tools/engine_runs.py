@@ -9,15 +9,36 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from mujoco_plant import MujocoPlant
 from sliding_force.core.arm import Arm
 from sliding_force.core.plant import Plant
-from sliding_force.core.scenario import Scenario
+from sliding_force.core.scenario import Scenario, load_scenario
 from sliding_force.core.sensor import Sensor
-from sliding_force.core.simulation import SimResult
+from sliding_force.core.simulation import SimResult, simulate
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "config" / "scenarios"
+GRAVITY_ROD = {"arm.mass_model": "rod", "arm.gravity": [0.0, -9.81]}  # vertical plane
+DAMPING = {"environment.damping": [[30.0, 0.0], [0.0, 30.0]]}  # C_e > 0, N·s/m
+DAMPED = {**DAMPING, "environment.inertia": [[1.0, 0.0], [0.0, 1.5]]}  # and H_e not scalar
+ROTATED_SENSOR = {"sensor.stiffness": [1.0e4, 2.0e4], "sensor.angle": 0.3}
+# name: (scenario file, overrides, MuJoCo's sensor spring)
+OPEN_LOOP_CASES = {
+    "example1-tendon": ("example1", {}, "tendon"),
+    "example1-callback": ("example1", {}, "callback"),
+    "gravity-rod": ("example1", GRAVITY_ROD, "auto"),
+    "damped": ("example1", DAMPED, "auto"),
+    "rotated-sensor": ("example1", ROTATED_SENSOR, "callback"),
+}
+CLOSED_LOOP_CASES = {
+    "example1": ("example1", {}, "auto"),
+    "real-sensor": ("example1_real_sensor", {}, "auto"),
+    "real-sensor-gravity-rod": ("example1_real_sensor", GRAVITY_ROD, "auto"),
+    "real-sensor-damped": ("example1_real_sensor", DAMPING, "auto"),
+}
 
 
 @dataclass(frozen=True)
@@ -44,6 +65,41 @@ def open_loop_efforts(duration: float, period: float,
         u[k, 0] = offset[0] + 20.0 * math.sin(2 * math.pi * 3.0 * t) + (5.0 if t >= 0.2 else 0.0)
         u[k, 1] = offset[1] - 10.0 * math.cos(2 * math.pi * 5.0 * t) - (8.0 if t >= 0.5 else 0.0)
     return u
+
+
+def example(name: str, overrides: dict | None = None) -> Scenario:
+    """config/scenarios/<name>.yaml with dotted ``overrides``."""
+    return load_scenario(SCENARIOS / f"{name}.yaml", overrides or None)
+
+
+def open_loop(sc: Scenario, duration: float) -> np.ndarray:
+    """open_loop_efforts on top of the gravity torque at q0 (the arm stays near its pose)."""
+    return open_loop_efforts(duration, sc.period, Arm(sc.arm).gravity_torque(sc.arm.q0))
+
+
+def case_run(case: tuple[str, dict, str], closed_loop: bool, duration: float
+             ) -> tuple[Scenario, np.ndarray, SimResult | None]:
+    """A case's scenario, its effort sequence and, in closed loop, the run they come from."""
+    sc = example(case[0], case[1])
+    if not closed_loop:
+        return sc, open_loop(sc, duration), None
+    result = simulate(sc, duration=duration)
+    return sc, applied_efforts(result), result
+
+
+def convergence(sc: Scenario, efforts: np.ndarray, divisions: tuple[int, ...] = (1, 2, 4),
+                reference_division: int = 32) -> list[tuple[float, tuple, tuple, tuple]]:
+    """Per step h = integration_step / division: (h, ours' and MuJoCo's max differences from
+    our plant at h / reference_division, and their difference from each other)."""
+    reference = run_ours(sc, efforts, step=sc.integration_step / reference_division)
+    rows = []
+    for s in divisions:
+        h = sc.integration_step / s
+        ours = run_ours(sc, efforts, step=h)
+        mj = run_mujoco(MujocoPlant(sc, step=h), efforts, sc.period)
+        rows.append((h, max_differences(ours, reference), max_differences(mj, reference),
+                     max_differences(ours, mj)))
+    return rows
 
 
 def applied_efforts(result: SimResult) -> np.ndarray:
