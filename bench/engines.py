@@ -9,7 +9,9 @@
    (test/tools/mujoco_plant.py).
 2. Example 1's open loop at steps h, h/2, h/4: each engine's distance to our plant at h/32
    and the engines' distance to each other.
-3. SCENARIO's closed loop over ``--duration`` s (``simulate``), its applied efforts (the
+3. What the comparison sees when MuJoCo's model is off: each of example 1's masses, link 2's
+   length, K_s, H_e, K_e by 1 %, and the point masses' inertia (MuJoCo needs one) larger.
+4. SCENARIO's closed loop over ``--duration`` s (``simulate``), its applied efforts (the
    declared actuation delay included) replayed through both engines, MuJoCo's sensor spring
    as a zero-length tendon (where K_s is isotropic) and as the passive-force callback. Each
    engine is the same Python loop: advance one control period with the effort held, read q
@@ -17,7 +19,7 @@
    ``--repeat`` runs, the engines one after the other in this process, construction
    included; also for the integration alone), the max differences from our plant, and our
    RK4's own error at its step (against a 16 times finer step).
-The last line is ``max_force_diff_N=<number>``: the largest force difference of 1 and 3.
+The last line is ``max_force_diff_N=<number>``: the largest force difference of 1 and 4.
 """
 
 from __future__ import annotations
@@ -40,11 +42,13 @@ sys.path.insert(0, str(ROOT / "test" / "tools"))
 
 from engine_runs import (  # noqa: E402
     CLOSED_LOOP_CASES,
+    ONE_PERCENT_OFF,
     OPEN_LOOP_CASES,
     Run,
     applied_efforts,
     case_run,
     convergence,
+    differences,
     example,
     max_differences,
     open_loop,
@@ -52,7 +56,7 @@ from engine_runs import (  # noqa: E402
     run_mujoco,
     run_ours,
 )
-from mujoco_plant import MujocoPlant, default_spring  # noqa: E402
+from mujoco_plant import POINT_INERTIA, MujocoPlant, default_spring  # noqa: E402
 from sliding_force.core.arm import Arm  # noqa: E402
 from sliding_force.core.plant import Plant  # noqa: E402
 from sliding_force.core.scenario import Scenario, load_scenario  # noqa: E402
@@ -101,6 +105,19 @@ def orders() -> None:
         print(f"{engine}: force error order per halving {', '.join(p)}")
 
 
+def sensitivity() -> None:
+    """Part 3: what the comparison sees when MuJoCo's model is off (example 1, open loop)."""
+    sc = example("example1")
+    efforts = open_loop(sc, 1.0)
+    print(f"{'MuJoCo model changed (1 s open loop)':40s} max_angle_diff_rad  max_force_diff_N")
+    for what, overrides in ONE_PERCENT_OFF.items():
+        dq, dF = differences(sc, efforts, mj_sc=example("example1", overrides))
+        print(f"{what + ' x1.01':40s} {dq:<19.3g} {dF:.3g}")
+    for inertia in (POINT_INERTIA, 1e6 * POINT_INERTIA, 1e7 * POINT_INERTIA):
+        dq, dF = differences(sc, efforts, point_inertia=inertia)
+        print(f"{f'point-mass inertia {inertia:g} kg m^2':40s} {dq:<19.3g} {dF:.3g}")
+
+
 def advance_ours(sc: Scenario, efforts: np.ndarray) -> None:
     """The integration alone: Plant.advance over every period, nothing read."""
     plant = Plant(Arm(sc.arm), Sensor(sc.sensor), sc.environment, sc.limits)
@@ -131,7 +148,7 @@ def timed(jobs: dict[str, Callable[[], object]], repeat: int
 
 
 def long_run(sc: Scenario, duration: float, repeat: int) -> float:
-    """Part 3; returns the largest force difference, N."""
+    """Part 4; returns the largest force difference, N."""
     result = simulate(sc, duration=duration)
     efforts = applied_efforts(result)
     springs = ["tendon", "callback"] if default_spring(sc) == "tendon" else ["callback"]
@@ -175,6 +192,7 @@ def main() -> None:
           f"mujoco {mujoco.__version__}")
     worst = cases()
     orders()
+    sensitivity()
     worst = max(worst, long_run(load_scenario(args.scenario), args.duration, args.repeat))
     print(f"max_force_diff_N={worst:.3g}")
 

@@ -20,10 +20,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parent / "tools"))
 from engine_runs import (  # noqa: E402
     CLOSED_LOOP_CASES,
     DAMPED,
+    ONE_PERCENT_OFF,
     OPEN_LOOP_CASES,
     ROTATED_SENSOR,
     case_run,
     convergence,
+    differences,
     example,
     max_differences,
     open_loop,
@@ -33,18 +35,10 @@ from engine_runs import (  # noqa: E402
 )
 from mujoco_plant import POINT_INERTIA, MujocoPlant, mjcf  # noqa: E402
 from sliding_force.core.arm import Arm  # noqa: E402
-from sliding_force.core.scenario import Scenario  # noqa: E402
 from sliding_force.core.simulation import simulate  # noqa: E402
 
 ANGLE_TOL, FORCE_TOL = 1e-6, 1e-4  # rad, N: issue 24's goal
 DURATION = 1.0  # s
-
-
-def differences(sc: Scenario, efforts: np.ndarray, mj_sc: Scenario | None = None,
-                **mj: object) -> tuple[float, float]:
-    """(max |Δq| rad, max |ΔF_s| N) between our plant of ``sc`` and MuJoCo's of ``mj_sc``."""
-    mj_plant = MujocoPlant(sc if mj_sc is None else mj_sc, **mj)
-    return max_differences(run_ours(sc, efforts), run_mujoco(mj_plant, efforts, sc.period))
 
 
 @pytest.mark.parametrize("name", list(OPEN_LOOP_CASES))
@@ -90,15 +84,6 @@ def test_point_masses_negligible_inertia_is_below_the_tolerance():
     assert big[0][0] < ANGLE_TOL and big[0][1] < FORCE_TOL
     assert big[1][0] / big[0][0] == pytest.approx(10.0, rel=0.01)
     assert big[1][1] / big[0][1] == pytest.approx(10.0, rel=0.01)
-
-
-ONE_PERCENT_OFF = {  # example1's values × 1.01, one at a time
-    "link masses": {"arm.masses": [10.1, 10.1]},
-    "link 2 length": {"arm.lengths": [1.0, 1.01]},
-    "sensor stiffness": {"sensor.stiffness": [1.01e4, 1.01e4]},
-    "tool inertia": {"environment.inertia": [[1.01, 0.0], [0.0, 1.01]]},
-    "environment stiffness": {"environment.stiffness": [[1010.0, 0.0], [0.0, 1010.0]]},
-}
 
 
 @pytest.mark.parametrize("what", list(ONE_PERCENT_OFF))

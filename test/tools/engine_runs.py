@@ -40,6 +40,13 @@ CLOSED_LOOP_CASES = {
     "real-sensor-damped": ("example1_real_sensor", DAMPING, "auto"),
 }
 
+ONE_PERCENT_OFF = {  # example1's values × 1.01, one at a time
+    "link masses": {"arm.masses": [10.1, 10.1]},
+    "link 2 length": {"arm.lengths": [1.0, 1.01]},
+    "sensor stiffness": {"sensor.stiffness": [1.01e4, 1.01e4]},
+    "tool inertia": {"environment.inertia": [[1.01, 0.0], [0.0, 1.01]]},
+    "environment stiffness": {"environment.stiffness": [[1010.0, 0.0], [0.0, 1010.0]]},
+}
 
 @dataclass(frozen=True)
 class Run:
@@ -52,6 +59,14 @@ class Run:
 def max_differences(a: Run, b: Run) -> tuple[float, float]:
     """(max |Δq| in rad, max |ΔF_s| in N) over every sample and both axes."""
     return float(np.max(np.abs(a.q - b.q))), float(np.max(np.abs(a.F - b.F)))
+
+
+def differences(sc: Scenario, efforts: np.ndarray, mj_sc: Scenario | None = None,
+                **mujoco_plant: object) -> tuple[float, float]:
+    """max_differences between our plant of ``sc`` and MuJoCo's of ``mj_sc`` (default
+    ``sc``; ``mujoco_plant`` goes to MujocoPlant) over ``efforts``."""
+    mj = MujocoPlant(sc if mj_sc is None else mj_sc, **mujoco_plant)
+    return max_differences(run_ours(sc, efforts), run_mujoco(mj, efforts, sc.period))
 
 
 def open_loop_efforts(duration: float, period: float,
