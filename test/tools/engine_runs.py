@@ -3,6 +3,8 @@ sequence, sampled once per control period, and their differences.
 
 An effort sequence is an (n, 2) array in N·m: row k is held over [t_k, t_k+1] (zero-order
 hold). A run is the joint angles q (rad) and the true contact force F_s (N) at t_0 … t_n.
+The cases (scenario, overrides, MuJoCo's sensor spring) are those of
+test/test_mujoco_crosscheck.py and bench/engines.py.
 """
 
 from __future__ import annotations
@@ -105,7 +107,8 @@ def case_run(case: tuple[str, dict, str], closed_loop: bool, duration: float
 def convergence(sc: Scenario, efforts: np.ndarray, divisions: tuple[int, ...] = (1, 2, 4),
                 reference_division: int = 32) -> list[tuple[float, tuple, tuple, tuple]]:
     """Per step h = integration_step / division: (h, ours' and MuJoCo's max differences from
-    our plant at h / reference_division, and their difference from each other)."""
+    our plant at integration_step / reference_division, and their difference from each
+    other)."""
     reference = run_ours(sc, efforts, step=sc.integration_step / reference_division)
     rows = []
     for s in divisions:
