@@ -1,13 +1,21 @@
-"""Sweep throughput: simulated seconds per wall second of the compiled loop on 1 .. all cores
-(issues 6 and 10; results in docs/benchmarks.md, "Sweeps").
+"""Sweep throughput: simulated seconds per wall second on 1 .. all cores, and its efficiency
+against the compiled loop alone (issues 6, 10 and 27; docs/benchmarks.md, "Sweeps").
 
     .venv/bin/python bench/sweep_speed.py [--points 1536] [--duration 2] [--workers 1 2]
 
 The sweep: example1.yaml's loop with the three controllers (sliding with its estimator, PI,
 admittance) over environment stiffness 1e2–1e5 N/m (log) × damping 0–100 N·s/m, each point
 ``--duration`` s at 1 kHz. Every configuration runs the same points into a fresh folder
-(no resume), maps off; the progress bar is off. The last line is
-``sim_seconds_per_wall_second=<number>`` for the largest worker count.
+(no resume), maps off; the progress bar is off. ``run_sweep`` is timed as a library call in
+this process, which has imported the package (a command-line sweep adds the ≈ 1 s start of
+a Python process that imports numba, once).
+
+One worker's loop rate is the 1-worker run's simulated seconds over the sum of its points'
+loop times (each point's ``wall_time_s``: the compiled loop alone, not the packing, the
+metrics, or the scheduling); efficiency = sweep throughput ÷ (workers × that rate), so 1
+means every core does nothing but the loop. The last lines are
+``sim_seconds_per_wall_second=``, ``loop_rate=`` and ``efficiency=`` for the largest worker
+count.
 """
 
 from __future__ import annotations
@@ -57,19 +65,24 @@ def main() -> None:
         spec = load_spec(make_spec(Path(tmp), args.points, args.duration))
         n = len(spec.points)
         print(f"sweep: {n} points x {spec.duration:g} s = {n * spec.duration:g} simulated s\n")
-        print("| workers | points per task | wall s | simulated s per wall s | "
-              "speed-up over 1 worker |")
+        print("| workers | wall s | simulated s per wall s | speed-up over 1 worker | "
+              "efficiency |")
         print("|---|---|---|---|---|")
-        base = tp = None
+        base = tp = rate = eff = None
         for w in workers:
             out = Path(tmp) / f"w{w}"
             t0 = time.perf_counter()
             res = run_sweep(spec, out, workers=w, progress=False, maps=False)
             wall = time.perf_counter() - t0
             tp = res.simulated_s / wall
+            if rate is None:  # one worker's loop rate, from its points' own loop times
+                rate = res.simulated_s / sum(r["wall_time_s"] for r in res.rows)
             base = base or tp
-            print(f"| {w} | auto | {wall:.1f} | {tp:.0f} | {tp / base:.2f} |", flush=True)
+            eff = tp / (w * rate)
+            print(f"| {w} | {wall:.2f} | {tp:.0f} | {tp / base:.2f} | {eff:.2f} |", flush=True)
         print(f"sim_seconds_per_wall_second={tp:.0f}")
+        print(f"loop_rate={rate:.0f}")
+        print(f"efficiency={eff:.2f}")
 
 
 if __name__ == "__main__":

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -53,7 +53,10 @@ class AxisMetrics:
     lag_s: float | None = None
 
     def as_dict(self) -> dict:
-        return asdict(self)
+        return {f: getattr(self, f) for f in FIELDS}
+
+
+FIELDS = tuple(f.name for f in fields(AxisMetrics))
 
 
 class SetpointStream:
@@ -231,13 +234,19 @@ def tail_mask(t: np.ndarray, window: float = 1.0) -> np.ndarray:
     return t >= t[-1] - window + 1e-12 if len(t) else np.zeros(0, dtype=bool)
 
 
+def _tail(t: np.ndarray, window: float) -> slice:
+    """The last ``window`` s of ``t`` (s, increasing) as a slice: :func:`tail_mask`'s
+    samples without copying them."""
+    return slice(int(np.searchsorted(t, t[-1] - window + 1e-12)) if len(t) else 0, None)
+
+
 def peak_to_peak(t: np.ndarray, x: np.ndarray, window: float = 1.0) -> float | None:
     """max − min of ``x`` over the last ``window`` s (unit of ``x``); None without two finite
     samples there."""
     if len(t) < 2:
         return None
-    tail = x[tail_mask(t, window)]
-    if len(tail) < 2 or not np.all(np.isfinite(tail)):
+    tail = x[_tail(t, window)]
+    if len(tail) < 2 or not np.isfinite(tail).all():
         return None
     return float(np.max(tail) - np.min(tail))
 
@@ -247,9 +256,9 @@ def max_rate(t: np.ndarray, x: np.ndarray, window: float = 1.0) -> float | None:
     ``x`` per s); None without two finite samples there."""
     if len(t) < 2:
         return None
-    m = tail_mask(t, window)
+    m = _tail(t, window)
     tt, xx = t[m], x[m]
-    if len(xx) < 2 or not np.all(np.isfinite(xx)):
+    if len(xx) < 2 or not np.isfinite(xx).all():
         return None
     return float(np.max(np.abs(np.diff(xx) / np.diff(tt))))
 
@@ -289,21 +298,22 @@ def relative_error_pct(t: np.ndarray, estimate: np.ndarray, truth: np.ndarray,
     non-finite or zero."""
     if len(t) == 0:
         return None, None
-    m = tail_mask(t, window)
+    m = _tail(t, window)
     est, tru = estimate[m], truth[m]
-    has = ~np.isnan(est).any(axis=1)
-    est, tru = est[has], tru[has]
+    if np.isnan(est).any():
+        has = ~np.isnan(est).any(axis=1)
+        est, tru = est[has], tru[has]
     norm = np.linalg.norm(tru, axis=1)
-    if not (len(est) and np.all(np.isfinite(est)) and np.all(np.isfinite(tru))
-            and np.all(norm > 0)):
+    if not (len(est) and np.isfinite(est).all() and np.isfinite(tru).all()
+            and (norm > 0).all()):
         return None, None
     err = 100.0 * np.linalg.norm(est - tru, axis=1) / norm
     return float(np.mean(err)), float(np.max(err))
 
 
 def loop_metrics(t: np.ndarray, col: Callable[[str], np.ndarray], window: float = 1.0,
-                 stiffness: bool = True, K_true: Sequence[float] | None = None
-                 ) -> dict[str, Any]:
+                 stiffness: bool = True, K_true: Sequence[float] | None = None,
+                 spectral: bool = True) -> dict[str, Any]:
     """What a control engineer reads off the figure, over the last ``window`` s: the
     environment's residual oscillation per axis (peak-to-peak of ẋ_e, m/s, and its dominant
     frequency, Hz), the effort's peak-to-peak (N·m) and largest rate of change (N·m/s) per
@@ -311,9 +321,11 @@ def loop_metrics(t: np.ndarray, col: Callable[[str], np.ndarray], window: float 
     max of K̂_e's error (% of ‖K_e‖). ``col(name)`` returns a column of ``COLUMNS`` (dxe_x,
     dxe_y, tau_1, tau_2, Khat_*, K_*); ``K_true`` (K_e row-major, N/m), when given, is the
     truth of the rows whose K_* are NaN (a constant environment: a ROS run assembles K_*
-    only when it records)."""
+    only when it records). Without ``spectral`` the oscillation's frequency is left out
+    (None; sweeps do not tabulate it)."""
     env = [{"axis": ax, "velocity_pp_mps": peak_to_peak(t, col(f"dxe_{ax}"), window),
-            "frequency_hz": dominant_frequency(t, col(f"dxe_{ax}"), window)} for ax in "xy"]
+            "frequency_hz": dominant_frequency(t, col(f"dxe_{ax}"), window) if spectral
+            else None} for ax in "xy"]
     mean = worst = None
     if stiffness:
         ij = ("11", "12", "21", "22")

@@ -9,7 +9,9 @@ anything runs. Nothing here imports the kernel: a scenario loads without numba.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +30,7 @@ from .params import (
     SensorParams,
     SlidingParams,
 )
-from .schema import BY_NAME, SECTIONS, defaults
+from .schema import BY_NAME, IN_SECTION, SECTIONS, defaults
 
 TOP_LEVEL = ("name", "description", "claims")
 CLAIM_KEYS = (
@@ -134,13 +136,6 @@ def validate_values(flat: dict[str, Any], where: str) -> dict[str, Any]:
     return values
 
 
-def _section(where: str, key: str, build: Any) -> Any:
-    try:
-        return build()
-    except (ValueError, ZeroDivisionError) as exc:
-        raise ScenarioError(f"{where}: {key}: {exc}") from None
-
-
 def build_environment(v: dict[str, Any]) -> Environment:
     if v["environment.stiffness_model"] == "linear":
         stiffness: Any = LinearStiffness(v["environment.stiffness"])
@@ -163,60 +158,32 @@ def build_sensor(v: dict[str, Any]) -> SensorParams:
                         v["sensor.delay_periods"])
 
 
+def _fields(v: dict[str, Any], section: str, skip: tuple[str, ...] = ()) -> dict[str, Any]:
+    """A section's values by key (the dataclass's field names)."""
+    return {s.key: v[s.name] for s in IN_SECTION[section] if s.key not in skip}
+
+
 def build_estimator(v: dict[str, Any]) -> EstimatorParams:
-    e = {s.key: v[s.name] for s in BY_NAME.values() if s.section == "estimator"}
-    return EstimatorParams(**e)
+    return EstimatorParams(**_fields(v, "estimator"))
 
 
 def build_controller(v: dict[str, Any]) -> SlidingParams:
-    c = {s.key: v[s.name] for s in BY_NAME.values()
-         if s.section == "controller" and s.key != "type"}
+    c = _fields(v, "controller", skip=("type",))
     c["lam"] = c.pop("Lambda")
-    o = ObserverParams(**{s.key: v[s.name] for s in BY_NAME.values() if s.section == "observer"})
+    o = ObserverParams(**_fields(v, "observer"))
     return SlidingParams(**c, estimator=build_estimator(v), observer=o)
 
 
 def build_pi(v: dict[str, Any]) -> PIParams:
-    return PIParams(**{s.key: v[s.name] for s in BY_NAME.values() if s.section == "pi"})
+    return PIParams(**_fields(v, "pi"))
 
 
 def build_admittance(v: dict[str, Any]) -> AdmittanceParams:
-    return AdmittanceParams(**{s.key: v[s.name] for s in BY_NAME.values()
-                               if s.section == "admittance"})
+    return AdmittanceParams(**_fields(v, "admittance"))
 
 
 def build_reference(v: dict[str, Any]) -> ReferenceProfile:
-    r = {s.key: v[s.name] for s in BY_NAME.values() if s.section == "reference"}
-    return ReferenceProfile(**r)
-
-
-def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = "<values>",
-                   description: str = "", claims: dict | None = None) -> Scenario:
-    """A Scenario from validated dotted values; model errors name their section."""
-    arm = _section(where, "arm", lambda: build_arm(values))
-    environment = _section(where, "environment", lambda: build_environment(values))
-    return Scenario(
-        name=name,
-        arm=arm,
-        sensor=_section(where, "sensor", lambda: build_sensor(values)),
-        environment=environment,
-        controller=_section(where, "controller", lambda: build_controller(values)),
-        reference=_section(where, "reference", lambda: build_reference(values)),
-        control_rate=values["simulation.control_rate"],
-        integration_step=values["simulation.integration_step"],
-        duration=values["simulation.duration"],
-        actuation_delay=values["simulation.actuation_delay_periods"],
-        limits=Limits(values["limits.max_joint_speed"], values["limits.max_displacement"],
-                      values["limits.max_force"]),
-        description=description,
-        claims=dict(claims or {}),
-        values=dict(values),
-        controller_type=values["controller.type"],
-        pi=_section(where, "pi", lambda: build_pi(values)),
-        admittance=_section(where, "admittance", lambda: build_admittance(values)),
-        safety=_section(where, "safety", lambda: build_safety(values)),
-        faults=_section(where, "fault", lambda: build_faults(values, environment)),
-    )
+    return ReferenceProfile(**_fields(v, "reference"))
 
 
 def build_faults(v: dict[str, Any], env: Environment) -> FaultParams:
@@ -228,7 +195,66 @@ def build_faults(v: dict[str, Any], env: Environment) -> FaultParams:
 
 
 def build_safety(v: dict[str, Any]) -> SafetyParams:
-    return SafetyParams(**{s.key: v[s.name] for s in BY_NAME.values() if s.section == "safety"})
+    return SafetyParams(**_fields(v, "safety"))
+
+
+# The parts of a scenario, each built from the sections it reads and nothing else (the law
+# from controller, observer and estimator; the faults from fault and the environment they
+# scale). Built parts are frozen, so scenarios that agree on a part's sections share it:
+# sweeps and tunes build thousands that differ in a few keys (_part caches them).
+PARTS: dict[str, tuple[tuple[str, ...], Callable[[dict[str, Any]], Any]]] = {
+    "arm": (("arm",), build_arm),
+    "environment": (("environment",), build_environment),
+    "sensor": (("sensor",), build_sensor),
+    "controller": (("controller", "observer", "estimator"), build_controller),
+    "reference": (("reference",), build_reference),
+    "pi": (("pi",), build_pi),
+    "admittance": (("admittance",), build_admittance),
+    "safety": (("safety",), build_safety),
+    "fault": (("fault", "environment"), lambda v: build_faults(v, build_environment(v))),
+}
+PART_NAMES = {part: tuple(s.name for sec in secs for s in IN_SECTION[sec])
+              for part, (secs, _) in PARTS.items()}
+
+
+@lru_cache(maxsize=1024)
+def _part(part: str, key: tuple[Any, ...]) -> Any:
+    return PARTS[part][1](dict(zip(PART_NAMES[part], key, strict=True)))
+
+
+def _built(values: dict[str, Any], part: str, where: str) -> Any:
+    """The part of a scenario from validated values; its model errors name the part."""
+    try:
+        return _part(part, tuple(values[n] for n in PART_NAMES[part]))
+    except (ValueError, ZeroDivisionError) as exc:
+        raise ScenarioError(f"{where}: {part}: {exc}") from None
+
+
+def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = "<values>",
+                   description: str = "", claims: dict | None = None) -> Scenario:
+    """A Scenario from validated dotted values; model errors name their section."""
+    return Scenario(
+        name=name,
+        arm=_built(values, "arm", where),
+        sensor=_built(values, "sensor", where),
+        environment=_built(values, "environment", where),
+        controller=_built(values, "controller", where),
+        reference=_built(values, "reference", where),
+        control_rate=values["simulation.control_rate"],
+        integration_step=values["simulation.integration_step"],
+        duration=values["simulation.duration"],
+        actuation_delay=values["simulation.actuation_delay_periods"],
+        limits=Limits(values["limits.max_joint_speed"], values["limits.max_displacement"],
+                      values["limits.max_force"]),
+        description=description,
+        claims=dict(claims or {}),
+        values=dict(values),
+        controller_type=values["controller.type"],
+        pi=_built(values, "pi", where),
+        admittance=_built(values, "admittance", where),
+        safety=_built(values, "safety", where),
+        faults=_built(values, "fault", where),
+    )
 
 
 def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> Scenario:

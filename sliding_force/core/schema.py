@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 from .kernel.layout import (
@@ -46,11 +47,11 @@ class ParamSpec:
     restart_only: bool = False
     exclusive_min: bool = False
 
-    @property
+    @cached_property
     def section(self) -> str:
         return self.name.split(".", 1)[0]
 
-    @property
+    @cached_property
     def key(self) -> str:
         return self.name.split(".", 1)[1]
 
@@ -429,6 +430,8 @@ NODE_SPECS: tuple[ParamSpec, ...] = (
 
 BY_NAME: dict[str, ParamSpec] = {s.name: s for s in SPECS}
 SECTIONS: tuple[str, ...] = tuple(dict.fromkeys(s.section for s in SPECS))
+IN_SECTION: dict[str, tuple[ParamSpec, ...]] = {
+    sec: tuple(s for s in SPECS if s.section == sec) for sec in SECTIONS}
 
 
 def defaults() -> dict[str, Any]:

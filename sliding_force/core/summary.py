@@ -44,10 +44,12 @@ def claims_window(scenario: Scenario) -> float:
     return float(scenario.claims.get("window_s", 1.0))
 
 
-def summary(result: SimResult, window: float | None = None) -> dict[str, Any]:
+def summary(result: SimResult, window: float | None = None, spectral: bool = True
+            ) -> dict[str, Any]:
     """The metrics object printed by ``simulate --json`` and ``run --json``; ``window`` (s,
-    default the scenario's claims window) is the end of the run the window metrics cover."""
-    return SummaryStream(result.scenario, window).add(result.data).summary(result)
+    default the scenario's claims window) is the end of the run the window metrics cover;
+    without ``spectral`` no oscillation frequency (core/metrics.loop_metrics)."""
+    return SummaryStream(result.scenario, window, spectral).add(result.data).summary(result)
 
 
 class SummaryStream:
@@ -58,8 +60,9 @@ class SummaryStream:
     none at all (a bag recorded without the controller's state topics) is judged against
     the profile's final value."""
 
-    def __init__(self, scenario: Scenario, window: float | None = None) -> None:
-        self.scenario = scenario
+    def __init__(self, scenario: Scenario, window: float | None = None,
+                 spectral: bool = True) -> None:
+        self.scenario, self.spectral = scenario, spectral
         self.window = claims_window(scenario) if window is None else window
         self.tail = np.empty((0, len(COLUMNS)))
         ref = scenario.reference
@@ -153,6 +156,7 @@ class SummaryStream:
             return [v[:2], v[2:]]
 
         sliding = sc.controller_type == "sliding"
+        cols = np.ascontiguousarray(self.tail.T)  # column by column, each contiguous
         K_hat, D_k = (mat("Khat"), mat("Dk")) if sliding else (None, None)
         K_true, rel = None, None
         Kt = (sc.environment.stiffness.matrix_at((0.0, 0.0))
@@ -181,8 +185,8 @@ class SummaryStream:
             "stiffness_error_pct": rel,
             "uncertainty_bound": D_k,
             "estimator_enabled": sliding and sc.controller.estimator.enabled,
-            **loop_metrics(self.tail[:, 0], lambda c: self.tail[:, COLUMNS.index(c)],
-                           self.window, sliding and Kt is not None, Kt),
+            **loop_metrics(cols[R_T], lambda c: cols[COLUMNS.index(c)], self.window,
+                           sliding and Kt is not None, Kt, self.spectral),
             "wall_time_s": result.wall_time,
             **result.extra,
         }

@@ -4,8 +4,10 @@ A backend maps a top-level function over task arguments and yields the results a
 finish (any order). Each task carries a batch of points, so the per-task cost of the
 engine (pickling, scheduling, a round trip) is paid once per batch.
 
-- ``LocalBackend(n)``: n processes of a fork-server pool (no Dask); n = 1 runs in this
-  process.
+- ``LocalBackend(n)``: n worker processes (no Dask) that start with the compiled kernel
+  loaded: forked from this process once it has loaded it, or, if this process has other
+  threads (rclpy, DDS: a fork could inherit a held lock), from a fork server, each loading
+  it as it starts (sweep/warm.py); n = 1 runs in this process.
 - ``DaskBackend("local[:N]")``: a ``dask.distributed.LocalCluster`` of N single-threaded
   worker processes, every port (scheduler, workers, their HTTP servers) on 127.0.0.1;
   ``DaskBackend("tcp://HOST:PORT")``: a running scheduler (``dask scheduler`` /
@@ -24,8 +26,11 @@ from __future__ import annotations
 import logging
 import multiprocessing as mp
 import os
+import threading
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
+
+from .warm import warm
 
 # A LocalCluster's Dask configuration (docs/benchmarks.md, "Sweeps on Dask", measures each):
 # - the periodic work of every scheduler, nanny and worker, by default an event-loop
@@ -46,6 +51,20 @@ QUIET_HOUSEKEEPING = {
 }
 
 
+def warm_pool(workers: int) -> Any:
+    """A pool of ``workers`` processes that start with the kernel loaded (module docstring).
+    A plain fork only from a process with no other thread: a thread's held lock (rclpy,
+    DDS, logging) would stay held in the child, which then hangs."""
+    methods = mp.get_all_start_methods()
+    if threading.active_count() == 1 and "fork" in methods:
+        warm()
+        return mp.get_context("fork").Pool(workers)
+    ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+    if ctx.get_start_method() == "forkserver":
+        ctx.set_forkserver_preload(["sliding_force.sweep.runner"])  # imports, once
+    return ctx.Pool(workers, initializer=warm)
+
+
 class LocalBackend:
     """Worker processes on this machine (the default)."""
 
@@ -64,12 +83,7 @@ class LocalBackend:
             yield from (fn(x) for x in items)
             return
         if self._pool is None:
-            # Never plain fork: a parent with threads (rclpy, DDS) can leave a lock held in
-            # the child, which then hangs. The fork server is a fresh single-threaded
-            # process that forks the workers.
-            methods = mp.get_all_start_methods()
-            ctx = mp.get_context("forkserver" if "forkserver" in methods else "spawn")
-            self._pool = ctx.Pool(self.workers)
+            self._pool = warm_pool(self.workers)
         yield from self._pool.imap_unordered(fn, items)
 
     def close(self) -> None:

@@ -8,12 +8,11 @@ from typing import Any
 
 from distributed.diagnostics.plugin import WorkerPlugin
 
+from .warm import warm
+
 
 class WarmKernel(WorkerPlugin):
-    """Import ``sweep.runner`` and run the compiled loop once (numba's cache is loaded)."""
+    """Run the compiled loop once (numba's cache is loaded) before the first task."""
 
     def setup(self, worker: Any) -> None:
-        import sliding_force.sweep.runner  # noqa: F401  (what every task unpickles)
-        from sliding_force.core.warmup import warm_simulate
-
-        warm_simulate()
+        warm()

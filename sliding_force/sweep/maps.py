@@ -16,8 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .runner import STABILITY
-from .spec import SweepSpec
+from .spec import STABILITY, SweepSpec
 
 METRICS: dict[str, tuple[str, str]] = {
     # name: (title, scale)

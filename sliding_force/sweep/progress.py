@@ -43,6 +43,8 @@ class Progress:
         if show:
             from tqdm import tqdm
 
+            # no monitor thread: the workers are forked from this process (backends.py)
+            tqdm.monitor_interval = 0
             if dashboard:
                 stream.write(f"Dask dashboard: {dashboard}\n")
             tty = hasattr(stream, "isatty") and stream.isatty()

@@ -24,6 +24,7 @@ from sliding_force.core.scenario import ScenarioError, build_scenario, validate_
 from sliding_force.core.simulation import simulate, summary
 
 from .backends import Backend, LocalBackend
+from .maps import write_maps
 from .margin import bisect_factors, bracket_ends, scaled
 from .progress import EventLog, Progress
 from .spec import Margin, SweepSpec, display
@@ -34,24 +35,25 @@ METRIC_COLUMNS = (
     "diverged", "diverged_at_s", "stability",
     "sse_x_pct", "sse_y_pct", "settling_x_s", "settling_y_s",
     "overshoot_x_pct", "overshoot_y_pct", "chattering_x_N", "chattering_y_N",
+    "tracking_rms_x_pct", "tracking_rms_y_pct", "tracking_max_x_pct", "tracking_max_y_pct",
+    "effort_pp_1_Nm", "effort_pp_2_Nm", "effort_rate_1_Nm_s", "effort_rate_2_Nm_s",
+    "env_velocity_pp_x_mps", "env_velocity_pp_y_mps",
     "stiffness_error_pct", "sim_time_s", "wall_time_s",
 )
 MARGIN_COLUMNS = ("margin_down", "margin_up")
-STABILITY = ("diverged", "oscillating", "settled")
 
 
 def evaluate(values: dict[str, Any], duration: float, window: float) -> dict[str, Any]:
     """Simulate one point and return its metrics (the METRIC_COLUMNS).
 
     stability: "diverged" (left the limits), "oscillating" (bounded but outside the 2 % band
-    at the end on some axis) or "settled".
+    at the end on some axis) or "settled"; wall_time_s: the compiled loop's own time.
     """
-    sc = build_scenario(values)
-    t0 = time.perf_counter()
-    res = simulate(sc, duration=duration)
-    wall = time.perf_counter() - t0
-    s = summary(res, window=window)
+    res = simulate(build_scenario(values), duration=duration)
+    s = summary(res, window=window, spectral=False)
     ax = {a["axis"]: a for a in s["axes"]}
+    env = {e["axis"]: e["velocity_pp_mps"] for e in s["environment_oscillation"]}
+    pp, rate = s["effort_pp_Nm"], s["effort_rate_max_Nm_per_s"]
     if s["diverged"]:
         stab = "diverged"
     elif any(ax[i]["settling_time_s"] is None for i in "xy"):
@@ -65,13 +67,19 @@ def evaluate(values: dict[str, Any], duration: float, window: float) -> dict[str
         "settling_x_s": ax["x"]["settling_time_s"], "settling_y_s": ax["y"]["settling_time_s"],
         "overshoot_x_pct": ax["x"]["overshoot_pct"], "overshoot_y_pct": ax["y"]["overshoot_pct"],
         "chattering_x_N": ax["x"]["chattering_pp_N"], "chattering_y_N": ax["y"]["chattering_pp_N"],
+        **{f"tracking_{m}_{a}_pct": ax[a][f"tracking_{m}_pct"] for m in ("rms", "max")
+           for a in "xy"},
+        "effort_pp_1_Nm": pp[0], "effort_pp_2_Nm": pp[1],
+        "effort_rate_1_Nm_s": rate[0], "effort_rate_2_Nm_s": rate[1],
+        "env_velocity_pp_x_mps": env["x"], "env_velocity_pp_y_mps": env["y"],
         "stiffness_error_pct": s["stiffness_error_pct"],
-        "sim_time_s": float(s["duration_s"]), "wall_time_s": wall,
+        "sim_time_s": float(s["duration_s"]), "wall_time_s": res.wall_time,
     }
 
 
 Task = tuple[str, dict[str, Any]]
-Job = tuple[list[Task], float, float, Margin | None]
+# a batch: the values every point of it shares, then per point its key and what differs
+Job = tuple[dict[str, Any], list[Task], float, float, Margin | None]
 
 
 def point_margin(values: dict[str, Any], margin: Margin, duration: float) -> dict[str, Any]:
@@ -94,10 +102,11 @@ def point_margin(values: dict[str, Any], margin: Margin, duration: float) -> dic
 
 
 def run_batch(job: Job) -> list[dict[str, Any]]:
-    """Worker entry: evaluate a batch of (key, values) points (and their margins)."""
-    batch, duration, window, margin = job
+    """Worker entry: evaluate a batch of points (and their margins)."""
+    base, batch, duration, window, margin = job
     rows = []
-    for key, values in batch:
+    for key, delta in batch:
+        values = {**base, **delta}
         row = {"key": key, **evaluate(values, duration, window)}
         if margin is not None:
             row.update({"margin_down": None, "margin_up": None})
@@ -123,10 +132,29 @@ def read_done(path: Path) -> dict[str, dict[str, Any]]:
 
 
 def batches(tasks: list[Any], workers: int, batch_size: int | None) -> list[list[Any]]:
-    """Tasks of ``batch_size`` points (default ~4 tasks per worker, at most 64 points)."""
-    if batch_size is None:
-        batch_size = max(1, min(64, len(tasks) // (4 * max(1, workers))))
-    return [tasks[i:i + batch_size] for i in range(0, len(tasks), batch_size)]
+    """Tasks of ``batch_size`` points; by default ~8 tasks per worker of at most 64 points,
+    the last ones smaller (so the workers finish together, not one waiting on a long batch)."""
+    if batch_size is not None:
+        return [tasks[i:i + batch_size] for i in range(0, len(tasks), batch_size)]
+    w = max(1, workers)
+    out, i = [], 0
+    while i < len(tasks):
+        size = max(1, min(64, (len(tasks) - i) // (4 * w)))
+        out.append(tasks[i:i + size])
+        i += size
+    return out
+
+
+def delta_jobs(tasks: list[Task], workers: int, batch_size: int | None, duration: float,
+               window: float, margin: Margin | None) -> list[Job]:
+    """The jobs of ``tasks``: each batch sends the values its points share once and per
+    point only what differs (a sweep's points differ in a few keys)."""
+    jobs = []
+    for b in batches(tasks, workers, batch_size):
+        base = b[0][1]
+        jobs.append((base, [(k, {n: v for n, v in values.items() if base[n] != v})
+                            for k, values in b], duration, window, margin))
+    return jobs
 
 
 @dataclass
@@ -181,8 +209,7 @@ def compute(tasks: list[Task], store: PointStore, backend: Backend, duration: fl
     Each row is recorded once even if the engine runs a task twice (a resubmitted task).
     """
     todo = [t for t in {k: (k, v) for k, v in tasks}.values() if t[0] not in store.done]
-    jobs = [(b, duration, window, margin)
-            for b in batches(todo, backend.workers, batch_size)]
+    jobs = delta_jobs(todo, backend.workers, batch_size, duration, window, margin)
     simulated = 0.0
     for rows in backend.map(run_batch, jobs):
         for row in rows:
@@ -246,8 +273,6 @@ def run_sweep(spec: SweepSpec, out: str | Path, workers: int | None = None,
     rows = [table_row(spec, p, store.done[p.key]) for p in spec.points]
     outputs = {"points": str(store.path), "results": str(write_table(spec, rows, out))}
     if maps:
-        from .maps import write_maps
-
         for name, path in write_maps(spec, rows, out / "maps").items():
             outputs[f"map_{name}"] = str(path)
     return SweepOutcome(rows, len(todo), skipped, wall, simulated, outputs)

@@ -58,6 +58,7 @@ MARGIN_KEYS = ("key", "bracket", "steps")
 RANDOM_KEYS = ("n", "seed", "params")
 AXIS_FORMS = ("log", "linear", "values")
 DISTRIBUTIONS = ("log_uniform", "uniform", "choice")
+STABILITY = ("diverged", "oscillating", "settled")  # of a point, worst first
 
 
 class SweepSpecError(ValueError):
