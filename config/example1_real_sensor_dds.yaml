@@ -7,7 +7,16 @@
       mass_model: point
       gravity: [0.0, 0.0]
       initial_joint_positions: [0.0, 1.5707963267948966]
+      payload: 0.0
       joint_names: [joint1, joint2]
+    drive:
+      viscous: [0.0, 0.0]
+      coulomb: [0.0, 0.0]
+      stiction: [0.0, 0.0]
+      stribeck_velocity: [0.01, 0.01]
+      smoothing_velocity: [0.001, 0.001]
+      max_torque: [1000000.0, 1000000.0]
+      lag_ms: [0.0, 0.0]
     sensor:
       stiffness: [10000.0, 10000.0]
       angle: 0.0
@@ -67,7 +76,13 @@
       mass_model: point
       gravity: [0.0, 0.0]
       initial_joint_positions: [0.0, 1.5707963267948966]
+      payload: 0.0
       joint_names: [joint1, joint2]
+    model:
+      link_masses_scale: [1.0, 1.0]
+      link_lengths_scale: [1.0, 1.0]
+      payload_scale: 1.0
+      sensor_stiffness_scale: [1.0, 1.0]
     sensor:
       stiffness: [10000.0, 10000.0]
       angle: 0.0

@@ -42,6 +42,7 @@ from .estimator import EstimatorParams, StiffnessEstimator
 from .kernel import law as klaw
 from .law import Reference, SlidingForceController, environment_state
 from .mat2 import Mat2, Vec2, inv, mv, solve
+from .params import DriveParams, ModelParams
 from .plant import Plant, State
 from .reference import ReferenceSignal
 from .scenario import Scenario
@@ -118,7 +119,8 @@ class ClosedLoop:
 
     def state(self, y: Sequence[float]) -> State:
         """The plant's 8-tuple (absolute joint angles) from y."""
-        return (y[0] + self.q0[0], y[1] + self.q0[1], y[2], y[3], y[4], y[5], y[6], y[7])
+        return (y[0] + self.q0[0], y[1] + self.q0[1], y[2], y[3], y[4], y[5], y[6], y[7],
+                0.0, 0.0)  # ideal drives (the continuous mode integrates eq. 1 as printed)
 
     def evaluate(self, t: float, y: Sequence[float]) -> tuple[Signals, State]:
         """Law (eqs. 3–18), plant (eq. 1) and estimator (eqs. 24–34) at (t, y)."""
@@ -267,6 +269,9 @@ def simulate_continuous(
     if scenario.controller_type != "sliding":
         raise ValueError("the continuous-time loop implements the sliding law only, got "
                          f"controller.type {scenario.controller_type!r}")
+    if scenario.drive != DriveParams() or scenario.model != ModelParams():
+        raise ValueError("the continuous-time loop integrates eq. 1 as printed: ideal drives "
+                         "and an exact model (no drive or model section)")
     duration = scenario.duration if duration is None else float(duration)
     plant, ctrl = build_loop(scenario)
     loop = ClosedLoop(plant, ctrl, scenario)

@@ -111,14 +111,17 @@ from .kernel.layout import (
     P_ADELAY,
     P_BIAS,
     P_CE,
+    P_COUL,
     P_DL_K0,
     P_DL_K1,
     P_DL_N,
     P_DROP_K0,
     P_DROP_K1,
+    P_FRICTION,
     P_HE,
     P_HEI,
     P_KE,
+    P_LAG,
     P_LIM_DQ,
     P_LIM_F,
     P_LIM_X,
@@ -139,6 +142,11 @@ from .kernel.layout import (
     P_SMODEL,
     P_STEP_FACTOR,
     P_STEP_K,
+    P_STIC,
+    P_TMAX,
+    P_VISC,
+    P_VSMOOTH,
+    P_VSTRIBECK,
     PERIOD,
     Q0,
     REFERENCE_KINDS,
@@ -158,6 +166,7 @@ from .kernel.observer import expm_taylor
 from .params import (
     AdmittanceParams,
     ArmParams,
+    DriveParams,
     EstimatorParams,
     FaultParams,
     PIParams,
@@ -222,6 +231,12 @@ def pack_shared(a: np.ndarray, arm: ArmParams, k_s: Mat, period: float) -> None:
     a[A_B] = m2 * l1 * lc2
     a[A_C] = m2 * lc2 * lc2 + i2
     a[M1], a[M2], a[LC1], a[LC2] = m1, m2, lc1, lc2
+    mp = arm.payload
+    if mp:  # a point mass at link 2's tip: in H*, and in link 2's mass and centre (for g)
+        a[A_A] += mp * (l1 * l1 + l2 * l2)
+        a[A_B] += mp * l1 * l2
+        a[A_C] += mp * l2 * l2
+        a[M2], a[LC2] = m2 + mp, (m2 * lc2 + mp * l2) / (m2 + mp)
     a[GX], a[GY] = arm.gravity
     q0 = arm.q0
     _put(a, X0, (l1 * math.cos(q0[0]) + l2 * math.cos(q0[0] + q0[1]),
@@ -262,11 +277,24 @@ def pack_environment(P: np.ndarray, env: Environment) -> None:
         _put(P, P_SLOPE, (st.slope, st.knee, st.plateau, st.coupling))
 
 
+def pack_drive(P: np.ndarray, d: DriveParams) -> None:
+    """The joints' drives: friction (N·m·s/rad, N·m, rad/s), saturation (N·m), lag (s)."""
+    P[P_FRICTION] = d.friction
+    _put(P, P_VISC, tuple(d.viscous))
+    _put(P, P_COUL, tuple(d.coulomb))
+    _put(P, P_STIC, tuple(d.stiction))
+    _put(P, P_VSTRIBECK, tuple(d.stribeck_velocity))
+    _put(P, P_VSMOOTH, tuple(d.smoothing_velocity))
+    _put(P, P_TMAX, tuple(d.max_torque))
+    _put(P, P_LAG, (1e-3 * d.lag_ms[0], 1e-3 * d.lag_ms[1]))
+
+
 def pack_physics(P: np.ndarray, arm: ArmParams, sensor: SensorParams, env: Environment,
-                 period: float) -> None:
-    """Arm, sensor (stiffness and measurement model) and environment slots of P; every
-    fault off."""
+                 period: float, drive: DriveParams | None = None) -> None:
+    """Arm, drives (default ideal), sensor (stiffness and measurement model) and environment
+    slots of P; every fault off."""
     pack_shared(P, arm, sensor_stiffness(sensor), period)
+    pack_drive(P, DriveParams() if drive is None else drive)
     pack_environment(P, env)
     pack_sensor(P, sensor)
     P[P_DROP_K0] = P[P_NB_K0] = P[P_DL_K0] = P[P_NAN_K0] = P[P_STEP_K] = -1
@@ -296,7 +324,7 @@ def pack_plant(sc: Scenario, faults: FaultParams | None = None) -> np.ndarray:
     """P for ``sc`` (faults: a FaultParams, default the scenario's)."""
     P = np.zeros(P_SIZE)
     T = sc.period
-    pack_physics(P, sc.arm, sc.sensor, sc.environment, T)
+    pack_physics(P, sc.arm, sc.sensor, sc.environment, T, sc.drive)
     P[P_NSUB] = substeps(T, sc.integration_step)
     P[P_ADELAY] = sc.actuation_delay
     pack_limits(P, sc.limits)
@@ -447,7 +475,7 @@ def pack_controller(sc: Scenario, law: Any = None, safety: SafetyParams | None =
     replace the scenario's (live changes). The other laws' slots hold the scenario's."""
     C = np.zeros(C_SIZE)
     T = sc.period
-    pack_shared(C, sc.arm, sensor_stiffness(sc.sensor), T)
+    pack_shared(C, sc.model_arm, sensor_stiffness(sc.model_sensor), T)  # what it believes
     kind = sc.controller_type
     C[C_TYPE] = CONTROLLER_TYPES.index(kind)
     if kind != "sliding":

@@ -9,7 +9,7 @@ Units: SI throughout (m, kg, N, s, rad); matrices are row-major 2×2 tuples.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 from .kernel.layout import (
@@ -41,8 +41,11 @@ class ArmParams:
     mass_model: str = "point"
     gravity: Vec2 = (0.0, 0.0)
     q0: Vec2 = (0.0, math.pi / 2)
+    payload: float = 0.0  # kg, a point mass at the tool (link 2's tip)
 
     def __post_init__(self) -> None:
+        if self.payload < 0.0:
+            raise ValueError(f"payload must be >= 0, got {self.payload}")
         if min(self.lengths) <= 0.0:
             raise ValueError(f"link lengths must be positive, got {self.lengths}")
         if min(self.masses) <= 0.0:
@@ -72,6 +75,66 @@ class SensorParams:
             raise ValueError("sensor noise_std and quantum must be >= 0")
         if self.delay_periods < 0:
             raise ValueError("sensor delay_periods must be >= 0")
+
+
+@dataclass(frozen=True)
+class DriveParams:
+    """The joints' drives (kernel/plant.py), per joint: viscous friction (N·m·s/rad), Coulomb
+    friction (N·m), stiction (N·m: the static excess over Coulomb, decaying as a Stribeck
+    curve over ``stribeck_velocity``, rad/s), the regularised sign's velocity
+    (``smoothing_velocity``, rad/s), the torque saturation (``max_torque``, N·m) and a
+    first-order torque lag (``lag_ms``, ms; 0: none). The defaults are eq. 1's ideal drives."""
+
+    viscous: Vec2 = (0.0, 0.0)
+    coulomb: Vec2 = (0.0, 0.0)
+    stiction: Vec2 = (0.0, 0.0)
+    stribeck_velocity: Vec2 = (0.01, 0.01)
+    smoothing_velocity: Vec2 = (1.0e-3, 1.0e-3)
+    max_torque: Vec2 = (1.0e6, 1.0e6)
+    lag_ms: Vec2 = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if min(*self.viscous, *self.coulomb, *self.stiction, *self.lag_ms) < 0.0:
+            raise ValueError("drive: friction and lag must be >= 0")
+        if min(*self.stribeck_velocity, *self.smoothing_velocity, *self.max_torque) <= 0.0:
+            raise ValueError("drive: stribeck_velocity, smoothing_velocity and max_torque "
+                             "must be > 0")
+
+    @property
+    def friction(self) -> bool:
+        """Any friction at all."""
+        return max(*self.viscous, *self.coulomb, *self.stiction) > 0.0
+
+
+@dataclass(frozen=True)
+class ModelParams:
+    """What the controller believes of the robot, as factors on the truth (1: exact): the
+    link masses and lengths (per link), the payload (a factor on the true one; 0: the
+    controller does not know of it) and the sensor's stiffness (per axis). The tool and
+    environment inertia the law assumes is ``controller.H_e``."""
+
+    link_masses_scale: Vec2 = (1.0, 1.0)
+    link_lengths_scale: Vec2 = (1.0, 1.0)
+    payload_scale: float = 1.0
+    sensor_stiffness_scale: Vec2 = (1.0, 1.0)
+
+    def __post_init__(self) -> None:
+        if min(*self.link_masses_scale, *self.link_lengths_scale,
+               *self.sensor_stiffness_scale) <= 0.0 or self.payload_scale < 0.0:
+            raise ValueError("model: the mass, length and stiffness factors must be > 0, "
+                             "the payload's >= 0")
+
+    def arm(self, true: ArmParams) -> ArmParams:
+        """The arm the controller's model has."""
+        m, ln = self.link_masses_scale, self.link_lengths_scale
+        return replace(true, masses=(true.masses[0] * m[0], true.masses[1] * m[1]),
+                       lengths=(true.lengths[0] * ln[0], true.lengths[1] * ln[1]),
+                       payload=true.payload * self.payload_scale)
+
+    def sensor(self, true: SensorParams) -> SensorParams:
+        """The sensor the controller's model has (its stiffness)."""
+        k = self.sensor_stiffness_scale
+        return replace(true, k_so=(true.k_so[0] * k[0], true.k_so[1] * k[1]))
 
 
 def sensor_stiffness(params: SensorParams) -> Mat2:

@@ -5,8 +5,9 @@
     H_e ẍ_e + C_e ẋ_e + K_e(x_e) x_e = F_s
     F_s = K_s (x_r − x_e),  x_r = fk(q) − fk(q0)
 
-The state is a tuple (q1, q2, q̇1, q̇2, x_e1, x_e2, ẋ_e1, ẋ_e2) in rad, rad/s, m, m/s.
-The joint effort τ (N·m) is held constant over a call to ``advance`` (zero-order hold).
+The state is a tuple (q1, q2, q̇1, q̇2, x_e1, x_e2, ẋ_e1, ẋ_e2, τ_a1, τ_a2) in rad, rad/s, m,
+m/s, N·m (τ_a: the torque the drives apply, their lag's state: kernel/plant.py). The joint
+effort τ (N·m) is held constant over a call to ``advance`` (zero-order hold).
 """
 
 from __future__ import annotations
@@ -21,9 +22,10 @@ from .kernel import layout
 from .kernel import plant as kplant
 from .mat2 import Vec2, mtv, solve
 from .pack import pack_limits, pack_physics, substeps
+from .params import DriveParams
 from .sensor import Sensor
 
-State = tuple[float, float, float, float, float, float, float, float]
+State = tuple[float, ...]  # layout.X_*: q, q̇, x_e, ẋ_e, τ_a
 
 
 class Plant:
@@ -31,17 +33,18 @@ class Plant:
     the compiled kernel (kernel/plant.py). ``P`` is the kernel's parameter array."""
 
     def __init__(self, arm: Arm, sensor: Sensor, environment: Environment,
-                 limits: Any = None) -> None:
+                 limits: Any = None, drive: DriveParams | None = None) -> None:
         self.arm, self.sensor, self.env = arm, sensor, environment
         self._He = environment.inertia
         self.P = np.zeros(layout.P_SIZE)
-        pack_physics(self.P, arm.params, sensor.params, environment, 1.0)
+        pack_physics(self.P, arm.params, sensor.params, environment, 1.0, drive)
         if limits is not None:  # divergence bounds (scenario.Limits) for check_bounds
             pack_limits(self.P, limits)
 
     def initial_state(self) -> State:
+        """At rest at the contact pose, the environment undeformed, the drives at zero."""
         q0 = self.arm.params.q0
-        return (q0[0], q0[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        return (q0[0], q0[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
     def derivative_reference(self, x: State, tau: Vec2) -> State:
         """ẋ of eq. 1 built from the model objects (slow, for cross-checking)."""
@@ -64,12 +67,16 @@ class Plant:
         return kplant.stiffness_matrix(self.P, x[4], x[5], factor)
 
     def derivative(self, x: State, tau: Vec2, factor: float = 1.0) -> State:
-        """ẋ of eq. 1 for the held joint effort τ (N·m); ``factor`` scales K_e."""
-        return kplant.derivative(self.P, *x, tau[0], tau[1], factor)
+        """ẋ of eq. 1 (its first 8 entries) for the joint torque τ (N·m) the drives apply;
+        ``factor`` scales K_e."""
+        return kplant.derivative(self.P, *x[:8], tau[0], tau[1], factor)
 
     def advance(self, x: State, tau: Vec2, duration: float, step: float,
                 factor: float = 1.0) -> State:
         """Integrate over ``duration`` s with equal RK4 steps no longer than ``step`` s."""
+        if len(x) != layout.X_SIZE:
+            raise ValueError(f"a plant state has {layout.X_SIZE} entries (layout.X_*), "
+                             f"got {len(x)}")
         y = np.array(x, dtype=float)
         kplant.advance_by(self.P, y, tau[0], tau[1], factor, duration,
                           substeps(duration, step))

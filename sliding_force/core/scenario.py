@@ -21,8 +21,10 @@ from .environment import Environment, LinearStiffness, SaturatingStiffness, scal
 from .params import (
     AdmittanceParams,
     ArmParams,
+    DriveParams,
     EstimatorParams,
     FaultParams,
+    ModelParams,
     ObserverParams,
     PIParams,
     ReferenceProfile,
@@ -92,10 +94,22 @@ class Scenario:
     admittance: AdmittanceParams = field(default_factory=AdmittanceParams)
     safety: SafetyParams = field(default_factory=SafetyParams)
     faults: FaultParams = field(default_factory=FaultParams)
+    drive: DriveParams = field(default_factory=DriveParams)
+    model: ModelParams = field(default_factory=ModelParams)
 
     @property
     def period(self) -> float:
         return 1.0 / self.control_rate
+
+    @property
+    def model_arm(self) -> ArmParams:
+        """The arm the controller's model has (``model`` section: factors on ``arm``)."""
+        return self.model.arm(self.arm)
+
+    @property
+    def model_sensor(self) -> SensorParams:
+        """The sensor the controller's model has (its stiffness)."""
+        return self.model.sensor(self.sensor)
 
     @property
     def law_params(self) -> SlidingParams | PIParams | AdmittanceParams:
@@ -149,7 +163,15 @@ def build_environment(v: dict[str, Any]) -> Environment:
 
 def build_arm(v: dict[str, Any]) -> ArmParams:
     return ArmParams(v["arm.lengths"], v["arm.masses"], v["arm.mass_model"], v["arm.gravity"],
-                     v["arm.initial_joint_positions"])
+                     v["arm.initial_joint_positions"], v["arm.payload"])
+
+
+def build_drive(v: dict[str, Any]) -> DriveParams:
+    return DriveParams(**_fields(v, "drive"))
+
+
+def build_model(v: dict[str, Any]) -> ModelParams:
+    return ModelParams(**_fields(v, "model"))
 
 
 def build_sensor(v: dict[str, Any]) -> SensorParams:
@@ -204,6 +226,8 @@ def build_safety(v: dict[str, Any]) -> SafetyParams:
 # sweeps and tunes build thousands that differ in a few keys (_part caches them).
 PARTS: dict[str, tuple[tuple[str, ...], Callable[[dict[str, Any]], Any]]] = {
     "arm": (("arm",), build_arm),
+    "drive": (("drive",), build_drive),
+    "model": (("model",), build_model),
     "environment": (("environment",), build_environment),
     "sensor": (("sensor",), build_sensor),
     "controller": (("controller", "observer", "estimator"), build_controller),
@@ -254,6 +278,8 @@ def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = 
         admittance=_built(values, "admittance", where),
         safety=_built(values, "safety", where),
         faults=_built(values, "fault", where),
+        drive=_built(values, "drive", where),
+        model=_built(values, "model", where),
     )
 
 

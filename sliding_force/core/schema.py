@@ -159,8 +159,37 @@ SPECS: tuple[ParamSpec, ...] = (
        "horizontal plane)", read_only=True),
     _p("arm.initial_joint_positions", "vec2", (0.0, math.pi / 2), "rad",
        "pose at first contact (x_r = 0 there)", read_only=True),
+    _p("arm.payload", "float", 0.0, "kg", "a point mass at the tool (link 2's tip)",
+       read_only=True, **NONNEG),
     _p("arm.joint_names", "strlist", ("joint1", "joint2"), "", "joint names in JointState",
        read_only=True),
+    # the joints' drives (plant side, kernel/plant.py): friction, saturation, lag; default ideal
+    _p("drive.viscous", "vec2", (0.0, 0.0), "N·m·s/rad", "viscous joint friction",
+       nodes=(PLANT,), read_only=True, **NONNEG),
+    _p("drive.coulomb", "vec2", (0.0, 0.0), "N·m", "Coulomb joint friction (a sign "
+       "regularised over smoothing_velocity)", nodes=(PLANT,), read_only=True, **NONNEG),
+    _p("drive.stiction", "vec2", (0.0, 0.0), "N·m", "static friction above Coulomb, decaying "
+       "over stribeck_velocity (Stribeck)", nodes=(PLANT,), read_only=True, **NONNEG),
+    _p("drive.stribeck_velocity", "vec2", (0.01, 0.01), "rad/s", "speed over which "
+       "stiction decays to Coulomb friction", nodes=(PLANT,), read_only=True, **POS),
+    _p("drive.smoothing_velocity", "vec2", (1.0e-3, 1.0e-3), "rad/s", "the friction's sign "
+       "is tanh(q̇/v): a steep but continuous stick region, so RK4 stays well posed",
+       nodes=(PLANT,), read_only=True, **POS),
+    _p("drive.max_torque", "vec2", (1.0e6, 1.0e6), "N·m", "the drive's torque saturation "
+       "(1e6: none)", nodes=(PLANT,), read_only=True, **POS),
+    _p("drive.lag_ms", "vec2", (0.0, 0.0), "ms", "first-order torque lag time constant of "
+       "each drive (0: none)", nodes=(PLANT,), read_only=True, **NONNEG),
+    # what the controller believes of the robot (core/params.py ModelParams): factors on it
+    _p("model.link_masses_scale", "vec2", (1.0, 1.0), "", "the controller's link masses as "
+       "factors on arm.masses", nodes=(CONTROLLER,), read_only=True, **POS),
+    _p("model.link_lengths_scale", "vec2", (1.0, 1.0), "", "the controller's link lengths "
+       "as factors on arm.lengths", nodes=(CONTROLLER,), read_only=True, **POS),
+    _p("model.payload_scale", "float", 1.0, "", "the payload the controller assumes, as a "
+       "factor on arm.payload (0: unmodelled)", nodes=(CONTROLLER,), read_only=True,
+       **NONNEG),
+    _p("model.sensor_stiffness_scale", "vec2", (1.0, 1.0), "", "the controller's sensor "
+       "stiffness as factors on sensor.stiffness", nodes=(CONTROLLER,), read_only=True,
+       **POS),
     # sensor
     _p("sensor.stiffness", "vec2", (1.0e4, 1.0e4), "N/m", "K_so diagonal (sensor frame)",
        read_only=True, **POS),

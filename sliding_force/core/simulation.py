@@ -42,7 +42,7 @@ def build_controller_for(scenario: Scenario) -> Controller:
     """The controller ``controller.type`` selects: sliding (core/law.py), pi or admittance
     (core/baselines.py), over the same packed parameters as the headless loop."""
     cls = CONTROLLERS[scenario.controller_type]
-    return cls(Arm(scenario.arm), None, scenario.law_params, scenario.period,
+    return cls(Arm(scenario.model_arm), None, scenario.law_params, scenario.period,
                C=pack_controller(scenario))
 
 
@@ -50,7 +50,7 @@ def build_loop(scenario: Scenario) -> tuple[Plant, SafeController]:
     """The plant and the selected controller (``SlidingForceController`` by default) behind
     the safety pipeline (gain blending, effort saturation and rate limit: core/safety.py)."""
     plant = Plant(Arm(scenario.arm), Sensor(scenario.sensor), scenario.environment,
-                  scenario.limits)
+                  scenario.limits, scenario.drive)
     return plant, SafeController(build_controller_for(scenario), scenario.safety,
                                  scenario.period)
 

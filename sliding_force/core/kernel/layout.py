@@ -71,6 +71,13 @@ P_DL_K0, P_DL_K1, P_DL_N = _p(), _p(), _p()
 P_NAN_K0, P_NAN_COUNT, P_NAN_SPACING = _p(), _p(), _p()
 P_STEP_K, P_STEP_FACTOR = _p(), _p()
 P_ADELAY = _p()      # declared actuation delay, periods
+# the joints' drives (kernel/plant.py): friction, torque saturation and lag per joint
+P_FRICTION = _p()    # any friction at all (0: the frictionless joints of eq. 1)
+P_VISC, P_COUL, P_STIC = _p(2), _p(2), _p(2)  # viscous N·m·s/rad, Coulomb N·m, static excess
+P_VSTRIBECK = _p(2)  # Stribeck velocity, rad/s
+P_VSMOOTH = _p(2)    # velocity of the regularised sign tanh(q̇/v), rad/s
+P_TMAX = _p(2)       # the drive's torque saturation, N·m
+P_LAG = _p(2)        # first-order torque lag time constants, s (0: none)
 P_SIZE = _p.size
 
 # -- C: the controller -------------------------------------------------------------------------
@@ -198,6 +205,7 @@ FIFO_COLS = _q.size
 _x = Slots()
 X_Q, X_DQ = _x(2), _x(2)     # rad, rad/s
 X_XE, X_DXE = _x(2), _x(2)   # environment deformation (m) and its rate (m/s)
+X_TORQUE = _x(2)             # the torque the drives apply (their lag's state), N·m
 X_SIZE = _x.size
 
 # -- a recorded row: one per control period ----------------------------------------------------

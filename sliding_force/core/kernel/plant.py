@@ -1,12 +1,23 @@
 """The coupled model of eq. 1, compiled: robot in joint space, wrist sensor, environment.
 
-    H*(q) q̈ + C*(q, q̇) q̇ + g(q) = τ − Jᵀ F_s
+    H*(q) q̈ + C*(q, q̇) q̇ + g(q) = τ_a − τ_f(q̇) − Jᵀ F_s
     H_e ẍ_e + C_e ẋ_e + K_e(x_e) x_e = F_s
     F_s = K_s (x_r − x_e),  x_r = fk(q) − fk(q0)
 
-State x = (q1, q2, q̇1, q̇2, x_e1, x_e2, ẋ_e1, ẋ_e2) in rad, rad/s, m, m/s; the joint effort
-τ (N·m) is held over a period (zero-order hold) and integrated with P[P_NSUB] equal RK4 steps.
-``factor`` scales the environment's stiffness force (the stiffness-step fault; 1 otherwise).
+State x = (q1, q2, q̇1, q̇2, x_e1, x_e2, ẋ_e1, ẋ_e2, τ_a1, τ_a2) in rad, rad/s, m, m/s, N·m
+(layout.X_*). The commanded joint effort u (N·m) is held over a period (zero-order hold) and
+integrated with P[P_NSUB] equal RK4 steps. ``factor`` scales the environment's stiffness
+force (the stiffness-step fault; 1 otherwise).
+
+The drives (beyond eq. 1, which has ideal ones; all off by default):
+- saturation: u is clipped to ±τ_max per joint;
+- a first-order lag T τ̇_a = sat(u) − τ_a per joint, solved exactly over each RK4 step (u
+  is held, so τ_a(s) = u + (τ_a(0) − u) e^{−s/T}), and RK4's stages take τ_a at their own
+  times; without a lag τ_a = sat(u);
+- friction τ_f = b q̇ + (F_c + F_s e^{−(q̇/v_s)²}) tanh(q̇/v_ε): viscous b, Coulomb F_c,
+  a Stribeck excess F_s at rest, and a sign regularised over v_ε so the right-hand side
+  stays Lipschitz (no stick-slip event handling: stiction is approximated by the steep
+  tanh, whose slope F_c/v_ε acts as a stiff viscous term near q̇ = 0).
 """
 
 from __future__ import annotations
@@ -26,10 +37,13 @@ from .layout import (
     L2,
     LINEAR,
     P_CE,
+    P_COUL,
     P_COUPLING,
+    P_FRICTION,
     P_HEI,
     P_KE,
     P_KNEE,
+    P_LAG,
     P_LIM_DQ,
     P_LIM_F,
     P_LIM_X,
@@ -37,11 +51,17 @@ from .layout import (
     P_PLATEAU,
     P_SLOPE,
     P_SMODEL,
+    P_STIC,
+    P_TMAX,
+    P_VISC,
+    P_VSMOOTH,
+    P_VSTRIBECK,
     PERIOD,
     X0,
     X_DQ,
     X_Q,
     X_SIZE,
+    X_TORQUE,
     X_XE,
 )
 
@@ -74,8 +94,17 @@ def contact_force(P, q1: float, q2: float, xe1: float, xe2: float) -> tuple[floa
 
 
 @jit
+def friction(P, i: int, w: float) -> float:
+    """Joint i's friction torque (N·m) at speed w (rad/s): viscous, Coulomb and Stribeck
+    with a regularised sign (module docstring)."""
+    stribeck = P[P_STIC + i] * math.exp(-(w / P[P_VSTRIBECK + i]) ** 2)
+    return P[P_VISC + i] * w + (P[P_COUL + i] + stribeck) * math.tanh(w / P[P_VSMOOTH + i])
+
+
+@jit
 def derivative(P, x0, x1, x2, x3, x4, x5, x6, x7, tau1, tau2, factor):
-    """ẋ of eq. 1 for the held joint effort τ (N·m), as an 8-tuple."""
+    """The first 8 entries of ẋ (eq. 1) for the joint torques τ_a = (tau1, tau2) (N·m) the
+    drives apply, as an 8-tuple."""
     s1, c1 = math.sin(x0), math.cos(x0)
     s12, c12 = math.sin(x0 + x1), math.cos(x0 + x1)
     l1, l2 = P[L1], P[L2]
@@ -93,6 +122,9 @@ def derivative(P, x0, x1, x2, x3, x4, x5, x6, x7, tau1, tau2, factor):
         g0, g1 = gravity_torque(P, x0, x1)
     r0 = tau1 - (j00 * F0 + j10 * F1) + h * x3 * x2 + h * (x2 + x3) * x3 - g0
     r1 = tau2 - (j01 * F0 + j11 * F1) - h * x2 * x2 - g1
+    if P[P_FRICTION] != 0.0:
+        r0 -= friction(P, 0, x2)
+        r1 -= friction(P, 1, x3)
     H00, H01, H11 = P[A_A] + 2.0 * cq2, P[A_C] + cq2, P[A_C]
     det = H00 * H11 - H01 * H01
     ddq1 = (H11 * r0 - H01 * r1) / det
@@ -106,23 +138,41 @@ def derivative(P, x0, x1, x2, x3, x4, x5, x6, x7, tau1, tau2, factor):
 
 
 @jit
-def advance_by(P, x, tau1: float, tau2: float, factor: float, duration: float, n: int) -> None:
-    """Integrate x in place over ``duration`` s with ``n`` equal RK4 steps (x in the order
-    of layout.X_*, as :func:`derivative` takes it)."""
+def _lagged(u: float, start: float, T: float, s: float) -> float:
+    """A first-order lag's output s seconds after ``start`` under the held input u (N·m)."""
+    return u + (start - u) * math.exp(-s / T)
+
+
+@jit
+def advance_by(P, x, u1: float, u2: float, factor: float, duration: float, n: int) -> None:
+    """Integrate x in place over ``duration`` s with ``n`` equal RK4 steps under the held
+    command u (N·m): the drives' saturation and lag (module docstring) give the torque each
+    RK4 stage sees; x in the order of layout.X_*."""
     h = duration / n
     h2, h6 = 0.5 * h, h / 6.0
+    u1 = max(-P[P_TMAX], min(P[P_TMAX], u1))
+    u2 = max(-P[P_TMAX + 1], min(P[P_TMAX + 1], u2))
+    lag1, lag2 = P[P_LAG], P[P_LAG + 1]
     y0, y1, y2, y3, y4, y5, y6, y7 = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]
+    ta1 = x[X_TORQUE] if lag1 > 0.0 else u1
+    ta2 = x[X_TORQUE + 1] if lag2 > 0.0 else u2
     for _ in range(n):
-        a = derivative(P, y0, y1, y2, y3, y4, y5, y6, y7, tau1, tau2, factor)
+        # the drives' torques at the step's start, middle and end
+        s1, s2 = ta1, ta2
+        m1 = _lagged(u1, ta1, lag1, h2) if lag1 > 0.0 else u1
+        m2 = _lagged(u2, ta2, lag2, h2) if lag2 > 0.0 else u2
+        ta1 = _lagged(u1, ta1, lag1, h) if lag1 > 0.0 else u1
+        ta2 = _lagged(u2, ta2, lag2, h) if lag2 > 0.0 else u2
+        a = derivative(P, y0, y1, y2, y3, y4, y5, y6, y7, s1, s2, factor)
         b = derivative(P, y0 + h2 * a[0], y1 + h2 * a[1], y2 + h2 * a[2], y3 + h2 * a[3],
                        y4 + h2 * a[4], y5 + h2 * a[5], y6 + h2 * a[6], y7 + h2 * a[7],
-                       tau1, tau2, factor)
+                       m1, m2, factor)
         c = derivative(P, y0 + h2 * b[0], y1 + h2 * b[1], y2 + h2 * b[2], y3 + h2 * b[3],
                        y4 + h2 * b[4], y5 + h2 * b[5], y6 + h2 * b[6], y7 + h2 * b[7],
-                       tau1, tau2, factor)
+                       m1, m2, factor)
         d = derivative(P, y0 + h * c[0], y1 + h * c[1], y2 + h * c[2], y3 + h * c[3],
                        y4 + h * c[4], y5 + h * c[5], y6 + h * c[6], y7 + h * c[7],
-                       tau1, tau2, factor)
+                       ta1, ta2, factor)
         y0 += h6 * (a[0] + 2.0 * (b[0] + c[0]) + d[0])
         y1 += h6 * (a[1] + 2.0 * (b[1] + c[1]) + d[1])
         y2 += h6 * (a[2] + 2.0 * (b[2] + c[2]) + d[2])
@@ -132,6 +182,7 @@ def advance_by(P, x, tau1: float, tau2: float, factor: float, duration: float, n
         y6 += h6 * (a[6] + 2.0 * (b[6] + c[6]) + d[6])
         y7 += h6 * (a[7] + 2.0 * (b[7] + c[7]) + d[7])
     x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7] = y0, y1, y2, y3, y4, y5, y6, y7
+    x[X_TORQUE], x[X_TORQUE + 1] = ta1, ta2
 
 
 @jit
