@@ -34,6 +34,8 @@
       knee: 0.002
       plateau: 500.0
       coupling: -10.0
+      contact: bilateral
+      surface: [0.0, 0.0]
     simulation:
       control_rate: 1000.0
       integration_step: 0.0005

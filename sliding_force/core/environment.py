@@ -97,15 +97,35 @@ class SaturatingStiffness:
 Stiffness = LinearStiffness | SaturatingStiffness
 
 
+CONTACTS = ("bilateral", "unilateral")
+
+
 @dataclass(frozen=True)
 class Environment:
-    """A passive environment; built only if it passes the passivity checks."""
+    """A passive environment; built only if it passes the passivity checks.
+
+    contact: "bilateral", a spring glued to the tool (eq. 1: it pulls as well as pushes), or
+    "unilateral", a surface at ``surface`` (m per axis from the tool's start) that acts only
+    while the tool touches it (x_e,i ≥ surface_i) and only pushes, K_e and C_e then acting
+    on the penetration x_e − surface (kernel/plant.py)."""
 
     inertia: Mat2
     damping: Mat2
     stiffness: Stiffness
+    contact: str = "bilateral"
+    surface: Vec2 = (0.0, 0.0)
 
     def __post_init__(self) -> None:
+        if self.contact not in CONTACTS:
+            raise ValueError(f"contact must be one of {CONTACTS}, got {self.contact!r}")
+        if self.contact == "unilateral":
+            coupled = (self.damping[1] or self.damping[2]
+                       or (self.stiffness.matrix[1] or self.stiffness.matrix[2]
+                           if isinstance(self.stiffness, LinearStiffness)
+                           else self.stiffness.coupling))
+            if coupled:
+                raise ValueError("unilateral contact is per axis: K_e and C_e must be "
+                                 "diagonal (saturating: coupling 0)")
         if not is_symmetric(self.inertia) or eig_sym(self.inertia)[0] <= 0.0:
             raise NotPassiveError(
                 f"environment inertia {self.inertia} must be symmetric positive definite"
@@ -143,4 +163,4 @@ def scale_environment(env: Environment, factor: float) -> Environment:
     else:
         new = SaturatingStiffness(factor * s.slope, s.knee, factor * s.plateau,
                                   factor * s.coupling)
-    return Environment(env.inertia, env.damping, new)
+    return Environment(env.inertia, env.damping, new, env.contact, env.surface)

@@ -94,6 +94,7 @@ from .kernel.layout import (
     CLS_PRIOR_TIME,
     CLS_SIZE,
     CLS_THETA,
+    CONTACTS,
     CONTROLLER_TYPES,
     FIFO_COLS,
     GX,
@@ -143,7 +144,9 @@ from .kernel.layout import (
     P_STEP_FACTOR,
     P_STEP_K,
     P_STIC,
+    P_SURFACE,
     P_TMAX,
+    P_UNILATERAL,
     P_VISC,
     P_VSMOOTH,
     P_VSTRIBECK,
@@ -160,7 +163,11 @@ from .kernel.layout import (
     SLIDING,
     STRUCTURES,
     SWITCHINGS,
+    UNILATERAL,
     X0,
+    X_CONTACT,
+    X_Q,
+    X_SIZE,
 )
 from .kernel.observer import expm_taylor
 from .params import (
@@ -268,6 +275,8 @@ def pack_environment(P: np.ndarray, env: Environment) -> None:
     _put(P, P_HE, tuple(env.inertia))
     _put(P, P_HEI, _inv(env.inertia))
     _put(P, P_CE, tuple(env.damping))
+    P[P_UNILATERAL] = CONTACTS.index(env.contact) == UNILATERAL
+    _put(P, P_SURFACE, tuple(env.surface))
     st = env.stiffness
     if st.constant:
         P[P_SMODEL] = LINEAR
@@ -330,6 +339,18 @@ def pack_plant(sc: Scenario, faults: FaultParams | None = None) -> np.ndarray:
     pack_limits(P, sc.limits)
     pack_faults(P, sc.faults if faults is None else faults, sc.control_rate)
     return P
+
+
+def plant_state(P: np.ndarray, q0: tuple[float, float]) -> np.ndarray:
+    """x at start (layout.X_*): at rest at the contact pose q0 (rad), the environment
+    undeformed, the drives at zero torque, touching a unilateral surface at or behind the
+    tool's start."""
+    x = np.zeros(X_SIZE)
+    x[X_Q], x[X_Q + 1] = q0
+    if P[P_UNILATERAL]:
+        for i in range(2):
+            x[X_CONTACT + i] = 1.0 if P[P_SURFACE + i] <= 0.0 else 0.0
+    return x
 
 
 def fifo_capacity(P: np.ndarray) -> int:

@@ -21,7 +21,7 @@ from .environment import Environment
 from .kernel import layout
 from .kernel import plant as kplant
 from .mat2 import Vec2, mtv, solve
-from .pack import pack_limits, pack_physics, substeps
+from .pack import pack_limits, pack_physics, plant_state, substeps
 from .params import DriveParams
 from .sensor import Sensor
 
@@ -42,9 +42,9 @@ class Plant:
             pack_limits(self.P, limits)
 
     def initial_state(self) -> State:
-        """At rest at the contact pose, the environment undeformed, the drives at zero."""
-        q0 = self.arm.params.q0
-        return (q0[0], q0[1], 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        """At rest at the contact pose, the environment undeformed, the drives at zero
+        (core/pack.plant_state)."""
+        return tuple(plant_state(self.P, self.arm.params.q0).tolist())
 
     def derivative_reference(self, x: State, tau: Vec2) -> State:
         """ẋ of eq. 1 built from the model objects (slow, for cross-checking)."""
@@ -69,7 +69,8 @@ class Plant:
     def derivative(self, x: State, tau: Vec2, factor: float = 1.0) -> State:
         """ẋ of eq. 1 (its first 8 entries) for the joint torque τ (N·m) the drives apply;
         ``factor`` scales K_e."""
-        return kplant.derivative(self.P, *x[:8], tau[0], tau[1], factor)
+        m = x[layout.X_CONTACT:layout.X_CONTACT + 2]
+        return kplant.derivative(self.P, *x[:8], tau[0], tau[1], factor, *m)
 
     def advance(self, x: State, tau: Vec2, duration: float, step: float,
                 factor: float = 1.0) -> State:
@@ -92,6 +93,8 @@ class Plant:
                         + dx_e[1] * (He[2] * dx_e[0] + He[3] * dx_e[1]))
         d = (self.arm.displacement(q)[0] - x_e[0], self.arm.displacement(q)[1] - x_e[1])
         F = self.sensor.force(self.arm.displacement(q), x_e)
+        if self.env.contact == "unilateral":  # the spring acts on the penetration only
+            x_e = tuple(max(0.0, x_e[i] - self.env.surface[i]) for i in range(2))
         k_env = self.env.stiffness.force(x_e)
         return (self.arm.kinetic_energy(q, dq) + self.arm.potential_energy(q) + ke_env
                 + 0.5 * (d[0] * F[0] + d[1] * F[1]) + 0.5 * (x_e[0] * k_env[0] + x_e[1] * k_env[1]))

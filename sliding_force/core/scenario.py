@@ -158,7 +158,8 @@ def build_environment(v: dict[str, Any]) -> Environment:
             v["environment.slope"], v["environment.knee"], v["environment.plateau"],
             v["environment.coupling"],
         )
-    return Environment(v["environment.inertia"], v["environment.damping"], stiffness)
+    return Environment(v["environment.inertia"], v["environment.damping"], stiffness,
+                       v["environment.contact"], v["environment.surface"])
 
 
 def build_arm(v: dict[str, Any]) -> ArmParams:

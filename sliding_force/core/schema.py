@@ -16,6 +16,7 @@ from typing import Any
 from .kernel.layout import (
     ABSORPTIONS,
     BOUNDS,
+    CONTACTS,
     CONTROLLER_TYPES,
     REFERENCE_KINDS,
     STIFFNESS_MODELS,
@@ -219,6 +220,12 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("environment.plateau", "float", 500.0, "N/m", "f(x) above the knee", nodes=(PLANT,), **POS),
     _p("environment.coupling", "float", -10.0, "N/m", "off-diagonal stiffness (saturating model)",
        nodes=(PLANT,)),
+    _p("environment.contact", "str", "bilateral", "", "bilateral: a spring glued to the tool "
+       "(eq. 1); unilateral: a surface the tool can leave, acting only while touched and "
+       "only pushing", choices=CONTACTS, nodes=(PLANT,), read_only=True),
+    _p("environment.surface", "vec2", (0.0, 0.0), "m", "unilateral: where the surface is "
+       "per axis from the tool's start (the environment fills x_e ≥ surface)",
+       nodes=(PLANT,), read_only=True),
     # controller (section 3.1)
     _p("controller.type", "str", "sliding", "", "force law: sliding (the paper's, eqs. 4-18), "
        "pi (explicit PI force control) or admittance (core/baselines.py)",

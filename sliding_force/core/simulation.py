@@ -21,7 +21,7 @@ from .kernel import loop as kloop
 from .kernel import plant as kplant
 from .kernel.layout import COLUMNS
 from .law import SlidingForceController
-from .pack import controller_state, fifo, pack_controller, pack_plant
+from .pack import controller_state, fifo, pack_controller, pack_plant, plant_state
 from .params import FaultParams
 from .plant import Plant, State
 from .safety import SafeController
@@ -102,9 +102,8 @@ class LoopArrays:
     def of(cls, scenario: Scenario) -> LoopArrays:
         P = pack_plant(scenario)
         C = pack_controller(scenario)
-        x = np.zeros(layout.X_SIZE)
-        x[layout.X_Q:layout.X_Q + 2] = scenario.arm.q0
-        return cls(P, C, controller_state(C), x, np.zeros(layout.FS_SIZE), fifo(P))
+        return cls(P, C, controller_state(C), plant_state(P, scenario.arm.q0),
+                   np.zeros(layout.FS_SIZE), fifo(P))
 
 
 def simulate(scenario: Scenario, duration: float | None = None,

@@ -35,6 +35,8 @@ REFERENCE_KINDS = ("constant", "step", "ramp", "sine", "chirp", "trapezoid", "pi
 MAX_WAYPOINTS = 16  # of a piecewise reference
 STIFFNESS_MODELS = ("linear", "saturating")
 LINEAR, SATURATING = codes(STIFFNESS_MODELS)
+CONTACTS = ("bilateral", "unilateral")
+BILATERAL, UNILATERAL = codes(CONTACTS)
 
 # -- the block P and C start with --------------------------------------------------------------
 _sh = Slots()
@@ -70,6 +72,8 @@ P_NB_K0, P_NB_K1, P_NB_STD, P_NB_SEED = _p(), _p(), _p(), _p()
 P_DL_K0, P_DL_K1, P_DL_N = _p(), _p(), _p()
 P_NAN_K0, P_NAN_COUNT, P_NAN_SPACING = _p(), _p(), _p()
 P_STEP_K, P_STEP_FACTOR = _p(), _p()
+P_UNILATERAL = _p()  # contact: 0 bilateral (a spring glued to the tool), 1 unilateral
+P_SURFACE = _p(2)    # where the environment begins, per axis, from the tool's start (m)
 P_ADELAY = _p()      # declared actuation delay, periods
 # the joints' drives (kernel/plant.py): friction, torque saturation and lag per joint
 P_FRICTION = _p()    # any friction at all (0: the frictionless joints of eq. 1)
@@ -206,6 +210,7 @@ _x = Slots()
 X_Q, X_DQ = _x(2), _x(2)     # rad, rad/s
 X_XE, X_DXE = _x(2), _x(2)   # environment deformation (m) and its rate (m/s)
 X_TORQUE = _x(2)             # the torque the drives apply (their lag's state), N·m
+X_CONTACT = _x(2)            # unilateral contact: the tool touches the surface (1) or not (0)
 X_SIZE = _x.size
 
 # -- a recorded row: one per control period ----------------------------------------------------

@@ -52,12 +52,15 @@ from .layout import (
     P_SLOPE,
     P_SMODEL,
     P_STIC,
+    P_SURFACE,
     P_TMAX,
+    P_UNILATERAL,
     P_VISC,
     P_VSMOOTH,
     P_VSTRIBECK,
     PERIOD,
     X0,
+    X_CONTACT,
     X_DQ,
     X_Q,
     X_SIZE,
@@ -102,9 +105,9 @@ def friction(P, i: int, w: float) -> float:
 
 
 @jit
-def derivative(P, x0, x1, x2, x3, x4, x5, x6, x7, tau1, tau2, factor):
+def derivative(P, x0, x1, x2, x3, x4, x5, x6, x7, tau1, tau2, factor, m0=1.0, m1=1.0):
     """The first 8 entries of ẋ (eq. 1) for the joint torques τ_a = (tau1, tau2) (N·m) the
-    drives apply, as an 8-tuple."""
+    drives apply, as an 8-tuple; (m0, m1): the unilateral contact's modes (1: touching)."""
     s1, c1 = math.sin(x0), math.cos(x0)
     s12, c12 = math.sin(x0 + x1), math.cos(x0 + x1)
     l1, l2 = P[L1], P[L2]
@@ -129,10 +132,19 @@ def derivative(P, x0, x1, x2, x3, x4, x5, x6, x7, tau1, tau2, factor):
     det = H00 * H11 - H01 * H01
     ddq1 = (H11 * r0 - H01 * r1) / det
     ddq2 = (H00 * r1 - H01 * r0) / det
-    # environment: H_e ẍ_e = F_s − C_e ẋ_e − K_e(x_e) x_e
-    K = stiffness_matrix(P, x4, x5, factor)
-    e0 = F0 - (P[P_CE] * x6 + P[P_CE + 1] * x7) - (K[0] * x4 + K[1] * x5)
-    e1 = F1 - (P[P_CE + 2] * x6 + P[P_CE + 3] * x7) - (K[2] * x4 + K[3] * x5)
+    # environment: H_e ẍ_e = F_s − C_e ẋ_e − K_e(x_e) x_e (bilateral), or per axis only
+    # while touching and only pushing (unilateral, x_e measured from the surface)
+    if P[P_UNILATERAL] == 0.0:
+        K = stiffness_matrix(P, x4, x5, factor)
+        e0 = F0 - (P[P_CE] * x6 + P[P_CE + 1] * x7) - (K[0] * x4 + K[1] * x5)
+        e1 = F1 - (P[P_CE + 2] * x6 + P[P_CE + 3] * x7) - (K[2] * x4 + K[3] * x5)
+    else:
+        d0, d1 = x4 - P[P_SURFACE], x5 - P[P_SURFACE + 1]
+        K = stiffness_matrix(P, d0, d1, factor)
+        c0, k0 = P[P_CE] * x6 + P[P_CE + 1] * x7, K[0] * d0 + K[1] * d1
+        c1, k1 = P[P_CE + 2] * x6 + P[P_CE + 3] * x7, K[2] * d0 + K[3] * d1
+        e0 = F0 - c0 - k0 if m0 != 0.0 and c0 + k0 > 0.0 else F0
+        e1 = F1 - c1 - k1 if m1 != 0.0 and c1 + k1 > 0.0 else F1
     M = P[P_HEI:P_HEI + 4]
     return (x2, x3, ddq1, ddq2, x6, x7, M[0] * e0 + M[1] * e1, M[2] * e0 + M[3] * e1)
 
@@ -144,45 +156,96 @@ def _lagged(u: float, start: float, T: float, s: float) -> float:
 
 
 @jit
+def rk4_step(P, y, u1: float, u2: float, ta1: float, ta2: float, factor: float, h: float,
+             m0: float, m1: float):
+    """One RK4 step of h (s) from the 8-tuple y with the drives' torques ta starting it, the
+    held commands u (N·m) and the contact modes m: (y after it, ta after it)."""
+    lag1, lag2 = P[P_LAG], P[P_LAG + 1]
+    h2, h6 = 0.5 * h, h / 6.0
+    y0, y1, y2, y3, y4, y5, y6, y7 = y
+    # the drives' torques at the step's start, middle and end
+    s1, s2 = ta1, ta2
+    w1 = _lagged(u1, ta1, lag1, h2) if lag1 > 0.0 else u1
+    w2 = _lagged(u2, ta2, lag2, h2) if lag2 > 0.0 else u2
+    e1 = _lagged(u1, ta1, lag1, h) if lag1 > 0.0 else u1
+    e2 = _lagged(u2, ta2, lag2, h) if lag2 > 0.0 else u2
+    a = derivative(P, y0, y1, y2, y3, y4, y5, y6, y7, s1, s2, factor, m0, m1)
+    b = derivative(P, y0 + h2 * a[0], y1 + h2 * a[1], y2 + h2 * a[2], y3 + h2 * a[3],
+                   y4 + h2 * a[4], y5 + h2 * a[5], y6 + h2 * a[6], y7 + h2 * a[7],
+                   w1, w2, factor, m0, m1)
+    c = derivative(P, y0 + h2 * b[0], y1 + h2 * b[1], y2 + h2 * b[2], y3 + h2 * b[3],
+                   y4 + h2 * b[4], y5 + h2 * b[5], y6 + h2 * b[6], y7 + h2 * b[7],
+                   w1, w2, factor, m0, m1)
+    d = derivative(P, y0 + h * c[0], y1 + h * c[1], y2 + h * c[2], y3 + h * c[3],
+                   y4 + h * c[4], y5 + h * c[5], y6 + h * c[6], y7 + h * c[7],
+                   e1, e2, factor, m0, m1)
+    y0 += h6 * (a[0] + 2.0 * (b[0] + c[0]) + d[0])
+    y1 += h6 * (a[1] + 2.0 * (b[1] + c[1]) + d[1])
+    y2 += h6 * (a[2] + 2.0 * (b[2] + c[2]) + d[2])
+    y3 += h6 * (a[3] + 2.0 * (b[3] + c[3]) + d[3])
+    y4 += h6 * (a[4] + 2.0 * (b[4] + c[4]) + d[4])
+    y5 += h6 * (a[5] + 2.0 * (b[5] + c[5]) + d[5])
+    y6 += h6 * (a[6] + 2.0 * (b[6] + c[6]) + d[6])
+    y7 += h6 * (a[7] + 2.0 * (b[7] + c[7]) + d[7])
+    return (y0, y1, y2, y3, y4, y5, y6, y7), (e1, e2)
+
+
+@jit
+def touching(P, y, i: int) -> bool:
+    """Whether axis i's tool reaches the surface (x_e,i ≥ surface_i)."""
+    return y[4 + i] >= P[P_SURFACE + i]
+
+
+EVENT_ITERATIONS = 60  # bisection steps locating a contact event (to ~1e-18 of a step)
+MAX_EVENTS = 8         # per RK4 step; beyond them (a tool resting on the surface with no
+                       # force, touching by rounding) the rest of the step is not split
+
+
+@jit
 def advance_by(P, x, u1: float, u2: float, factor: float, duration: float, n: int) -> None:
     """Integrate x in place over ``duration`` s with ``n`` equal RK4 steps under the held
     command u (N·m): the drives' saturation and lag (module docstring) give the torque each
-    RK4 stage sees; x in the order of layout.X_*."""
+    RK4 stage sees; x in the order of layout.X_*. With unilateral contact, a step over which
+    an axis touches or leaves the surface is split at that instant (located by bisection on
+    the step's length), so no step integrates across the switch."""
     h = duration / n
-    h2, h6 = 0.5 * h, h / 6.0
     u1 = max(-P[P_TMAX], min(P[P_TMAX], u1))
     u2 = max(-P[P_TMAX + 1], min(P[P_TMAX + 1], u2))
-    lag1, lag2 = P[P_LAG], P[P_LAG + 1]
-    y0, y1, y2, y3, y4, y5, y6, y7 = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]
-    ta1 = x[X_TORQUE] if lag1 > 0.0 else u1
-    ta2 = x[X_TORQUE + 1] if lag2 > 0.0 else u2
+    y = (x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7])
+    ta1 = x[X_TORQUE] if P[P_LAG] > 0.0 else u1
+    ta2 = x[X_TORQUE + 1] if P[P_LAG + 1] > 0.0 else u2
+    m0, m1 = x[X_CONTACT], x[X_CONTACT + 1]
+    unilateral = P[P_UNILATERAL] != 0.0
     for _ in range(n):
-        # the drives' torques at the step's start, middle and end
-        s1, s2 = ta1, ta2
-        m1 = _lagged(u1, ta1, lag1, h2) if lag1 > 0.0 else u1
-        m2 = _lagged(u2, ta2, lag2, h2) if lag2 > 0.0 else u2
-        ta1 = _lagged(u1, ta1, lag1, h) if lag1 > 0.0 else u1
-        ta2 = _lagged(u2, ta2, lag2, h) if lag2 > 0.0 else u2
-        a = derivative(P, y0, y1, y2, y3, y4, y5, y6, y7, s1, s2, factor)
-        b = derivative(P, y0 + h2 * a[0], y1 + h2 * a[1], y2 + h2 * a[2], y3 + h2 * a[3],
-                       y4 + h2 * a[4], y5 + h2 * a[5], y6 + h2 * a[6], y7 + h2 * a[7],
-                       m1, m2, factor)
-        c = derivative(P, y0 + h2 * b[0], y1 + h2 * b[1], y2 + h2 * b[2], y3 + h2 * b[3],
-                       y4 + h2 * b[4], y5 + h2 * b[5], y6 + h2 * b[6], y7 + h2 * b[7],
-                       m1, m2, factor)
-        d = derivative(P, y0 + h * c[0], y1 + h * c[1], y2 + h * c[2], y3 + h * c[3],
-                       y4 + h * c[4], y5 + h * c[5], y6 + h * c[6], y7 + h * c[7],
-                       ta1, ta2, factor)
-        y0 += h6 * (a[0] + 2.0 * (b[0] + c[0]) + d[0])
-        y1 += h6 * (a[1] + 2.0 * (b[1] + c[1]) + d[1])
-        y2 += h6 * (a[2] + 2.0 * (b[2] + c[2]) + d[2])
-        y3 += h6 * (a[3] + 2.0 * (b[3] + c[3]) + d[3])
-        y4 += h6 * (a[4] + 2.0 * (b[4] + c[4]) + d[4])
-        y5 += h6 * (a[5] + 2.0 * (b[5] + c[5]) + d[5])
-        y6 += h6 * (a[6] + 2.0 * (b[6] + c[6]) + d[6])
-        y7 += h6 * (a[7] + 2.0 * (b[7] + c[7]) + d[7])
-    x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7] = y0, y1, y2, y3, y4, y5, y6, y7
+        left, events = h, 0
+        while left > 0.0:
+            y2, ta = rk4_step(P, y, u1, u2, ta1, ta2, factor, left, m0, m1)
+            flip0 = unilateral and touching(P, y2, 0) != (m0 != 0.0)
+            flip1 = unilateral and touching(P, y2, 1) != (m1 != 0.0)
+            events += 1
+            if not (flip0 or flip1) or events > MAX_EVENTS:
+                if events > MAX_EVENTS:
+                    m0 = 1.0 if touching(P, y2, 0) else 0.0
+                    m1 = 1.0 if touching(P, y2, 1) else 0.0
+                y, (ta1, ta2), left = y2, ta, 0.0
+                continue
+            # the earliest switch inside the step: bisect its length
+            lo, hi = 0.0, left
+            for _ in range(EVENT_ITERATIONS):
+                mid = 0.5 * (lo + hi)
+                ym, _ = rk4_step(P, y, u1, u2, ta1, ta2, factor, mid, m0, m1)
+                if (touching(P, ym, 0) != (m0 != 0.0) and unilateral) or (
+                        touching(P, ym, 1) != (m1 != 0.0) and unilateral):
+                    hi = mid
+                else:
+                    lo = mid
+            y, (ta1, ta2) = rk4_step(P, y, u1, u2, ta1, ta2, factor, hi, m0, m1)
+            left -= hi
+            m0 = 1.0 if touching(P, y, 0) else 0.0
+            m1 = 1.0 if touching(P, y, 1) else 0.0
+    x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7] = y
     x[X_TORQUE], x[X_TORQUE + 1] = ta1, ta2
+    x[X_CONTACT], x[X_CONTACT + 1] = m0, m1
 
 
 @jit
