@@ -28,7 +28,7 @@ def test_fast_derivative_matches_the_model_objects() -> None:
 def test_total_energy_conserved_without_effort_damping_or_gravity() -> None:
     plant, _ = build_loop(scenario())
     x = plant.initial_state()
-    x = (x[0] + 0.01, x[1] - 0.02, 0.3, -0.2, 0.004, -0.003, 0.1, 0.05, 0.0, 0.0)
+    x = (x[0] + 0.01, x[1] - 0.02, 0.3, -0.2, 0.004, -0.003, 0.1, 0.05, *x[8:])
     e0 = plant.energy(x)
     x1 = plant.advance(x, (0.0, 0.0), 2.0, 2.5e-4)
     assert plant.energy(x1) == pytest.approx(e0, rel=1e-6)
@@ -38,7 +38,7 @@ def test_total_energy_conserved_without_effort_damping_or_gravity() -> None:
 def test_energy_decreases_with_environment_damping() -> None:
     plant, _ = build_loop(scenario(environment__damping=[[3, -1], [-1, 3]]))
     x = plant.initial_state()
-    x = (x[0], x[1], 0.3, -0.2, 0.004, -0.003, 0.1, 0.05, 0.0, 0.0)
+    x = (x[0], x[1], 0.3, -0.2, 0.004, -0.003, 0.1, 0.05, *x[8:])
     energies = [plant.energy(x)]
     for _ in range(20):
         x = plant.advance(x, (0.0, 0.0), 0.05, 2.5e-4)
@@ -50,7 +50,7 @@ def test_energy_decreases_with_environment_damping() -> None:
 def test_rk4_error_shrinks_at_fourth_order_when_the_step_is_halved() -> None:
     plant, _ = build_loop(scenario())
     x0 = plant.initial_state()
-    x0 = (x0[0], x0[1], 0.3, -0.2, 0.004, -0.003, 0.1, 0.05, 0.0, 0.0)
+    x0 = (x0[0], x0[1], 0.3, -0.2, 0.004, -0.003, 0.1, 0.05, *x0[8:])
     ref = plant.advance(x0, (5.0, -3.0), 0.5, 1.25e-5)
     errs = []
     for h in (1e-3, 5e-4, 2.5e-4):

@@ -68,10 +68,6 @@ class ReferenceSignal:
         if t <= self._t0:
             return o
         s, ds, dds = kref.smoothstep((t - self._t0) / self._T, self._T)
-        out = []
-        for i in range(2):
-            d, dd = F[i] - o.F_d[i], dF[i] - o.dF_d[i]
-            out.append((o.F_d[i] + s * d, o.dF_d[i] + s * dd + ds * d,
-                        o.ddF_d[i] + s * (ddF[i] - o.ddF_d[i]) + 2.0 * ds * dd + dds * d))
-        return Reference((out[0][0], out[1][0]), (out[0][1], out[1][1]),
-                         (out[0][2], out[1][2]))
+        x, y = (kref.crossed(o.F_d[i], o.dF_d[i], o.ddF_d[i], F[i], dF[i], ddF[i], s, ds, dds)
+                for i in range(2))
+        return Reference((x[0], y[0]), (x[1], y[1]), (x[2], y[2]))

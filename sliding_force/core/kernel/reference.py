@@ -58,6 +58,18 @@ def smoothstep(r: float, T: float) -> tuple[float, float, float]:
 
 
 @jit
+def crossed(f0: float, df0: float, ddf0: float, f1: float, df1: float, ddf1: float,
+            s: float, ds: float, dds: float) -> tuple[float, float, float]:
+    """(1 − σ) f_old + σ f_new and its first two derivatives (product rule) for the weight
+    σ = s with rates ds, dds: a signal crossing over from (f0, ḟ0, f̈0) to (f1, ḟ1, f̈1)
+    without a jump in it or its two derivatives (a live reference change, the hand-over at
+    contact)."""
+    d, dd = f1 - f0, df1 - df0
+    return (f0 + s * d, df0 + s * dd + ds * d,
+            ddf0 + s * (ddf1 - ddf0) + 2.0 * ds * dd + dds * d)
+
+
+@jit
 def _between(a0: float, a1: float, b0: float, b1: float, s: tuple[float, float, float]):
     """From (a0, a1) to (b0, b1) by the smoothstep s = (σ, σ̇, σ̈)."""
     d0, d1 = b0 - a0, b1 - a1
