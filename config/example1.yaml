@@ -152,6 +152,20 @@
       release_time: 1.0
       waypoints: [0.0, 0.0, 0.0, 1.0, 10.0, 10.0]
       blend_time: 0.5
+    approach:
+      enabled: false
+      speed: 0.02
+      surface: [0.0, 0.0]
+      search: 0.005
+      threshold: 1.0
+      touch_level: 0.2
+      debounce: 3
+      handover_time: 0.5
+      fade_time: 0.02
+      kp: 400.0
+      kv: 40.0
+      retract: 0.005
+      retract_time: 1.0
     simulation:
       control_rate: 1000.0
       actuation_delay_periods: 0

@@ -70,6 +70,9 @@ def test_unilateral_at_the_tools_start_is_bilateral_while_it_pushes() -> None:
     base = simulate(load_scenario(EX1), duration=3.0).data
     uni = simulate(load_scenario(EX1, {"environment.contact": "unilateral"}),
                    duration=3.0).data
+    touch = slice(layout.R_CONTACT, layout.R_CONTACT + 2)
+    assert (uni[:, touch] == 1.0).all() and (base[:, touch] == 0.0).all()  # glued: no flag
+    uni[:, touch] = 0.0
     assert np.array_equal(base, uni)
 
 

@@ -5,7 +5,12 @@ Each judged claim is an upper bound on the worse axis (or joint), measured over 
 (s, ≤), ``chattering_pct`` (force p-p, % of the final F_d), ``stiffness_error_pct`` (K̂_e,
 max over the window, % of ‖K_e‖), ``tracking_rms_pct`` and ``tracking_max_pct`` (F − F_d,
 % of the reference's scale), ``effort_pp_Nm`` (N·m), ``effort_rate_max`` (N·m/s),
-``environment_velocity_pp`` (ẋ_e p-p, m/s). A stated claim the run has no value for (a
+``environment_velocity_pp`` (ẋ_e p-p, m/s); of a unilateral contact (core/metrics.py
+ContactStream): ``contact_overshoot_pct`` (the peak force after the first contact over
+|F_d|, %), ``contact_bounces`` (≤), ``contact_settling_s`` (first contact to the 2 % band,
+≤), ``impact_effort_max_Nm``, ``impact_effort_rate_max`` (N·m/s, over the impact's first
+0.5 s), ``release_undershoot_pct`` (how far the force went below zero after the release,
+% of |F_d|). A stated claim the run has no value for (a
 set-point metric of a moving reference, a metric of an axis that never settled) is not
 met: a run is a success only if every claim it states was checked and held.
 """
@@ -15,6 +20,7 @@ from __future__ import annotations
 from typing import Any
 
 NOTES = ("source", "window_s", "D_k_final")  # core/scenario.py CLAIM_NOTES
+AT_MOST = ("settling_time_s", "contact_bounces", "contact_settling_s")  # ≤, the others <
 
 
 def _fmt(v: float | None, digits: int = 4) -> str:
@@ -37,7 +43,14 @@ def claim_values(summary: dict[str, Any]) -> dict[str, float | None]:
         return None if c is None or not d else 100.0 * c / abs(d)
 
     env = summary.get("environment_oscillation") or []
+    c = summary.get("contact") or {}
     return {
+        "contact_overshoot_pct": c.get("overshoot_pct"),
+        "contact_bounces": c.get("bounces"),
+        "contact_settling_s": c.get("settling_s"),
+        "impact_effort_max_Nm": c.get("effort_max_Nm"),
+        "impact_effort_rate_max": c.get("effort_rate_max_Nm_per_s"),
+        "release_undershoot_pct": c.get("release_undershoot_pct"),
         "steady_state_error_pct": _worst(ax("steady_state_error_pct")),
         "settling_time_s": _worst(ax("settling_time_s")),
         "chattering_pct": _worst([pct_of_desired(a) for a in axes]),
@@ -62,8 +75,7 @@ def check_claims(summary: dict[str, Any], claims: dict[str, Any]) -> dict[str, b
     out: dict[str, bool | None] = {}
     for k in judged:
         v = values[k]
-        out[k] = None if v is None else (v <= claims[k] if k == "settling_time_s"
-                                         else v < claims[k])
+        out[k] = None if v is None else (v <= claims[k] if k in AT_MOST else v < claims[k])
     return out
 
 
@@ -127,6 +139,19 @@ def format_table(summary: dict[str, Any], claims: dict[str, Any] | None = None) 
     rate = summary.get("effort_rate_max_Nm_per_s")
     if rate:
         row("effort rate max, joints 1/2 (N·m/s)", rate[0], rate[1], "effort_rate_max")
+    c = summary.get("contact")
+    if c and c.get("first_contact_s") is not None:
+        row("first contact (s)", c["first_contact_s"], None)
+        row("peak force after contact (N)", c["peak_force_N"], None)
+        row("  … over |F_d| (%)", c["overshoot_pct"], None, "contact_overshoot_pct")
+        row("bounces after the first contact", c["bounces"], None, "contact_bounces", "<=")
+        row("first contact → 2 % band (s)", c["settling_s"], None, "contact_settling_s", "<=")
+        row("impact: effort max (N·m)", c["effort_max_Nm"], None, "impact_effort_max_Nm")
+        row("impact: effort rate max (N·m/s)", c["effort_rate_max_Nm_per_s"], None,
+            "impact_effort_rate_max")
+        if c.get("release_undershoot_pct") is not None:
+            row("release: force below 0 (% of F_d)", c["release_undershoot_pct"], None,
+                "release_undershoot_pct")
     K, D = summary.get("stiffness_estimate"), summary.get("uncertainty_bound")
     if summary.get("estimator_enabled") and K is not None:
         row("final K̂_e diagonal (N/m)", K[0][0], K[1][1], digits=7)

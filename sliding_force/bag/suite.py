@@ -51,6 +51,10 @@ SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
                                            ("dxe_x", "dxe_y")),
     f"{P}/ground_truth/stiffness": ("std_msgs/msg/Float64MultiArray", "K", False,
                                     ("K_11", "K_12", "K_21", "K_22")),
+    f"{P}/ground_truth/contact": ("geometry_msgs/msg/Vector3Stamped", "contact", True,
+                                  ("contact_x", "contact_y")),
+    f"{C}/state/task": ("geometry_msgs/msg/Vector3Stamped", "task", True,
+                        ("task_phase", "task_losses")),
     f"{C}/state/desired_force": ("geometry_msgs/msg/Vector3Stamped", "Fd", True,
                                  ("Fd_x", "Fd_y")),
     f"{C}/state/sliding_surface": ("geometry_msgs/msg/Vector3Stamped", "s", True,
@@ -162,11 +166,14 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
                       vector3(st, "environment", (v("dxe_x"), v("dxe_y"))), ns)
             bag.write(f"{P}/ground_truth/stiffness",
                       matrix2(v(c) for c in ("K_11", "K_12", "K_21", "K_22")), ns)
+            bag.write(f"{P}/ground_truth/contact",
+                      vector3(st, "environment", (v("contact_x"), v("contact_y"))), ns)
             tau = [v("tau_1"), v("tau_2")]
             bag.write("/effort_controller/commands", Float64MultiArray(data=tau), ns)
             for topic, cols in ((f"{C}/state/desired_force", ("Fd_x", "Fd_y")),
                                 (f"{C}/state/sliding_surface", ("s_x", "s_y")),
-                                (f"{C}/state/estimator_error", ("e_x", "e_y"))):
+                                (f"{C}/state/estimator_error", ("e_x", "e_y")),
+                                (f"{C}/state/task", ("task_phase", "task_losses"))):
                 bag.write(topic, vector3(st, FRAME, (v(cols[0]), v(cols[1]))), ns)
             bag.write(f"{C}/state/stiffness_estimate",
                       matrix2(v(c) for c in ("Khat_11", "Khat_12", "Khat_21", "Khat_22")), ns)

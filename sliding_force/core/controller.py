@@ -90,6 +90,7 @@ class SampledController:
             K_hat=_quad(S, layout.S_KHAT) if sliding else zero4,
             D_k=_quad(S, layout.S_DK) if sliding else zero4,
             estimator_error=_pair(S, layout.S_ERR) if sliding else (0.0, 0.0),
+            task=(float(S[layout.S_PHASE]), float(S[layout.S_LOSSES])),
         )
 
     def hold(self, tau: tuple[float, float]) -> None:

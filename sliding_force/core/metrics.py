@@ -31,6 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from .kernel.layout import PH_RETRACT
+
 BAND = 0.02             # the settling and tracking band, fraction of the target or scale
 MAX_MOTION = 1 << 18    # samples of one motion of F_d kept to judge its settling (≈ 4 min)
 
@@ -159,6 +161,11 @@ class SetpointStream:
         if len(excess):
             self.max_excess = max(self.max_excess, float(np.max(excess)))
 
+    def settled_at(self) -> float | None:
+        """When (s) the force entered, and stayed in, the band of the value F_d ends at."""
+        settle = self.result()[0]
+        return None if settle is None else self.t0 + settle
+
     def result(self) -> tuple[float | None, float | None, float]:
         """(settling time s, overshoot %, target N); None where they do not apply."""
         if self.prev is None:
@@ -176,6 +183,87 @@ class SetpointStream:
             settle = float(self.settle_at - self.t0)
         over = 100.0 * max(0.0, self.max_excess) / scale
         return settle, over, self.target
+
+
+IMPACT_WINDOW = 0.5   # s after the first contact over which the impact's effort is judged
+
+
+class ContactStream:
+    """The impact of a unilateral contact, from the plant's contact flags (either axis),
+    the true force along the pressing direction n, the task's phase and the effort:
+    first contact (s), the peak force after it (N), the contact losses after it while the
+    task presses (bounces: not the release), the largest |τ| (N·m) and |τ̇| (N·m/s) over the
+    IMPACT_WINDOW after it, and how far the force along n went below zero once the release
+    began (% of the scale)."""
+
+    def __init__(self, n: tuple[float, float]) -> None:
+        self.n = n
+        self.first: float | None = None
+        self.peak = -math.inf
+        self.bounces = 0
+        self.touching = False
+        self.effort = 0.0
+        self.rate = 0.0
+        self.release_min: float | None = None
+        self.prev: tuple[float, float, float] | None = None  # t, τ1, τ2 of the last sample
+
+    def add(self, t: np.ndarray, F: np.ndarray, contact: np.ndarray, phase: np.ndarray,
+            tau: np.ndarray) -> None:
+        """Samples: t (s), F and contact (n, 2), phase (n,), tau (n, 2)."""
+        if not len(t):
+            return
+        touch = np.nan_to_num(contact).max(axis=1) > 0.5
+        Fn = F[:, 0] * self.n[0] + F[:, 1] * self.n[1]
+        if self.first is None:
+            on = np.flatnonzero(touch)
+            if len(on):
+                self.first = float(t[on[0]])
+        if self.first is not None:
+            after = t >= self.first
+            if after.any():
+                self.peak = max(self.peak, float(np.nanmax(Fn[after])))
+            pressing = after & (phase != PH_RETRACT)
+            was = np.concatenate(([self.touching], touch[:-1]))
+            self.bounces += int(np.count_nonzero(was & ~touch & pressing))
+            win = after & (t <= self.first + IMPACT_WINDOW)
+            if win.any():
+                self.effort = max(self.effort, float(np.nanmax(np.abs(tau[win]))))
+                tt, uu = t, tau
+                if self.prev is not None:
+                    tt = np.concatenate(([self.prev[0]], t))
+                    uu = np.vstack((np.array(self.prev[1:]), tau))
+                    win = np.concatenate(([self.prev[0] >= self.first], win))
+                rates = np.abs(np.diff(uu, axis=0)) / np.diff(tt)[:, None]
+                both = win[1:] & win[:-1]
+                if both.any():
+                    self.rate = max(self.rate, float(np.nanmax(rates[both])))
+        rel = phase == PH_RETRACT
+        if rel.any():
+            low = float(np.nanmin(Fn[rel]))
+            self.release_min = low if self.release_min is None else min(self.release_min, low)
+        self.touching = bool(touch[-1])
+        self.prev = (float(t[-1]), float(tau[-1, 0]), float(tau[-1, 1]))
+
+    def result(self, scale: float, settle_at: float | None) -> dict[str, Any]:
+        """The impact metrics; ``scale`` (N) is F_d's, ``settle_at`` the absolute time the
+        force entered, and stayed in, the 2 % band."""
+        if self.first is None:
+            return {"first_contact_s": None}
+        def pct(v: float | None) -> float | None:
+            return None if v is None or not scale else 100.0 * v / scale
+
+        return {
+            "first_contact_s": self.first,
+            "peak_force_N": self.peak,
+            "overshoot_pct": pct(max(0.0, self.peak - scale)),
+            "bounces": self.bounces,
+            "settling_s": None if settle_at is None else settle_at - self.first,
+            "effort_max_Nm": self.effort,
+            "effort_rate_max_Nm_per_s": self.rate,
+            "release_undershoot_pct": (None if self.release_min is None
+                                       else pct(max(0.0, -self.release_min))),
+            "touching_at_end": self.touching,
+        }
 
 
 class TrackingStream:

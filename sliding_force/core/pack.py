@@ -27,6 +27,19 @@ from .kernel.layout import (
     C_AK,
     C_ALPHA,
     C_AM,
+    C_AP_DEBOUNCE,
+    C_AP_EN,
+    C_AP_FADE,
+    C_AP_HANDOVER,
+    C_AP_KP,
+    C_AP_KV,
+    C_AP_RETRACT,
+    C_AP_RTIME,
+    C_AP_SEARCH,
+    C_AP_SPEED,
+    C_AP_THRESH,
+    C_AP_TOLD,
+    C_AP_TOUCH,
     C_BOUND,
     C_CEHAT,
     C_DC,
@@ -151,12 +164,15 @@ from .kernel.layout import (
     P_VSMOOTH,
     P_VSTRIBECK,
     PERIOD,
+    PH_APPROACH,
+    PH_FORCE,
     Q0,
     REFERENCE_KINDS,
     S_CHAT,
     S_CLS,
     S_DK,
     S_KHAT,
+    S_PHASE,
     S_SIZE,
     SATURATING,
     SHARED,
@@ -172,6 +188,7 @@ from .kernel.layout import (
 from .kernel.observer import expm_taylor
 from .params import (
     AdmittanceParams,
+    ApproachParams,
     ArmParams,
     DriveParams,
     EstimatorParams,
@@ -440,6 +457,16 @@ def pack_law(C: np.ndarray, kind: str, p: Any) -> None:
     C[C_ALPHA] = 1.0
 
 
+def pack_approach(C: np.ndarray, a: ApproachParams) -> None:
+    """The task around the law (kernel/task.py): approach, contact detection, release."""
+    C[C_AP_EN], C[C_AP_SPEED] = a.enabled, a.speed
+    _put(C, C_AP_TOLD, tuple(a.surface))
+    C[C_AP_SEARCH], C[C_AP_THRESH], C[C_AP_TOUCH] = a.search, a.threshold, a.touch_level
+    C[C_AP_DEBOUNCE], C[C_AP_HANDOVER], C[C_AP_FADE] = a.debounce, a.handover_time, a.fade_time
+    C[C_AP_KP], C[C_AP_KV] = a.kp, a.kv
+    C[C_AP_RETRACT], C[C_AP_RTIME] = a.retract, a.retract_time
+
+
 def pack_safety(C: np.ndarray, sf: SafetyParams) -> None:
     """Effort saturation (N·m) and rate limit (N·m/ms); the input guard's bounds."""
     _put(C, C_MAXE, tuple(sf.max_effort))
@@ -508,6 +535,7 @@ def pack_controller(sc: Scenario, law: Any = None, safety: SafetyParams | None =
     pack_law(C, kind, sc.law_params if law is None else law)
     pack_safety(C, sc.safety if safety is None else safety)
     pack_reference(C, sc.reference if reference is None else reference)
+    pack_approach(C, sc.approach)
     return C
 
 
@@ -515,6 +543,7 @@ def controller_state(C: np.ndarray) -> np.ndarray:
     """S at start: for the sliding law K̂_e(0), D_k(0), Ĉ_e(0)'s diagonal and the damping
     least squares' prior from C; everything else zero."""
     S = np.zeros(S_SIZE)
+    S[S_PHASE] = PH_APPROACH if C[C_AP_EN] else PH_FORCE
     if C[C_TYPE] == SLIDING:
         S[S_KHAT:S_KHAT + 4] = C[C_KEHAT0:C_KEHAT0 + 4]
         S[S_DK:S_DK + 4] = C[C_DK0:C_DK0 + 4]

@@ -395,6 +395,41 @@ class ReferenceProfile:
         return (abs(self.value[0]), abs(self.value[1]))
 
 
+@dataclass(frozen=True)
+class ApproachParams:
+    """The task around the law (kernel/task.py): from free space a guarded move at
+    ``speed`` (m/s) along reference.value's direction, contact at ``threshold`` (N) for
+    ``debounce`` samples, the surface located from the samples above ``touch_level`` (N),
+    the reference and the effort handed over in ``handover_time`` and ``fade_time`` (s), a
+    release backing off by ``retract`` (m) in ``retract_time`` (s); the servo's gains ``kp``
+    (1/s²), ``kv`` (1/s); ``surface`` (m per axis) is where the controller is told the
+    surface is, and it gives up ``search`` (m) past it."""
+
+    enabled: bool = False
+    speed: float = 0.02
+    surface: Vec2 = (0.0, 0.0)
+    search: float = 0.005
+    threshold: float = 1.0
+    touch_level: float = 0.2
+    debounce: int = 3
+    handover_time: float = 0.5
+    fade_time: float = 0.02
+    kp: float = 400.0
+    kv: float = 40.0
+    retract: float = 0.005
+    retract_time: float = 1.0
+
+    def __post_init__(self) -> None:
+        if min(self.speed, self.threshold, self.kp, self.kv, self.retract_time) <= 0.0:
+            raise ValueError("approach: speed, threshold, kp, kv, retract_time must be > 0")
+        if min(self.search, self.touch_level, self.handover_time, self.fade_time,
+               self.retract) < 0.0 or self.debounce < 1:
+            raise ValueError("approach: search, touch_level, handover_time, fade_time and "
+                             "retract must be >= 0, debounce >= 1")
+        if self.touch_level >= self.threshold:
+            raise ValueError("approach.touch_level must be below approach.threshold")
+
+
 # -- safety and faults ----------------------------------------------------------------------------
 @dataclass(frozen=True)
 class SafetyParams:

@@ -20,6 +20,7 @@ import yaml
 from .environment import Environment, LinearStiffness, SaturatingStiffness, scale_environment
 from .params import (
     AdmittanceParams,
+    ApproachParams,
     ArmParams,
     DriveParams,
     EstimatorParams,
@@ -38,7 +39,9 @@ TOP_LEVEL = ("name", "description", "claims")
 CLAIM_KEYS = (
     "source", "window_s", "steady_state_error_pct", "settling_time_s", "chattering_pct",
     "stiffness_error_pct", "D_k_final", "tracking_rms_pct", "tracking_max_pct", "effort_pp_Nm",
-    "effort_rate_max", "environment_velocity_pp",
+    "effort_rate_max", "environment_velocity_pp", "contact_overshoot_pct", "contact_bounces",
+    "contact_settling_s", "impact_effort_max_Nm", "impact_effort_rate_max",
+    "release_undershoot_pct",
 )
 # informational: printed, never judged (window_s sets the window of the judged ones)
 CLAIM_NOTES = ("source", "window_s", "D_k_final")
@@ -96,6 +99,7 @@ class Scenario:
     faults: FaultParams = field(default_factory=FaultParams)
     drive: DriveParams = field(default_factory=DriveParams)
     model: ModelParams = field(default_factory=ModelParams)
+    approach: ApproachParams = field(default_factory=ApproachParams)
 
     @property
     def period(self) -> float:
@@ -167,6 +171,10 @@ def build_arm(v: dict[str, Any]) -> ArmParams:
                      v["arm.initial_joint_positions"], v["arm.payload"])
 
 
+def build_approach(v: dict[str, Any]) -> ApproachParams:
+    return ApproachParams(**_fields(v, "approach"))
+
+
 def build_drive(v: dict[str, Any]) -> DriveParams:
     return DriveParams(**_fields(v, "drive"))
 
@@ -228,6 +236,7 @@ def build_safety(v: dict[str, Any]) -> SafetyParams:
 PARTS: dict[str, tuple[tuple[str, ...], Callable[[dict[str, Any]], Any]]] = {
     "arm": (("arm",), build_arm),
     "drive": (("drive",), build_drive),
+    "approach": (("approach",), build_approach),
     "model": (("model",), build_model),
     "environment": (("environment",), build_environment),
     "sensor": (("sensor",), build_sensor),
@@ -281,6 +290,7 @@ def build_scenario(values: dict[str, Any], name: str = "scenario", where: str = 
         faults=_built(values, "fault", where),
         drive=_built(values, "drive", where),
         model=_built(values, "model", where),
+        approach=_built(values, "approach", where),
     )
 
 

@@ -358,6 +358,39 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("reference.blend_time", "float", 0.5, "s", "a live change of the reference crosses "
        "over from the old profile in this time (a step kind at once)", nodes=(CONTROLLER,),
        **NONNEG),
+    # the task around the law (kernel/task.py, docs/contact.md): approach, contact, release
+    _p("approach.enabled", "bool", False, "", "start in free space: a guarded move to the "
+       "surface, contact detected from the force, the law handed over, a release at the "
+       "end (false: the law from the first sample, in contact)", nodes=(CONTROLLER,),
+       read_only=True),
+    _p("approach.speed", "float", 0.02, "m/s", "approach speed along reference.value's "
+       "direction", nodes=(CONTROLLER,), read_only=True, **POS),
+    _p("approach.surface", "vec2", (0.0, 0.0), "m", "where the controller is told the "
+       "surface is, per axis from the tool's start", nodes=(CONTROLLER,), read_only=True),
+    _p("approach.search", "float", 0.005, "m", "how far past the told surface the approach "
+       "goes before it gives up (phase missed)", nodes=(CONTROLLER,), read_only=True,
+       **NONNEG),
+    _p("approach.threshold", "float", 1.0, "N", "contact: the measured force along the "
+       "approach above this (set well over the sensor's noise)", nodes=(CONTROLLER,),
+       read_only=True, **POS),
+    _p("approach.touch_level", "float", 0.2, "N", "samples above this locate the surface "
+       "(a line F = k x + b through them)", nodes=(CONTROLLER,), read_only=True, **NONNEG),
+    _p("approach.debounce", "int", 3, "samples", "the contact (and its loss) must hold this "
+       "many samples in a row", nodes=(CONTROLLER,), read_only=True, min=1, max=1000),
+    _p("approach.handover_time", "float", 0.5, "s", "the law's reference crosses from the "
+       "force at contact to the task's in this time", nodes=(CONTROLLER,), read_only=True,
+       **NONNEG),
+    _p("approach.fade_time", "float", 0.02, "s", "at each phase change the effort crosses "
+       "from the last phase's in this time", nodes=(CONTROLLER,), read_only=True, **NONNEG),
+    _p("approach.kp", "float", 400.0, "1/s²", "motion servo: position gain",
+       nodes=(CONTROLLER,), read_only=True, **POS),
+    _p("approach.kv", "float", 40.0, "1/s", "motion servo: velocity gain",
+       nodes=(CONTROLLER,), read_only=True, **POS),
+    _p("approach.retract", "float", 0.005, "m", "after the release the tool backs off this "
+       "far and holds", nodes=(CONTROLLER,), read_only=True, **NONNEG),
+    _p("approach.retract_time", "float", 1.0, "s", "... in this time (a smoothstep, so the "
+       "tool's acceleration the sensor sees stays small)", nodes=(CONTROLLER,),
+       read_only=True, **POS),
     # simulation
     _p("simulation.control_rate", "float", 1000.0, "Hz", "controller sample rate",
        read_only=True, min=1.0, max=1.0e6),

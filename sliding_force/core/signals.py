@@ -39,3 +39,4 @@ class ControlOutput:
     K_hat: Mat2
     D_k: Mat2
     estimator_error: Vec2
+    task: Vec2 = (0.0, 0.0)  # the task's phase code (kernel/layout.PHASES), contacts lost

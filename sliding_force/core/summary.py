@@ -11,9 +11,10 @@ from typing import Any
 
 import numpy as np
 
-from .kernel.layout import COLUMNS, R_F, R_FD, R_KHAT, R_T
+from .kernel.layout import COLUMNS, R_CONTACT, R_F, R_FD, R_KHAT, R_T, R_TASK, R_TAU
 from .metrics import (
     AxisMetrics,
+    ContactStream,
     SetpointStream,
     TrackingStream,
     fundamental_lag,
@@ -72,6 +73,11 @@ class SummaryStream:
         self.tracking = [TrackingStream(self.scale[i], ref.start) for i in range(2)]
         self.final = ref.final_value()
         self.fd_seen = False
+        v = ref.value
+        norm = math.hypot(v[0], v[1]) or 1.0
+        self.press = (abs(v[0] * v[0] + v[1] * v[1]) ** 0.5, (v[0] / norm, v[1] / norm))
+        self.contact = (ContactStream(self.press[1])
+                        if scenario.environment.contact == "unilateral" else None)
         self.finite = True
         self.last: np.ndarray | None = None
         self.t_end = 0.0
@@ -94,6 +100,9 @@ class SummaryStream:
             if not self.fd_seen:
                 self.profile_setpoints[i].add(t, F, np.full(len(t), self.final[i]))
             self.tracking[i].add(t, F - fd)
+        if self.contact is not None:
+            self.contact.add(t, rows[:, R_F:R_F + 2], rows[:, R_CONTACT:R_CONTACT + 2],
+                             rows[:, R_TASK], rows[:, R_TAU:R_TAU + 2])
         # the final estimates: the newest row that has them (an unanswered sample has none)
         has = np.flatnonzero(np.isfinite(rows[:, R_KHAT]))
         if len(has):
@@ -141,6 +150,13 @@ class SummaryStream:
         return AxisMetrics(sse, None if diverged else settle, over, chat,
                            None if not math.isfinite(target) else target, **m)
 
+    def _contact(self) -> dict[str, Any]:
+        """The impact metrics (core/metrics.ContactStream): the settling of the worse axis
+        from the first contact, in % of |reference.value|."""
+        streams = self.setpoints if self.fd_seen else self.profile_setpoints
+        at = [s.settled_at() for s in streams]
+        return self.contact.result(self.press[0], None if None in at else max(at))
+
     def summary(self, result: SimResult) -> dict[str, Any]:
         """The metrics object; ``result`` gives the outcome (divergence, wall time, extra)."""
         sc = self.scenario
@@ -184,6 +200,7 @@ class SummaryStream:
             "stiffness_true": K_true,
             "stiffness_error_pct": rel,
             "uncertainty_bound": D_k,
+            **({} if self.contact is None else {"contact": self._contact()}),
             "estimator_enabled": sliding and sc.controller.estimator.enabled,
             **loop_metrics(cols[R_T], lambda c: cols[COLUMNS.index(c)], self.window,
                            sliding and Kt is not None, Kt, self.spectral),

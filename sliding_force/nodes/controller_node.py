@@ -98,12 +98,14 @@ class ControllerNode(Node):
         st, q = "~/state/", runtime.sensor_qos(self.mode)
         self.pub_s = self.create_publisher(Vector3Stamped, st + "sliding_surface", q)
         self.pub_fd = self.create_publisher(Vector3Stamped, st + "desired_force", q)
+        self.pub_task = self.create_publisher(Vector3Stamped, st + "task", q)
         self.pub_dfs = self.create_publisher(Vector3Stamped, st + "force_rate", q)
         self.pub_err = self.create_publisher(Vector3Stamped, st + "estimator_error", q)
         self.pub_khat = self.create_publisher(Float64MultiArray, st + "stiffness_estimate", q)
         self.pub_dk = self.create_publisher(Float64MultiArray, st + "uncertainty_bound", q)
-        self._state_listeners = runtime.Listeners([self.pub_s, self.pub_fd, self.pub_dfs,
-                                                   self.pub_err, self.pub_khat, self.pub_dk])
+        self._state_listeners = runtime.Listeners([self.pub_s, self.pub_fd, self.pub_task,
+                                                   self.pub_dfs, self.pub_err, self.pub_khat,
+                                                   self.pub_dk])
         self.pub_diag = self.create_publisher(DiagnosticArray, runtime.DIAGNOSTICS, 10)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._watchdog = None  # created by the first input: no 1 kHz timer while nothing runs
@@ -255,7 +257,7 @@ class ControllerNode(Node):
             return
         sec, nsec = runtime.stamp_parts(k, self.scenario.control_rate)
         for pub, v in ((self.pub_s, out.s), (self.pub_fd, asked), (self.pub_dfs, out.dF_s),
-                       (self.pub_err, out.estimator_error)):
+                       (self.pub_err, out.estimator_error), (self.pub_task, out.task)):
             if read.read(pub):  # only what someone reads: each publish costs ~20 µs
                 read.publish(pub, self._vector.fill(v, sec, nsec))
         for pub, m in ((self.pub_khat, out.K_hat), (self.pub_dk, out.D_k)):

@@ -32,6 +32,7 @@ from std_msgs.msg import Float64MultiArray, UInt64
 from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
 from sliding_force.core.faults import FaultInjector, SensorOutput
+from sliding_force.core.kernel import layout
 from sliding_force.core.lockstep import Handshake
 from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
@@ -109,8 +110,10 @@ class PlantNode(Node):
         self.pub_gt_dxe = self.create_publisher(Vector3Stamped, gt + "deformation_rate",
                                                 q)
         self.pub_gt_k = self.create_publisher(Float64MultiArray, gt + "stiffness", q)
+        self.pub_gt_contact = self.create_publisher(Vector3Stamped, gt + "contact", q)
         self._gt_listeners = runtime.Listeners([self.pub_gt_wrench, self.pub_gt_xe,
-                                                self.pub_gt_dxe, self.pub_gt_k])
+                                                self.pub_gt_dxe, self.pub_gt_k,
+                                                self.pub_gt_contact])
         self.viz = PlantViz(self, self.plant.arm, self.values, self.scenario.control_rate,
                             self.mode)  # ~/markers, robot_description
         self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", runtime.COMMAND_QOS)
@@ -309,6 +312,9 @@ class PlantNode(Node):
         if read.read(self.pub_gt_k):
             read.publish(self.pub_gt_k, self._gt_m.fill(self.plant.stiffness_matrix(
                 x, self.faults.stiffness_factor(self.k))))
+        if read.read(self.pub_gt_contact):  # the unilateral contact's flags (1: touching)
+            read.publish(self.pub_gt_contact, self._gt_v.fill(
+                x[layout.X_CONTACT:layout.X_CONTACT + 2], sec, nsec))
         return out is not None
 
     def _publish_sensor(self, out: SensorOutput) -> None:

@@ -33,6 +33,8 @@ from .layout import (
     C_AK,
     C_ALPHA,
     C_AM,
+    C_AP_EN,
+    C_AP_TOLD,
     C_BOUND,
     C_CEHAT,
     C_DC,
@@ -88,6 +90,7 @@ from .layout import (
     PI,
     S_CHAT,
     S_CLS,
+    S_CONTACT_X,
     S_DELTA,
     S_DF,
     S_DIFF_F,
@@ -120,6 +123,7 @@ from .observer import (
     push_u,
     svf_filtered,
 )
+from .task import faded, handed_over, supervise
 
 
 # -- signals ---------------------------------------------------------------------------------
@@ -495,14 +499,11 @@ def lead_periods(C) -> int:
 
 # -- one period ------------------------------------------------------------------------------
 @jit
-def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float,
-                    F1: float, F2: float, Fd, dFd, ddFd) -> None:
-    """One sample taken at model time t (s): derivatives, estimator, the selected law, the
-    safety stage. Outputs (τ, u, s, F_d, Ḟ_s, x_e, ẋ_e) land in S[S_TAU:]."""
+def force_law(C, S, t: float, H_r, C_r, g_r, x_r, dx_r, F1: float, F2: float, Fd, dFd,
+              ddFd):
+    """The selected law at one sample: derivatives, estimator, law. (u (N), s (N/s), F_s,
+    Ḟ_s, x_e, ẋ_e, F_d as tracked)."""
     T = C[PERIOD]
-    H_r, C_r, g_r, J, _ = cartesian(C, q1, q2, dq1, dq2)
-    x_r = displacement(C, q1, q2)
-    dx_r = (J[0] * dq1 + J[1] * dq2, J[2] * dq1 + J[3] * dq2)
     F = (F1, F2)
     kind = int(C[C_TYPE])
     dF = differentiate(S, S_DIFF_F, F1, F2, t, T, C[C_ALPHA])
@@ -524,6 +525,37 @@ def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float
         u = pi_law(C, S, g_r, dx_r, F, Fd)
     else:
         u = admittance_law(C, S, H_r, C_r, g_r, x_r, dx_r, F, Fd)
+    return u, s, F, dF, x_e, dx_e, Fd
+
+
+@jit
+def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float,
+                    F1: float, F2: float, Fd, dFd, ddFd) -> None:
+    """One sample taken at model time t (s): the task's phase (kernel/task.py, with
+    approach.enabled), the selected law (derivatives, estimator), the safety stage. Outputs
+    (τ, u, s, F_d, Ḟ_s, x_e, ẋ_e) land in S[S_TAU:]."""
+    H_r, C_r, g_r, J, _ = cartesian(C, q1, q2, dq1, dq2)
+    x_r = displacement(C, q1, q2)
+    dx_r = (J[0] * dq1 + J[1] * dq2, J[2] * dq1 + J[3] * dq2)
+    if C[C_AP_EN] == 0.0:
+        u, s, F, dF, x_e, dx_e, Fd = force_law(C, S, t, H_r, C_r, g_r, x_r, dx_r, F1, F2,
+                                               Fd, dFd, ddFd)
+    else:
+        law, u = supervise(C, S, t, H_r, C_r, g_r, x_r, dx_r, F1, F2, Fd)
+        if law:  # from the surface it located, the reference handed over
+            xs = (x_r[0] - S[S_CONTACT_X], x_r[1] - S[S_CONTACT_X + 1])
+            Fh, dFh, ddFh = handed_over(C, S, t, Fd, dFd, ddFd)
+            u, s, F, dF, x_e, dx_e, Fd = force_law(C, S, t, H_r, C_r, g_r, xs, dx_r, F1, F2,
+                                                   Fh, dFh, ddFh)
+            u = faded(C, S, t, u)
+        else:  # the servo moves the arm: the force's difference and the commands go on
+            s = (0.0, 0.0)
+            dF = differentiate(S, S_DIFF_F, F1, F2, t, C[PERIOD], C[C_ALPHA])
+            tool = environment_state(C[KSI:KSI + 4], x_r[0], x_r[1], dx_r[0], dx_r[1], F1,
+                                     F2, dF[0], dF[1])
+            x_e = (tool[0][0] - C[C_AP_TOLD], tool[0][1] - C[C_AP_TOLD + 1])
+            dx_e = tool[1]
+            push_u(S, u[0], u[1])
     tau = limit_effort(C, S, J[0] * u[0] + J[2] * u[1], J[1] * u[0] + J[3] * u[1])
     S[S_TAU], S[S_TAU + 1] = tau
     S[S_U], S[S_U + 1] = u

@@ -37,6 +37,11 @@ STIFFNESS_MODELS = ("linear", "saturating")
 LINEAR, SATURATING = codes(STIFFNESS_MODELS)
 CONTACTS = ("bilateral", "unilateral")
 BILATERAL, UNILATERAL = codes(CONTACTS)
+# the task's phases (kernel/task.py): force (no supervisor, the law from the start), or an
+# approach from free space, contact (the force law), the retract after it, a missed surface
+PHASES = ("force", "approach", "contact", "retract", "missed")
+PH_FORCE, PH_APPROACH, PH_CONTACT, PH_RETRACT, PH_MISSED = codes(PHASES)
+TOUCH_ROWS = 64     # samples of (tool position, force) kept to locate the surface at contact
 
 # -- the block P and C start with --------------------------------------------------------------
 _sh = Slots()
@@ -139,6 +144,19 @@ C_SVF_AD = _c(4)     # its ZOH matrices: Ad (2×2), Bd (2)
 C_SVF_BD = _c(2)
 C_PROJ, C_KMIN, C_KMAX = _c(), _c(), _c()  # projection of K̂_e's eigenvalues, N/m
 C_E_DAMP = _c()      # estimate a diagonal Ĉ_e beside K̂_e (observer's model and injection too)
+# the approach and release around the law (kernel/task.py)
+C_AP_EN = _c()       # approach from free space (0: the law from the start, as in contact)
+C_AP_SPEED = _c()    # approach speed along reference.value's direction, m/s
+C_AP_TOLD = _c(2)    # where the controller is told the surface is, per axis, m
+C_AP_SEARCH = _c()   # how far past the told surface it looks before giving up, m
+C_AP_THRESH = _c()   # contact when the measured force along the approach exceeds this, N
+C_AP_TOUCH = _c()    # the force level (N) above which samples locate the surface
+C_AP_DEBOUNCE = _c()  # ... for this many samples in a row
+C_AP_HANDOVER = _c()  # the reference crosses from the contact force to the task's, s
+C_AP_FADE = _c()     # the effort crosses from the approach's to the law's, s
+C_AP_KP, C_AP_KV = _c(), _c()  # the motion servo's gains, 1/s², 1/s
+C_AP_RETRACT = _c()  # distance the tool backs off after the release, m
+C_AP_RTIME = _c()    # ... in this time (a smoothstep), s
 C_SIZE = _c.size
 
 # -- blocks of S repeated per signal or per axis -----------------------------------------------
@@ -189,6 +207,20 @@ S_UH_HEAD = _s()           # its head
 S_CHAT = _s(2)             # estimated diagonal Ĉ_e, N·s/m
 S_CMODEL = _s(2)           # the ĉ the observer's matrices were made for
 S_CLS = _s(2 * CLS_SIZE)   # least squares of (k, c), axis i at S_CLS + i·CLS_SIZE
+# the task supervisor (kernel/task.py)
+S_PHASE = _s()             # PHASES
+S_PH_T0 = _s()             # when the phase began, s
+S_PH_X0 = _s(2)            # x_r then, m
+S_PH_COUNT = _s()          # samples in a row of the condition being debounced
+S_PH_U = _s(2)             # the servo's last Cartesian force, N (the cross-fade's start)
+S_CONTACT_T = _s()         # when contact was detected, s
+S_CONTACT_X = _s(2)        # where the surface was located, m (the law's origin of x_r)
+S_CONTACT_F = _s(2)        # the measured force then, N
+S_PRESSED = _s()           # the task asked for more than the threshold since contact
+S_LOSSES = _s()            # contact lost during force control (re-approached)
+S_RELEASE = _s()           # a release was asked for (the ~/release service)
+S_TOUCH_HEAD = _s()        # ring of the last TOUCH_ROWS (tool position, force) per axis
+S_TOUCH = _s(4 * TOUCH_ROWS)
 S_SIZE = _s.size
 
 # -- FS: the fault stage's state; a fifo row ---------------------------------------------------
@@ -230,5 +262,7 @@ R_KHAT = _r.column("Khat", IJ)  # K̂_e, N/m
 R_DK = _r.column("Dk", IJ)     # D_k
 R_E = _r.column("e", XY)       # estimator error, N
 R_K = _r.column("K", IJ)       # true K_e(x_e), N/m
+R_CONTACT = _r.column("contact", XY)  # the tool touches a unilateral surface (1) or not (0)
+R_TASK = _r.column("task", ("phase", "losses"))  # the task's phase (PHASES), contacts lost
 COLUMNS: tuple[str, ...] = tuple(_r.names)
 N_COLUMNS = _r.size

@@ -26,6 +26,7 @@ from .layout import (
     FIFO_TAU,
     P_ADELAY,
     PERIOD,
+    R_CONTACT,
     R_DK,
     R_DQ,
     R_DXE,
@@ -38,15 +39,19 @@ from .layout import (
     R_Q,
     R_S,
     R_T,
+    R_TASK,
     R_TAU,
     R_XE,
     S_DK,
     S_DROPPED,
     S_ERR,
     S_KHAT,
+    S_LOSSES,
+    S_PHASE,
     S_S,
     S_TAU,
     SLIDING,
+    X_CONTACT,
     X_DQ,
     X_DXE,
     X_Q,
@@ -107,6 +112,8 @@ def run_loop(P, C, S, x, FS, fifo, n: int, rows) -> tuple[int, int]:
         r[R_E], r[R_E + 1] = (S[S_ERR], S[S_ERR + 1]) if sliding else (0.0, 0.0)
         K = stiffness_matrix(P, x[X_XE], x[X_XE + 1], factor)
         r[R_K], r[R_K + 1], r[R_K + 2], r[R_K + 3] = K[0], K[1], K[2], K[3]
+        r[R_CONTACT], r[R_CONTACT + 1] = x[X_CONTACT], x[X_CONTACT + 1]
+        r[R_TASK], r[R_TASK + 1] = S[S_PHASE], S[S_LOSSES]
         if k < n:
             pending[k % (da + 1), 0], pending[k % (da + 1), 1] = tau1, tau2
             j = (k - da) % (da + 1)

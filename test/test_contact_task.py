@@ -1,0 +1,96 @@
+"""The task around the law (kernel/task.py, issue 25): an approach from free space, the
+contact handed to the law, a release; and the impact metrics (core/metrics.ContactStream)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from helpers import SCENARIOS
+from sliding_force.core.kernel import layout
+from sliding_force.core.kernel import loop as kloop
+from sliding_force.core.metrics import ContactStream
+from sliding_force.core.scenario import load_scenario
+from sliding_force.core.simulation import COLUMNS, LoopArrays, simulate
+
+EX1 = SCENARIOS / "example1.yaml"
+APPROACH = {"environment.contact": "unilateral", "environment.surface": [0.005, 0.005],
+            "approach.enabled": True, "approach.surface": [0.003, 0.003],
+            "approach.speed": 0.02}
+
+
+def run(over: dict, duration: float):
+    sc = load_scenario(EX1, {**APPROACH, **over})
+    a = LoopArrays.of(sc)
+    n = int(round(duration * sc.control_rate))
+    rows = np.empty((n + 1, len(COLUMNS)))
+    m, code = kloop.run_loop(a.P, a.C, a.S, a.x, a.FS, a.fifo, n, rows)
+    assert code == 0
+    return rows[:m], a.S
+
+
+def phases(rows: np.ndarray) -> list[tuple[float, str]]:
+    ph, t = rows[:, layout.R_TASK], rows[:, layout.R_T]
+    at = [0, *(np.flatnonzero(np.diff(ph)) + 1)]
+    return [(float(t[i]), layout.PHASES[int(ph[i])]) for i in at]
+
+
+def test_the_approach_finds_the_surface_and_hands_over_to_the_law() -> None:
+    """At 20 mm/s along (1, 1)/√2 the surface 5 mm ahead on both axes is reached at
+    ≈ 0.05 + 5e-3·√2/0.02 s; the controller located it within 0.3 mm though told 3 mm."""
+    rows, S = run({}, 1.0)
+    first = rows[np.flatnonzero(rows[:, layout.R_CONTACT] > 0)[0], layout.R_T]
+    assert first == pytest.approx(0.05 + 5e-3 * np.sqrt(2) / 0.02, abs=0.01)
+    seq = phases(rows)
+    assert [p for _, p in seq] == ["approach", "contact"]
+    assert first < seq[1][0] < first + 0.1        # detected from the force, soon after
+    xs = S[layout.S_CONTACT_X:layout.S_CONTACT_X + 2]
+    assert xs == pytest.approx([5e-3, 5e-3], abs=3e-4)
+
+
+def test_no_surface_within_reach_is_a_miss_and_the_arm_holds() -> None:
+    rows, _ = run({"environment.surface": [0.03, 0.03]}, 1.5)
+    assert [p for _, p in phases(rows)] == ["approach", "missed"]
+    assert not (rows[:, layout.R_CONTACT] > 0).any()
+    q = rows[-200:, layout.R_Q:layout.R_Q + 2]
+    assert np.ptp(q, axis=0).max() < 1e-4       # held
+
+
+def test_a_press_and_release_retracts_and_leaves_the_surface() -> None:
+    rows, _ = run({"reference.kind": "trapezoid", "reference.hold_time": 2.0}, 6.0)
+    assert [p for _, p in phases(rows)] == ["approach", "contact", "retract"]
+    assert (rows[-1, layout.R_CONTACT:layout.R_CONTACT + 2] == 0.0).all()
+
+
+def test_without_the_approach_the_law_runs_from_the_first_sample() -> None:
+    rows = simulate(load_scenario(EX1), duration=0.2).data
+    assert set(rows[:, COLUMNS.index("task_phase")]) == {float(layout.PH_FORCE)}
+
+
+def test_contact_stream_known_answers() -> None:
+    """Touch at 0.1 s, leave at 0.3 and touch again at 0.35 (a bounce), release at 0.8 and
+    leave at 0.85 (not a bounce); the effort jumps by 1 N·m in one ms at 0.2 s."""
+    t = np.arange(0, 1.0, 1e-3)
+    on = ((t >= 0.1) & (t < 0.3)) | ((t >= 0.35) & (t < 0.85))
+    contact = np.column_stack([on, on]).astype(float)
+    F = np.column_stack([np.where(on, 10.0, 0.0), np.where(on, 10.0, 0.0)])
+    F[500, :] = 15.0
+    F[900, :] = -0.5
+    phase = np.where(t >= 0.8, layout.PH_RETRACT, layout.PH_CONTACT)
+    tau = np.zeros((len(t), 2))
+    tau[t >= 0.2, 1] = 1.0
+    n = (1 / np.sqrt(2), 1 / np.sqrt(2))
+    for piece in (7, 1000):
+        s = ContactStream(n)
+        for i in range(0, len(t), piece):
+            sl = slice(i, i + piece)
+            s.add(t[sl], F[sl], contact[sl], phase[sl], tau[sl])
+        r = s.result(10 * np.sqrt(2), 0.4)
+        assert r["first_contact_s"] == pytest.approx(0.1)
+        assert r["bounces"] == 1
+        assert r["peak_force_N"] == pytest.approx(15 * np.sqrt(2))
+        assert r["overshoot_pct"] == pytest.approx(50.0)
+        assert r["settling_s"] == pytest.approx(0.3)
+        assert r["effort_max_Nm"] == 1.0
+        assert r["effort_rate_max_Nm_per_s"] == pytest.approx(1000.0)
+        assert r["release_undershoot_pct"] == pytest.approx(100 * 0.5 / 10)
