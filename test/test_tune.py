@@ -152,3 +152,37 @@ def test_a_tune_killed_mid_run_goes_on_from_its_last_generation(spec_file: Path,
     assert _history(out) == _history(tmp_path / "ref")
     report = json.loads((out / "report.json").read_text())
     assert {p["name"]: p["tuned"] for p in report["params"]} == ref.best.design
+
+
+def test_constraints_rank_an_infeasible_design_after_every_feasible_one() -> None:
+    """A design that breaks a constraint in one scenario ranks past any feasible design,
+    and before any diverging one; the bound ``hand`` is the hand design's own value."""
+    from sliding_force.tune.runner import INFEASIBLE_RANK, violation
+
+    row = {"diverged": False, "effort_pp_1_Nm": 0.5, "effort_pp_2_Nm": 2.0}
+    assert violation(row, {"effort_pp_Nm": 1.0}, 1.0) == pytest.approx(1.0)  # (2 − 1)/1
+    assert violation(row, {"effort_pp_Nm": 2.0}, 1.0) == 0.0
+    ok = Evaluation({}, [5.0], [row], [0.0])
+    bad = Evaluation({}, [0.1], [row], [0.3])
+    gone = Evaluation({}, [math.inf], [{"diverged": True, "diverged_at_s": 0.5}], [0.0])
+    assert ok.rank(1.0) < INFEASIBLE_RANK < bad.rank(1.0) < DIVERGED_RANK < gone.rank(1.0)
+
+
+def test_a_tune_keeps_its_winner_within_the_hand_designs_effort(spec_file: Path,
+                                                               tmp_path: Path) -> None:
+    """With the default constraints (effort and ẋ_e peak-to-peak no worse than the hand
+    design's in every scenario) the winner is feasible, nowhere worse than the hand design
+    in either, and checked on the validation seeds."""
+    spec = load_tune_spec(spec_file)
+    assert spec.constraints == {"effort_pp_Nm": ("hand", 1.0),
+                                "environment_velocity_pp": ("hand", 1.0)}
+    with LocalBackend(1) as b:
+        res = tune(spec, tmp_path / "c", b, progress=False)
+    assert res.best.feasible
+    from sliding_force.tune.runner import worse_than_hand
+
+    worse = worse_than_hand(res.hand, res.best, spec.duration)
+    assert "effort_pp_Nm" not in worse and "environment_velocity_pp" not in worse
+    hand_u, best_u = res.unseen
+    assert len(best_u.rows) == 2 * len(spec.validation_seeds)
+    assert {r["key"] for r in best_u.rows}.isdisjoint({r["key"] for r in res.best.rows})

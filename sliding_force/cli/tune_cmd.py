@@ -2,7 +2,10 @@
 
 Searches the spec's parameters within their bounds (CMA-ES) for the design whose worst cost
 over the scenario set is least; writes OUT/tuned.yaml, OUT/report.md (and .json),
-OUT/convergence.png, then runs the tuned scenario through the two ROS nodes in lockstep.
+OUT/convergence.png, then runs the tuned scenario through the two ROS nodes in lockstep
+(and, with --realtime-runs N, N one-minute realtime runs, composed). The report compares
+the tuned and the hand design per cost term, on the set and on sensor seeds it was not
+tuned on (the spec's validation.seeds), and names where the tuned one is worse.
 Rerunning with the same --out goes on from the last finished generation (docs/sweeps.md).
 An existing, non-empty --out that is not a tune folder is refused. Exit 0 when the tune and
 its validation completed, 1 when the lockstep run failed or differs from ``simulate``, 2
@@ -31,6 +34,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--generations", type=number_flag("int", min=1),
                    help="override the spec's optimizer.generations")
     p.add_argument("--no-validate", action="store_true", help="skip the lockstep ROS run")
+    p.add_argument("--realtime-runs", type=number_flag("int", min=0), default=0,
+                   help="also run the tuned design N times through the nodes in realtime, "
+                   "composed, one minute each (default 0)")
     add_backend_args(p)
     return p
 
@@ -40,6 +46,7 @@ def main(args: argparse.Namespace) -> int:
     from sliding_force.tune.report import (
         convergence_plot,
         validate_lockstep,
+        validate_realtime,
         write_report,
         write_tuned_yaml,
     )
@@ -68,6 +75,10 @@ def main(args: argparse.Namespace) -> int:
     if not args.no_validate:
         validation = validate_lockstep(tuned, spec.duration)
         log("validation", **validation)
+    if args.realtime_runs:
+        validation = dict(validation or {})
+        validation["realtime"] = validate_realtime(tuned, args.realtime_runs)
+        log("realtime", **validation["realtime"])
     report, _ = write_report(res, validation)
     plot = convergence_plot(res)
     log.close()

@@ -25,7 +25,7 @@ from sliding_force.core.scenario import load_scenario, read_yaml
 from sliding_force.core.simulation import simulate, summary
 from sliding_force.sweep.spec import display
 
-from .runner import Evaluation, TuneResult
+from .runner import Evaluation, TuneResult, worse_than_hand, worst_terms
 from .spec import as_value
 
 
@@ -136,7 +136,22 @@ def report_doc(res: TuneResult, validation: dict[str, Any] | None) -> dict[str, 
               "tuned_cost": _j(res.best.costs[i]),
               "tuned_stability": res.best.rows[i]["stability"]}
              for i in range(len(spec.scenarios))]
+    terms = {"hand": worst_terms(res.hand, spec.duration),
+             "tuned": worst_terms(res.best, spec.duration)}
+    unseen = None
+    if res.unseen is not None:
+        h_u, b_u = res.unseen
+        unseen = {"seeds": list(spec.validation_seeds), "scenarios": len(h_u.rows),
+                  "hand_worst": _j(h_u.worst), "tuned_worst": _j(b_u.worst),
+                  "tuned_feasible": b_u.feasible, "tuned_diverged": b_u.diverged,
+                  "terms": {"hand": worst_terms(h_u, spec.duration),
+                            "tuned": worst_terms(b_u, spec.duration)},
+                  "worse_than_hand": worse_than_hand(h_u, b_u, spec.duration)}
     return {"spec": str(spec.path), "name": spec.name, "params": params, "cells": cells,
+            "constraints": {k: list(v) for k, v in spec.constraints.items()},
+            "tuned_feasible": res.best.feasible, "terms": terms,
+            "worse_than_hand": worse_than_hand(res.hand, res.best, spec.duration),
+            "unseen": unseen,
             "hand_worst": _j(res.hand.worst), "tuned_worst": _j(res.best.worst),
             "best_cell": _cell(spec, _extreme(res.best, False)),
             "worst_cell": _cell(spec, _extreme(res.best, True)),
@@ -174,6 +189,26 @@ def write_report(res: TuneResult, validation: dict[str, Any] | None) -> tuple[Pa
         md.append(f"| {p['name']} | [{p['bounds'][0]:g}, {p['bounds'][1]:g}] {p['scale']} | "
                   f"{p['hand']:g} | {p['tuned']:g} | {m('margin_down', lo)} | "
                   f"{m('margin_up', hi)} |")
+    cons = ", ".join(f"{k} ≤ {f:g}× the hand design's" if kind == "hand" else f"{k} ≤ {f:g}"
+                     for k, (kind, f) in spec.constraints.items()) or "none"
+    md += ["", f"Constraints in every scenario: {cons}; the tuned design "
+           f"{'meets them' if res.best.feasible else 'does NOT meet them'}.", "",
+           "| term (worst over the set) | hand | tuned |", "|---|---|---|"]
+    for k, hv in d["terms"]["hand"].items():
+        md.append(f"| {k} | {hv:.4g} | {d['terms']['tuned'][k]:.4g} |")
+    worse = d["worse_than_hand"]
+    md += ["", "Where the tuned design is worse than the hand design (worst case over the "
+           "set): " + (", ".join(f"{k} ({h:.4g} → {b:.4g})" for k, (h, b) in worse.items())
+                      or "nowhere") + "."]
+    u = d["unseen"]
+    if u:
+        md += ["", f"On the set with sensor seeds {u['seeds']} (not tuned on; "
+               f"{u['scenarios']} scenarios): worst-case cost tuned {_fmt(u['tuned_worst'] if u['tuned_worst'] is not None else math.inf)}, "  # noqa: E501
+               f"hand {_fmt(u['hand_worst'] if u['hand_worst'] is not None else math.inf)}; the tuned design "  # noqa: E501
+               f"{'meets' if u['tuned_feasible'] else 'does NOT meet'} the constraints; worse "
+               "than the hand design: " + (", ".join(
+                   f"{k} ({h:.4g} → {b:.4g})" for k, (h, b) in u["worse_than_hand"].items())
+                   or "nowhere") + "."]
     md += ["", "Margins: the factor each parameter alone can move by before some scenario of "
            f"the set diverges (bisection, bracket [{lo:g}, {hi:g}], ≥ = none within it).", "",
            "| cell | hand cost | tuned cost | tuned |", "|---|---|---|---|"]
@@ -181,7 +216,14 @@ def write_report(res: TuneResult, validation: dict[str, Any] | None) -> tuple[Pa
         md.append(f"| {c['cell']} | {_fmt(c['hand_cost'] if c['hand_cost'] is not None else math.inf)} | "  # noqa: E501
                   f"{_fmt(c['tuned_cost'] if c['tuned_cost'] is not None else math.inf)} | "
                   f"{c['tuned_stability']} |")
-    if validation:
+    rt = (validation or {}).get("realtime")
+    if rt:
+        md += ["", "## Through the nodes in realtime (composed)", "", f"`{rt['command']}`:", ""]
+        for i, r in enumerate(rt["runs"], 1):
+            md.append(f"- run {i}: exit {r['exit_code']}, steady-state error "
+                      f"{r.get('steady_state_error_pct')} %, effort p-p "
+                      f"{r.get('effort_pp_Nm')} N·m, claims {r.get('claims_met')}")
+    if validation and "command" in validation:
         md += ["", "## Validation through the two ROS nodes (lockstep)", "",
                f"`{validation['command']}`: exit {validation['exit_code']}; "
                f"lockstep equals simulate: {validation.get('equal')}.", ""]
@@ -218,6 +260,29 @@ def validate_lockstep(tuned: Path, duration: float, timeout: float = 300.0) -> d
     out["equal"] = ros["diverged"] == ref["diverged"] and all(
         _close(a.get(k), b.get(k)) for a, b in zip(pick, ref["axes"], strict=True)
         for k in METRIC_KEYS)
+    return out
+
+
+def validate_realtime(tuned: Path, runs: int, duration: float = 60.0,
+                      timeout: float = 600.0) -> dict[str, Any]:
+    """The tuned scenario through the nodes in realtime, composed, ``runs`` times: each run's
+    exit code, whether its claims held, and its worse-axis metrics."""
+    cmd = [sys.executable, "-m", "sliding_force.cli.main", "run", "--scenario", str(tuned),
+           "--mode", "realtime", "--composed", "--duration", f"{duration:g}", "--json"]
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
+    out: dict[str, Any] = {"command": "sliding-force " + " ".join(cmd[3:]), "runs": []}
+    for _ in range(runs):
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+        run: dict[str, Any] = {"exit_code": proc.returncode}
+        try:
+            s = json.loads(proc.stdout.strip().splitlines()[-1])
+            run["claims_met"] = s.get("claims_met")
+            run["steady_state_error_pct"] = max(
+                (a["steady_state_error_pct"] or math.inf) for a in s["axes"])
+            run["effort_pp_Nm"] = max(v or math.inf for v in s["effort_pp_Nm"])
+        except (IndexError, json.JSONDecodeError, KeyError, TypeError):
+            run["error"] = (proc.stderr or proc.stdout)[-500:]
+        out["runs"].append(run)
     return out
 
 

@@ -21,7 +21,7 @@ import os
 import pickle
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -34,31 +34,70 @@ from sliding_force.sweep.progress import EventLog, Progress
 from sliding_force.sweep.runner import POINTS_FILE, PointStore, Task, compute
 from sliding_force.sweep.spec import point_key
 
-from .spec import TuneSpec, as_value
+from .spec import COST_TERMS, TuneSpec, as_value
 
 STATE_FILE = "state.pkl"
 HISTORY_FILE = "history.jsonl"
 Design = dict[str, float]
 DIVERGED_RANK = 1e9   # CMA-ES's value of a design that diverges somewhere: past every finite
+INFEASIBLE_RANK = 1e7  # ... of one that breaks a constraint: past every feasible one
+
+
+def scenario_terms(row: dict[str, Any], duration: float) -> dict[str, float]:
+    """A scenario's cost terms (spec.COST_TERMS) from its sweep row: the worse axis or joint;
+    a metric the row lacks counts as the worst it can be (100 %, the whole duration, inf)."""
+
+    def worst(*cols: str, missing: float = 0.0) -> float:
+        vals = [row.get(c) for c in cols]
+        return max(missing if v is None else float(v) for v in vals)
+
+    return {
+        "steady_state_error_pct": worst("sse_x_pct", "sse_y_pct", missing=100.0),
+        "settling_time_s": worst("settling_x_s", "settling_y_s", missing=duration),
+        "overshoot_pct": worst("overshoot_x_pct", "overshoot_y_pct"),
+        "chattering_N": worst("chattering_x_N", "chattering_y_N"),
+        "stiffness_error_pct": worst("stiffness_error_pct"),
+        "tracking_rms_pct": worst("tracking_rms_x_pct", "tracking_rms_y_pct", missing=100.0),
+        "tracking_max_pct": worst("tracking_max_x_pct", "tracking_max_y_pct", missing=100.0),
+        "effort_pp_Nm": worst("effort_pp_1_Nm", "effort_pp_2_Nm", missing=math.inf),
+        "effort_rate_max": worst("effort_rate_1_Nm_s", "effort_rate_2_Nm_s",
+                                 missing=math.inf),
+        "environment_velocity_pp": worst("env_velocity_pp_x_mps", "env_velocity_pp_y_mps",
+                                         missing=math.inf),
+    }
 
 
 def scenario_cost(row: dict[str, Any], weights: dict[str, float], duration: float) -> float:
     """One scenario's cost (inf when diverged)."""
     if row["diverged"]:
         return math.inf
-
-    def worst(*cols: str, missing: float = 0.0) -> float:
-        vals = [row.get(c) for c in cols]
-        return max(missing if v is None else float(v) for v in vals)
-
-    terms = {
-        "steady_state_error_pct": worst("sse_x_pct", "sse_y_pct", missing=100.0),
-        "settling_time_s": worst("settling_x_s", "settling_y_s", missing=duration),
-        "overshoot_pct": worst("overshoot_x_pct", "overshoot_y_pct"),
-        "chattering_N": worst("chattering_x_N", "chattering_y_N"),
-        "stiffness_error_pct": worst("stiffness_error_pct"),
-    }
+    terms = scenario_terms(row, duration)
     return sum(w * terms[k] for k, w in weights.items())
+
+
+def violation(row: dict[str, Any], bounds: dict[str, float], duration: float) -> float:
+    """How far a scenario breaks its constraints: the sum over the bounded terms of the
+    excess over each bound, relative to it (0: feasible)."""
+    if row["diverged"] or not bounds:
+        return 0.0
+    terms = scenario_terms(row, duration)
+    out = 0.0
+    for k, b in bounds.items():
+        v = terms[k]
+        if v > b:
+            out += math.inf if math.isinf(v) else (v - b) / max(abs(b), 1e-12)
+    return out
+
+
+def constraint_bounds(spec: TuneSpec, hand: list[dict[str, Any]]) -> list[dict[str, float]]:
+    """Per scenario, the value each constrained term must not exceed: a number, or the hand
+    design's own value in that scenario times the factor."""
+    out = []
+    for row in hand:
+        terms = scenario_terms(row, spec.duration)
+        out.append({k: (f * terms[k] if kind == "hand" else f)
+                    for k, (kind, f) in spec.constraints.items()})
+    return out
 
 
 @dataclass
@@ -68,6 +107,7 @@ class Evaluation:
     design: Design
     costs: list[float]              # per scenario, spec order
     rows: list[dict[str, Any]]
+    violations: list[float] = field(default_factory=list)  # per scenario (0: feasible)
 
     @property
     def worst(self) -> float:
@@ -77,10 +117,18 @@ class Evaluation:
     def diverged(self) -> int:
         return sum(1 for c in self.costs if math.isinf(c))
 
+    @property
+    def feasible(self) -> bool:
+        return not any(self.violations)
+
     def rank(self, duration: float) -> float:
-        """What CMA-ES minimises: the worst cost, or past every finite cost if diverged."""
+        """What CMA-ES minimises: the worst cost of a feasible design; an infeasible one
+        past every feasible one, by how far it breaks its constraints; a diverging one past
+        those."""
         if not self.diverged:
-            return self.worst
+            if self.feasible:
+                return self.worst
+            return INFEASIBLE_RANK + min(1e6, sum(self.violations))
         early = [1.0 - float(r["diverged_at_s"] or duration) / duration for r in self.rows
                  if r["diverged"]]
         return DIVERGED_RANK + 1e6 * self.diverged + 1e3 * float(np.mean(early))
@@ -91,16 +139,23 @@ class Evaluator:
 
     def __init__(self, spec: TuneSpec, store: PointStore, backend: Backend,
                  batch_size: int | None = None,
-                 on_row: Callable[[dict[str, Any]], None] | None = None) -> None:
+                 on_row: Callable[[dict[str, Any]], None] | None = None,
+                 scenarios: tuple[Any, ...] | None = None) -> None:
         self.spec, self.store, self.backend = spec, store, backend
         self.batch_size, self.on_row = batch_size, on_row
+        self.scenarios = spec.scenarios if scenarios is None else scenarios
+        self.bounds: list[dict[str, float]] = []  # per scenario, set from the hand design
         self.simulated = 0.0
 
     def tasks(self, design: Design) -> list[Task]:
+        """One point per scenario: its values with the design's (only those are checked:
+        the scenario's were when the spec was loaded)."""
+        where = f"{self.spec.path}: design {design}"
+        dv = validate_values({k: as_value(k, v) for k, v in design.items()}, where)
+        named = {k: dv[k] for k in design}
         out = []
-        for p in self.spec.scenarios:
-            flat = {**p.values, **{k: as_value(k, v) for k, v in design.items()}}
-            values = validate_values(flat, f"{self.spec.path}: design {design}")
+        for p in self.scenarios:
+            values = {**p.values, **named}
             out.append((point_key(values, self.spec.duration, self.spec.window), values))
         return out
 
@@ -113,7 +168,9 @@ class Evaluator:
         for d, ts in zip(designs, tasks, strict=True):
             rows = [self.store.done[k] for k, _ in ts]
             costs = [scenario_cost(r, self.spec.cost, self.spec.duration) for r in rows]
-            out.append(Evaluation(d, costs, rows))
+            viol = [violation(r, b, self.spec.duration)
+                    for r, b in zip(rows, self.bounds or [{}] * len(rows), strict=True)]
+            out.append(Evaluation(d, costs, rows, viol))
         return out
 
 
@@ -127,6 +184,38 @@ class TuneResult:
     evaluations: int
     wall_s: float
     out: Path
+    # the hand and tuned designs on the set with the validation seeds instead of its own
+    unseen: tuple[Evaluation, Evaluation] | None = None
+
+
+def worst_terms(ev: Evaluation, duration: float) -> dict[str, float]:
+    """Each cost term's worst value over the design's scenarios (inf if one diverged)."""
+    if ev.diverged:
+        return dict.fromkeys(COST_TERMS, math.inf)
+    per = [scenario_terms(r, duration) for r in ev.rows]
+    return {k: max(p[k] for p in per) for k in COST_TERMS}
+
+
+def worse_than_hand(hand: Evaluation, best: Evaluation, duration: float
+                    ) -> dict[str, tuple[float, float]]:
+    """The cost terms whose worst case over the set is worse for the tuned design than for
+    the hand design: term -> (hand, tuned)."""
+    h, b = worst_terms(hand, duration), worst_terms(best, duration)
+    return {k: (h[k], b[k]) for k in COST_TERMS
+            if b[k] > h[k] * (1 + 1e-9) + 1e-12 and not (math.isinf(h[k]) and math.isinf(b[k]))}
+
+
+def unseen_scenarios(spec: TuneSpec) -> tuple[Any, ...]:
+    """The set with its noise seeds replaced by the validation seeds (each other cell
+    once per seed), for a winner checked on noise it was not tuned on."""
+    cells: dict[str, Any] = {}
+    for p in spec.scenarios:
+        key = json.dumps({k: v for k, v in p.values.items() if k != "sensor.seed"},
+                         sort_keys=True, default=str)
+        cells.setdefault(key, p)
+    return tuple(replace(p, values={**p.values, "sensor.seed": s},
+                         swept={**p.swept, "sensor.seed": s})
+                 for p in cells.values() for s in spec.validation_seeds)
 
 
 def _save_state(out: Path, es: Any, gen: int, fingerprint: str) -> None:
@@ -162,7 +251,8 @@ def tune(spec: TuneSpec, out: str | Path, backend: Backend, generations: int | N
     store = PointStore(out / POINTS_FILE)
     n_set = len(spec.scenarios)
     n_margin = len(spec.params) * 2 * (spec.margin_steps + 1) * n_set
-    total = gens * spec.popsize * n_set + 2 * n_set + n_margin
+    n_unseen = 2 * len(unseen_scenarios(spec)) if spec.validation_seeds else 0
+    total = gens * spec.popsize * n_set + 2 * n_set + n_margin + n_unseen
     bar = Progress(total, min(len(store.done), total), show=progress, desc="evaluations",
                    dashboard=backend.dashboard)
     evaluator = Evaluator(spec, store, backend, batch_size, on_row=lambda _r: bar.update())
@@ -186,6 +276,8 @@ def tune(spec: TuneSpec, out: str | Path, backend: Backend, generations: int | N
         dashboard=backend.dashboard)
     t0 = time.perf_counter()
     hand = evaluator([spec.hand()])[0]
+    evaluator.bounds = constraint_bounds(spec, hand.rows)
+    hand = evaluator([spec.hand()])[0]   # its own constraints (held unless a factor < 1)
     bar.update(0)
     # the hand design is a candidate too: a tune never returns a worse worst case
     best = min([(hand.rank(spec.duration), hand.design), *(_eval_of(h) for h in history)],
@@ -202,11 +294,13 @@ def tune(spec: TuneSpec, out: str | Path, backend: Backend, generations: int | N
         g_best = min(evals, key=lambda e: e.rank(spec.duration))
         if g_best.rank(spec.duration) < best[0]:
             best = (g_best.rank(spec.duration), g_best.design)
-        finite = [e.worst for e in evals if not e.diverged]
+        finite = [e.worst for e in evals if not e.diverged and e.feasible]
         h = {"generation": gen, "best_worst_cost": _j(best[0]), "best_rank": best[0],
              "best_design": best[1], "generation_best": _j(g_best.rank(spec.duration)),
              "generation_median": _j(float(np.median(finite))) if finite else None,
              "diverged_designs": sum(1 for e in evals if e.diverged),
+             "infeasible_designs": sum(1 for e in evals if not e.diverged
+                                       and not e.feasible),
              "sigma": float(es.sigma)}
         history.append(h)
         with (out / HISTORY_FILE).open("a") as fh:
@@ -217,12 +311,21 @@ def tune(spec: TuneSpec, out: str | Path, backend: Backend, generations: int | N
     best_design = best[1]
     best_eval = evaluator([best_design])[0]
     margins = design_margins(spec, evaluator, best_design)
+    unseen = None
+    if spec.validation_seeds:  # the winner on noise it was not tuned on, beside the hand
+        check = Evaluator(spec, store, backend, batch_size, on_row=lambda _r: bar.update(),
+                          scenarios=unseen_scenarios(spec))
+        h_u = check([spec.hand()])[0]
+        check.bounds = constraint_bounds(spec, h_u.rows)
+        unseen = (check([spec.hand()])[0], check([best_design])[0])
+        evaluator.simulated += check.simulated
     bar.close()
     store.close()
     wall = time.perf_counter() - t0
     log("done", best_worst_cost=_j(best_eval.worst), hand_worst_cost=_j(hand.worst),
         wall_s=round(wall, 3), simulated_s=evaluator.simulated)
-    return TuneResult(spec, hand, best_eval, history, margins, len(store.done), wall, out)
+    return TuneResult(spec, hand, best_eval, history, margins, len(store.done), wall, out,
+                      unseen)
 
 
 def _eval_of(h: dict[str, Any]) -> tuple[float, Design]:

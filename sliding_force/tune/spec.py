@@ -13,9 +13,19 @@ A spec is YAML (config/tune/example1_gains.yaml)::
     params:                              # any numeric dotted names, with bounds
       controller.delta: {bounds: [30.0, 3000.0], scale: log}     # scale: log | linear
     cost: {steady_state_error_pct: 1.0, settling_time_s: 1.0, chattering_N: 1.0}
+    constraints: {effort_pp_Nm: hand, environment_velocity_pp: hand}   # the default
     optimizer: {popsize: 8, generations: 12, sigma0: 0.25, seed: 1}
     margin: {bracket: [0.1, 10.0], steps: 5}   # margin to divergence per parameter
+    validation: {seeds: [11, 12, 13]}          # sensor seeds the winner is checked on
 
+Cost terms and constraints (the worse axis or joint of a scenario's row, sweep/runner.py):
+steady_state_error_pct, settling_time_s, overshoot_pct, chattering_N, stiffness_error_pct,
+tracking_rms_pct, tracking_max_pct, effort_pp_Nm, effort_rate_max (N·m/s),
+environment_velocity_pp (m/s). A constraint bounds a term in every scenario of the set: a
+number, ``hand`` (no worse than the hand design in that scenario) or ``{hand: f}`` (f times
+it); a design that breaks one anywhere is infeasible, ranked after every feasible design
+whatever its cost. When the set's reference moves (not a set-point kind) the default cost
+also weighs tracking_rms_pct. ``constraints: {}`` turns them off.
 A vec2 or mat2 parameter is searched as one number v, set as (v, v) or v·I, starting from
 its first element. The scenario set is built by the sweep loader, so its names, values and
 points are checked the same way; errors name the file and the key.
@@ -32,6 +42,7 @@ from typing import Any
 
 import numpy as np
 
+from sliding_force.core.params import SETPOINT_KINDS
 from sliding_force.core.schema import BY_NAME
 from sliding_force.sweep.spec import (
     Point,
@@ -45,11 +56,15 @@ from sliding_force.sweep.spec import (
 )
 
 TOP_KEYS = ("name", "description", "base", "duration", "window", "fixed", "scenarios",
-            "params", "cost", "optimizer", "margin")
+            "params", "cost", "constraints", "optimizer", "margin", "validation")
 COST_TERMS = ("steady_state_error_pct", "settling_time_s", "overshoot_pct", "chattering_N",
-              "stiffness_error_pct")
+              "stiffness_error_pct", "tracking_rms_pct", "tracking_max_pct", "effort_pp_Nm",
+              "effort_rate_max", "environment_velocity_pp")
 OPTIMIZER_KEYS = {"popsize": 8, "generations": 12, "sigma0": 0.25, "seed": 1}
 DEFAULT_COST = {"steady_state_error_pct": 1.0, "settling_time_s": 1.0, "chattering_N": 1.0}
+DEFAULT_CONSTRAINTS = {"effort_pp_Nm": ("hand", 1.0), "environment_velocity_pp": ("hand", 1.0)}
+DEFAULT_VALIDATION_SEEDS = (11, 12, 13)
+Bound = tuple[str, float]  # ("hand", factor) or ("abs", value)
 
 
 @dataclass(frozen=True)
@@ -88,6 +103,8 @@ class TuneSpec:
     fixed: dict[str, Any]
     params: tuple[Param, ...]
     cost: dict[str, float]
+    constraints: dict[str, Bound]
+    validation_seeds: tuple[int, ...]
     popsize: int
     generations: int
     sigma0: float
@@ -154,6 +171,40 @@ def _cost(where: str, body: Any) -> dict[str, float]:
     return cost
 
 
+def _constraints(where: str, body: Any) -> dict[str, Bound]:
+    if body is None:
+        return dict(DEFAULT_CONSTRAINTS)
+    body = _mapping(where, "constraints", body)
+    out: dict[str, Bound] = {}
+    for k, v in body.items():
+        ctx = f"constraints.{k}"
+        if k not in COST_TERMS:
+            raise _err(where, ctx, f"unknown term (known: {', '.join(COST_TERMS)})")
+        if v == "hand":
+            out[k] = ("hand", 1.0)
+        elif isinstance(v, dict) and list(v) == ["hand"]:
+            out[k] = ("hand", _number(where, f"{ctx}.hand", v["hand"], positive=True))
+        else:
+            try:
+                out[k] = ("abs", _number(where, ctx, v))
+            except SweepSpecError:
+                raise _err(where, ctx, f"expected a number, hand or {{hand: factor}}, got "
+                                       f"{v!r}") from None
+    return out
+
+
+def _validation(where: str, body: Any) -> tuple[int, ...]:
+    body = _mapping(where, "validation", body or {})
+    for k in body:
+        if k != "seeds":
+            raise _err(where, f"validation.{k}", "unknown key (known: seeds)")
+    seeds = body.get("seeds", list(DEFAULT_VALIDATION_SEEDS))
+    if not (isinstance(seeds, list) and all(isinstance(s, int) and not isinstance(s, bool)
+                                            for s in seeds)):
+        raise _err(where, "validation.seeds", f"expected a list of integers, got {seeds!r}")
+    return tuple(seeds)
+
+
 def _int(where: str, key: str, v: Any, lo: int) -> int:
     if isinstance(v, bool) or not isinstance(v, int) or v < lo:
         raise _err(where, key, f"expected an integer >= {lo}, got {v!r}")
@@ -203,9 +254,18 @@ def load_tune_spec(path: str | Path) -> TuneSpec:
         raise _err(where, "margin.bracket", f"expected lo <= 1 <= hi, got {br}")
     steps = _int(where, "margin.steps", mdoc.get("steps", 5), 0)
     cost = _cost(where, doc.get("cost"))
+    if doc.get("cost") is None and sw.points and not _setpoint(sw.points[0].values):
+        cost["tracking_rms_pct"] = 1.0   # a moving reference: how well it is tracked counts
+    constraints = _constraints(where, doc.get("constraints"))
+    seeds = _validation(where, doc.get("validation"))
     fp_doc = {"points": [p.key for p in sw.points], "params": [vars(p) for p in params],
-              "cost": cost, "popsize": popsize, "sigma0": sigma0, "seed": seed}
+              "cost": cost, "constraints": constraints, "popsize": popsize,
+              "sigma0": sigma0, "seed": seed}
     fingerprint = hashlib.sha256(json.dumps(fp_doc, sort_keys=True).encode()).hexdigest()[:16]
     return TuneSpec(path, str(doc.get("name", path.stem)), sw.base, sw.duration, sw.window,
-                    sw.points, sw.axes, dict(fixed_doc), params, cost, popsize, generations,
-                    sigma0, seed, (mlo, mhi), steps, fingerprint)
+                    sw.points, sw.axes, dict(fixed_doc), params, cost, constraints, seeds,
+                    popsize, generations, sigma0, seed, (mlo, mhi), steps, fingerprint)
+
+
+def _setpoint(values: dict[str, Any]) -> bool:
+    return values["reference.kind"] in SETPOINT_KINDS
