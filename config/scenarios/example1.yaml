@@ -55,3 +55,6 @@ claims:
   settling_time_s: 2.5
   chattering_pct: 0.5
   stiffness_error_pct: 0.01
+  tracking_rms_pct: 0.01           # F − F_d over the last second, % of F_d
+  effort_pp_Nm: 3.0                # 2.6 N·m: the environment mode this design leaves undamped
+  environment_velocity_pp: 0.005   # m/s (4.2 mm/s: the same mode; the real-sensor design damps it)

@@ -56,3 +56,6 @@ claims:
   steady_state_error_pct: 0.2
   settling_time_s: 2.5
   chattering_pct: 0.5
+  tracking_rms_pct: 0.001          # F − F_d over the last second, % of F_d
+  effort_pp_Nm: 0.01               # N·m (0.0015)
+  environment_velocity_pp: 1.0e-5  # m/s (7e-6)
