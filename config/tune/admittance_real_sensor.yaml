@@ -12,10 +12,10 @@ scenarios:
   environment.damping: [0.0, 10.0, 30.0, 100.0]
   sensor.seed: [1, 2, 3]
 params:
-  admittance.mass: {bounds: [0.05, 20.0], scale: log}
+  admittance.mass: {bounds: [0.05, 500.0], scale: log}
   admittance.damping: {bounds: [5.0, 2000.0], scale: log}
-  admittance.K_pd: {bounds: [100.0, 20000.0], scale: log}
-  admittance.K_dd: {bounds: [10.0, 400.0], scale: log}
+  admittance.K_pd: {bounds: [5.0, 20000.0], scale: log}
+  admittance.K_dd: {bounds: [2.0, 400.0], scale: log}
 cost: {steady_state_error_pct: 1.0, settling_time_s: 1.0, chattering_N: 1.0}
 optimizer: {popsize: 10, generations: 16, sigma0: 0.25, seed: 1}
 margin: {bracket: [0.1, 10.0], steps: 3}
