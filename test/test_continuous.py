@@ -169,3 +169,15 @@ def test_compare_table_with_continuous(tmp_path: Path, capsys: pytest.CaptureFix
     out = capsys.readouterr().out.splitlines()
     body = [line for line in out if line.startswith(("1000 Hz", "2000 Hz", "continuous"))]
     assert [line.split("  ")[0] for line in body] == ["1000 Hz", "2000 Hz", "continuous"]
+
+
+@pytest.mark.parametrize("extra", [{"drive.coulomb": [1.0, 1.0]},
+                                   {"model.link_masses_scale": [1.1, 1.1]},
+                                   {"environment.contact": "unilateral"},
+                                   {"approach.enabled": True}])
+def test_continuous_mode_refuses_what_eq_1_as_printed_does_not_hold(extra: dict) -> None:
+    """Drives, model error, a unilateral surface and the approach are the sampled loop's
+    alone: the continuous mode says so instead of integrating something else."""
+    sc = build_scenario(validate_values({**SMOOTH, **extra}, "test"))
+    with pytest.raises(ValueError, match="eq. 1 as printed"):
+        simulate_continuous(sc, duration=0.01)

@@ -40,6 +40,7 @@ from scipy.integrate._ivp import radau as _radau_mod
 
 from .estimator import EstimatorParams, StiffnessEstimator
 from .kernel import law as klaw
+from .kernel.layout import PH_FORCE
 from .law import Reference, SlidingForceController, environment_state
 from .mat2 import Mat2, Vec2, inv, mv, solve
 from .params import DriveParams, ModelParams
@@ -159,7 +160,8 @@ class ClosedLoop:
         Kt = self.scenario.environment.stiffness.matrix_at((x[4], x[5]))
         r = (t, F[0], F[1], F[0], F[1], sig.ref.F_d[0], sig.ref.F_d[1], x[4], x[5], x[6], x[7],
              sig.s[0], sig.s[1], sig.tau[0], sig.tau[1], x[0], x[1], x[2], x[3],
-             *sig.K_hat, *sig.D_k, *sig.e, *Kt)
+             *sig.K_hat, *sig.D_k, *sig.e, *Kt,
+             0.0, 0.0, float(PH_FORCE), 0.0)  # bilateral: no contact modes; the law's phase
         return r, sig
 
 
@@ -272,6 +274,9 @@ def simulate_continuous(
     if scenario.drive != DriveParams() or scenario.model != ModelParams():
         raise ValueError("the continuous-time loop integrates eq. 1 as printed: ideal drives "
                          "and an exact model (no drive or model section)")
+    if scenario.environment.contact != "bilateral" or scenario.approach.enabled:
+        raise ValueError("the continuous-time loop integrates eq. 1 as printed: a bilateral "
+                         "environment attached to the tool (no unilateral contact, no approach)")
     duration = scenario.duration if duration is None else float(duration)
     plant, ctrl = build_loop(scenario)
     loop = ClosedLoop(plant, ctrl, scenario)

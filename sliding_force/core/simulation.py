@@ -7,6 +7,7 @@ arrays, names the columns of its rows and computes the metrics.
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import dataclass, replace
 from typing import Any
@@ -25,7 +26,7 @@ from .pack import controller_state, fifo, pack_controller, pack_plant, plant_sta
 from .params import FaultParams
 from .plant import Plant, State
 from .safety import SafeController
-from .scenario import Scenario
+from .scenario import Scenario, ScenarioError
 from .sensor import Sensor
 from .summary import SimResult, SummaryStream, summary
 
@@ -106,6 +107,20 @@ class LoopArrays:
                    np.zeros(layout.FS_SIZE), fifo(P))
 
 
+def check_row_memory(n_rows: int, duration: float, rate: float) -> None:
+    """Refuse a run whose rows (n_rows x COLUMNS floats) would not fit in this machine's
+    memory, with one line naming the duration and the rate (a ScenarioError)."""
+    need = n_rows * len(COLUMNS) * 8
+    try:
+        have = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):  # not on this platform: let numpy say
+        return
+    if need > have:
+        raise ScenarioError(f"duration {duration:g} s at {rate:g} Hz is {n_rows:,} samples: "
+                            f"their rows need {need / 2**30:,.0f} GiB, more than this "
+                            f"machine's {have / 2**30:.1f} GiB of memory")
+
+
 def simulate(scenario: Scenario, duration: float | None = None,
              control_rate: float | None = None) -> SimResult:
     """Run the sampled closed loop for ``duration`` s (default: the scenario's), faults and
@@ -115,6 +130,7 @@ def simulate(scenario: Scenario, duration: float | None = None,
     duration = scenario.duration if duration is None else float(duration)
     T = scenario.period
     n = int(round(duration / T))
+    check_row_memory(n + 1, duration, scenario.control_rate)
     a = LoopArrays.of(scenario)
     rows = np.empty((n + 1, len(COLUMNS)))
     t0 = time.perf_counter()
