@@ -187,12 +187,9 @@ def plot(runs: list[tuple[str, SimResult]], path: Path, title: str) -> Path:
 def main(args: argparse.Namespace) -> int:
     """Run, print the table (or JSON with --json), write the figure; exit 0 if every run
     completed and met the scenario's claims, 3 if one diverged or missed one."""
-    try:
-        scenario = load_scenario(resolve_scenario(args.scenario),
-                                 _parse_overrides(getattr(args, "overrides", []) or []))
-    except ScenarioError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    # a ScenarioError is one line, exit 2 (cli/main.py)
+    scenario = load_scenario(resolve_scenario(args.scenario),
+                             _parse_overrides(getattr(args, "overrides", []) or []))
     plot_to = None
     if not getattr(args, "no_plot", False):
         out = args.out if args.out is not None else Path("out") / f"compare_{scenario.name}"

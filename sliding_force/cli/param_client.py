@@ -17,8 +17,6 @@ from rclpy.parameter import get_parameter_value, parameter_value_to_python
 from rclpy.parameter_client import AsyncParameterClient
 from rclpy.signals import SignalHandlerOptions
 
-from sliding_force.cli.param_cmd import dump_yaml
-
 GET_LABEL = {
     ParameterType.PARAMETER_BOOL: ("Boolean value is:", "bool_value"),
     ParameterType.PARAMETER_INTEGER: ("Integer value is:", "integer_value"),
@@ -152,3 +150,19 @@ def _describe(node: Node, client: AsyncParameterClient, target: str, args: Any) 
 
 
 VERB = {"list": _list, "get": _get, "set": _set, "dump": _dump, "describe": _describe}
+
+
+def insert_nested(d: dict[str, Any], name: str, value: Any) -> None:
+    """`ros2 param dump`'s nesting of dotted names."""
+    head, _, rest = name.partition(".")
+    if rest:
+        insert_nested(d.setdefault(head, {}), rest, value)
+    else:
+        d[name] = value
+
+
+def dump_yaml(node_name: str, values: dict[str, Any]) -> str:
+    out: dict[str, Any] = {node_name: {"ros__parameters": {}}}
+    for name in sorted(values):
+        insert_nested(out[node_name]["ros__parameters"], name, values[name])
+    return yaml.dump(out, default_flow_style=False)

@@ -12,9 +12,6 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
-from typing import Any
-
-import yaml
 
 VERBS = ("list", "get", "set", "dump", "describe")
 
@@ -50,15 +47,12 @@ def _write(text: str, output: str | None) -> int:
 
 
 def main(args: argparse.Namespace) -> int:
+    # rclpy and the schema are imported only by the verb that needs them (`param --help`
+    # stays light); a ScenarioError is one line, exit 2 (cli/main.py)
     if args.verb == "export":
-        from sliding_force.core.scenario import ScenarioError
         from sliding_force.nodes.export import export_scenario
 
-        try:
-            return _write(export_scenario(args.scenario), args.output)
-        except ScenarioError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 2
+        return _write(export_scenario(args.scenario), args.output)
     if args.verb == "docs":
         from sliding_force.nodes.export import parameters_markdown
 
@@ -66,19 +60,3 @@ def main(args: argparse.Namespace) -> int:
     from sliding_force.cli.param_client import call
 
     return call(args)
-
-
-def insert_nested(d: dict[str, Any], name: str, value: Any) -> None:
-    """`ros2 param dump`'s nesting of dotted names."""
-    head, _, rest = name.partition(".")
-    if rest:
-        insert_nested(d.setdefault(head, {}), rest, value)
-    else:
-        d[name] = value
-
-
-def dump_yaml(node_name: str, values: dict[str, Any]) -> str:
-    out: dict[str, Any] = {node_name: {"ros__parameters": {}}}
-    for name in sorted(values):
-        insert_nested(out[node_name]["ros__parameters"], name, values[name])
-    return yaml.dump(out, default_flow_style=False)

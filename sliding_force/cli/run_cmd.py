@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -23,7 +22,6 @@ from yaml import YAMLError
 
 from sliding_force.cli.exits import NOT_MET, UsageError, verdict
 from sliding_force.cli.flags import node_flag, number_flag, scenario_flag
-from sliding_force.cli.launcher import NodeProcess
 from sliding_force.core import schema
 from sliding_force.core.scenario import (
     Scenario,
@@ -34,7 +32,7 @@ from sliding_force.core.scenario import (
     validate_values,
 )
 from sliding_force.core.schema import CONTROLLER, PLANT
-from sliding_force.core.simulation import SimResult, summary
+from sliding_force.core.simulation import summary
 from sliding_force.nodes.export import params_yaml
 from sliding_force.nodes.params import NODE_BY_NAME
 
@@ -156,18 +154,14 @@ def _print_metrics(summ: dict[str, Any], claims: dict[str, Any], as_json: bool) 
 
 
 def main(args: argparse.Namespace) -> int:
-    try:
-        scenario, node_values = load(args)
-    except ScenarioError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    scenario, node_values = load(args)  # a ScenarioError: one line, exit 2 (cli/main.py)
     if args.record and Path(args.record).exists() and (
             not Path(args.record).is_dir() or any(Path(args.record).iterdir())):
         raise UsageError(f"--record {args.record}: exists; refusing to overwrite a bag "
                          "(choose a new path)")
     if args.foxglove is not None:
         _check_port(args.foxglove)
-    from sliding_force.cli.session import Session
+    from sliding_force.cli.session import Session  # rclpy: only when a run starts
 
     with tempfile.TemporaryDirectory(prefix="sliding_force_run_") as tmp:
         pfile = Path(tmp) / "params.yaml"
@@ -186,31 +180,6 @@ def main(args: argparse.Namespace) -> int:
         if code == 0 and getattr(session, "undelivered", None):
             code = NOT_MET  # the claims were checked on incomplete data
     return code
-
-
-def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
-                 missing: int, received: dict[str, int] | None = None,
-                 buffered_max: int = 0, published: dict[str, int] | None = None,
-                 undelivered: dict[str, list[int]] | None = None) -> SimResult:
-    plant = nodes[PLANT]
-    div = plant.diverged
-    ps = plant.summaries.get(PLANT) or {}
-    res = SimResult(scenario, data, div is not None, div[0] if div else None,
-                    div[1] if div else "", float(ps.get("wall_time_s") or 0.0))
-    keys = ("mode", "executor", "deadline_misses", "deadline_periods", "deadline_met_pct",
-            "latency_us", "effort_period_jitter_us", "realtime_factor", "late_ticks",
-            "caught_up_periods", "rejected_commands", "unnamed_efforts", "gc_pause_us")
-    cs = nodes[CONTROLLER].summaries.get(CONTROLLER) or {}
-    layout = "composed" if nodes[CONTROLLER] is plant else "processes"
-    res.extra["ros"] = {k: ps.get(k) for k in keys} | {
-        "controller": {k: cs.get(k) for k in ("samples", "skipped", "dropped", "safe_events",
-                                              "watchdog_stalls", "gc_pause_us",
-                                              "joint_states_decoded_in_full")},
-        "incomplete_samples": missing, "received": received or {}, "layout": layout,
-        "buffered_max": buffered_max,  # most samples + messages run held at once
-        "published": published or {},  # lockstep: messages per topic, the nodes' counts
-        "undelivered": undelivered or {}}  # lockstep topics short: [arrived, published]
-    return res
 
 
 def _check_port(port: int) -> None:

@@ -8,6 +8,7 @@ import signal
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import rclpy
 from rclpy.parameter import Parameter
@@ -117,8 +118,6 @@ class Session:
             if self.mode == "lockstep":
                 self.undelivered = self._undelivered(monitor)
             missing = max(0, getattr(self, "expected", 0) - monitor.stream.rows)
-            from sliding_force.cli.run_cmd import build_result
-
             if code == 0 or self.nodes[PLANT].diverged:
                 result = build_result(self.scenario, data, self.nodes, missing,
                                       dict(monitor.received), monitor.max_held,
@@ -257,3 +256,28 @@ class Session:
                     node.stop()
         finally:
             signal.signal(signal.SIGINT, previous)
+
+
+def build_result(scenario: Scenario, data: Any, nodes: dict[str, NodeProcess],
+                 missing: int, received: dict[str, int] | None = None,
+                 buffered_max: int = 0, published: dict[str, int] | None = None,
+                 undelivered: dict[str, list[int]] | None = None) -> SimResult:
+    plant = nodes[PLANT]
+    div = plant.diverged
+    ps = plant.summaries.get(PLANT) or {}
+    res = SimResult(scenario, data, div is not None, div[0] if div else None,
+                    div[1] if div else "", float(ps.get("wall_time_s") or 0.0))
+    keys = ("mode", "executor", "deadline_misses", "deadline_periods", "deadline_met_pct",
+            "latency_us", "effort_period_jitter_us", "realtime_factor", "late_ticks",
+            "caught_up_periods", "rejected_commands", "unnamed_efforts", "gc_pause_us")
+    cs = nodes[CONTROLLER].summaries.get(CONTROLLER) or {}
+    layout = "composed" if nodes[CONTROLLER] is plant else "processes"
+    res.extra["ros"] = {k: ps.get(k) for k in keys} | {
+        "controller": {k: cs.get(k) for k in ("samples", "skipped", "dropped", "safe_events",
+                                              "watchdog_stalls", "gc_pause_us",
+                                              "joint_states_decoded_in_full")},
+        "incomplete_samples": missing, "received": received or {}, "layout": layout,
+        "buffered_max": buffered_max,  # most samples + messages run held at once
+        "published": published or {},  # lockstep: messages per topic, the nodes' counts
+        "undelivered": undelivered or {}}  # lockstep topics short: [arrived, published]
+    return res
