@@ -33,10 +33,10 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
 
-from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
 from sliding_force.core.failsafe import FailSafe
 from sliding_force.core.law import Reference, Sample
+from sliding_force.core.pairing import Paired, Pairing
 from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
 from sliding_force.nodes import heap, params, runtime, wire
@@ -60,7 +60,7 @@ class ControllerNode(Node):
     def _setup(self) -> None:
         self.specs = params.node_specs(CONTROLLER)
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
-        self.scenario = self._scenario(self.values)
+        self.scenario = params.scenario_of(self.values, CONTROLLER)
         _, self.ctrl = simulation.build_loop(self.scenario)
         runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.reference = self.scenario.reference
@@ -69,15 +69,13 @@ class ControllerNode(Node):
         names = self.values["arm.joint_names"]
         self.joint_names = tuple(names)
         self._js_reader = wire.JointStateReader(names)  # raw joint_states: q, dq by name
-        # pending halves of samples by index: a joint state k+1 arriving before wrench k
-        # must not replace joint state k (a skipped sample breaks the Ḟ_s difference)
-        self._js: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
-        self._wrench: dict[int, tuple[float, float]] = {}
+        # joint state and wrench halves matched by stamp (a joint state k+1 arriving before
+        # wrench k must not replace joint state k: a skipped sample breaks the Ḟ_s difference)
+        self.pairing = Pairing(1.0e9 / self.scenario.control_rate)
         self._last_k = -1
         self._override: Reference | None = None
         self._override_left = 0
         self.samples = 0
-        self.skipped = 0  # samples that never arrived complete
         self.dropped = 0  # samples refused by the input guard
         self.finished: int | None = None
         self.idle = False  # the plant said the run is over; nothing more is sent
@@ -117,19 +115,13 @@ class ControllerNode(Node):
                                f"{self.resolve_topic_name(runtime.JOINT_STATES)} and "
                                f"{self.resolve_topic_name(runtime.WRENCH)}")
 
-    @staticmethod
-    def _scenario(values: dict[str, Any]) -> sc_mod.Scenario:
-        flat = {k: v for k, v in values.items() if k in sc_mod.BY_NAME}
-        return sc_mod.build_scenario(sc_mod.validate_values(flat, CONTROLLER), CONTROLLER,
-                                     CONTROLLER)
-
     def _rebuild(self, new: dict[str, Any], changed: set[str]):
         # initial estimator/filter state (schema restart_only): set_params keeps the running one
         fixed = [s.name for s in self.specs if s.restart_only and s.name in changed]
         if fixed:
             raise ValueError(f"{', '.join(fixed)}: initial state of the estimator/filter, "
                              "fixed at start; restart the node to change it")
-        scen = self._scenario(new)
+        scen = params.scenario_of(new, CONTROLLER)
 
         def install() -> None:
             self.ctrl.set_params(scen.law_params)  # the selected law's parameters, blended
@@ -155,13 +147,7 @@ class ControllerNode(Node):
             self._drop(why)
             return
         self._fresh("joint_states")
-        k = runtime.index_of(sec, nsec, self.scenario.control_rate)
-        F = self._wrench.pop(k, None)
-        if F is None:
-            self._js[k] = (q, dq)
-            self._prune()
-        else:
-            self._complete(k, q, dq, F)
+        self._run(self.pairing.joint(sec * 1_000_000_000 + nsec, (q, dq)))
 
     def _on_wrench(self, raw: bytes) -> None:
         sec, nsec, fx, fy = wire.wrench_force(raw)
@@ -170,13 +156,7 @@ class ControllerNode(Node):
             self._drop(why)
             return
         self._fresh("wrench")
-        k = runtime.index_of(sec, nsec, self.scenario.control_rate)
-        half = self._js.pop(k, None)
-        if half is None:
-            self._wrench[k] = (fx, fy)
-            self._prune()
-        else:
-            self._complete(k, half[0], half[1], (fx, fy))
+        self._run(self.pairing.wrench(sec * 1_000_000_000 + nsec, (fx, fy)))
 
     def _on_reference(self, msg: WrenchStamped) -> None:
         if self._override is None:
@@ -197,36 +177,24 @@ class ControllerNode(Node):
                                                clock=self._steady)
 
     # -- samples ---------------------------------------------------------------------------
-    def _complete(self, k: int, q: tuple[float, float], dq: tuple[float, float],
-                  F: tuple[float, float]) -> None:
-        """Sample k is complete (a half arrived whose other half was waiting): halves of
-        older samples can no longer be used; run it if it is newer than the last one. Only
-        the newest half completes a sample, so at most one runs per message."""
-        if self._js or self._wrench:
-            self._drop_upto(k)
-        if k > self._last_k and not self.idle:
-            self._step(k, q, dq, F)
-            if self._done_at is not None and k >= self._done_at:
-                self._go_idle()
-
-    def _prune(self) -> None:
-        if len(self._js) + len(self._wrench) > 100:  # a half that never completes
-            self._drop_upto(max([*self._js, *self._wrench]) - 50)
-
-    def _drop_upto(self, k: int) -> None:
-        for d in (self._js, self._wrench):
-            for old in [i for i in d if i <= k]:
-                del d[old]
+    def _run(self, got: Paired | None) -> None:
+        """A sample the pairing completed (None: none): run it unless the run is over."""
+        if got is None or self.idle:
+            return
+        k = runtime.index_of(*divmod(got.stamp, 1_000_000_000), self.scenario.control_rate)
+        if got.skipped:
+            # samples lost: the law's derivatives use the stamps, so the next Ḟ_s is the
+            # slope over the gap (kernel/law.py, differentiate)
+            self.get_logger().warning(f"samples {k - got.skipped}..{k - 1} never arrived",
+                                      throttle_duration_sec=1.0)
+        (q, dq), F = got.joint, got.wrench
+        self._step(k, q, dq, F)
+        if self._done_at is not None and k >= self._done_at:
+            self._go_idle()
 
     def _step(self, k: int, q: tuple[float, float], dq: tuple[float, float],
               F: tuple[float, float]) -> None:
         """One sample: read -> core -> write."""
-        if k != self._last_k + 1 and self._last_k >= 0:
-            # samples lost: the law's derivatives use the stamps, so the next Ḟ_s is the
-            # slope over the gap (kernel/law.py, differentiate)
-            self.skipped += k - self._last_k - 1
-            self.get_logger().warning(f"samples {self._last_k + 1}..{k - 1} never arrived",
-                                      throttle_duration_sec=1.0)
         self._last_k = k
         t = k * self.scenario.period
         c0 = time.perf_counter()
@@ -312,7 +280,7 @@ class ControllerNode(Node):
         st.values = [KeyValue(key=k, value=str(v)) for k, v in (
             ("state", "safe" if fs.safe else "idle" if self.idle else "running"),
             ("dropped_samples", self.dropped), ("safe_events", fs.safe_events),
-            ("skipped_samples", self.skipped), ("samples", self.samples),
+            ("skipped_samples", self.pairing.skipped), ("samples", self.samples),
             ("watchdog_stalls", fs.stalls),
             ("safe_mode", self.scenario.safety.safe_mode))]
         arr = DiagnosticArray(status=[st])
@@ -335,7 +303,7 @@ class ControllerNode(Node):
             self._send((0.0, 0.0))
         if self.samples:
             runtime.flush_publishers(self, 0.2)
-        s = {"samples": self.samples, "skipped": self.skipped, "dropped": self.dropped,
+        s = {"samples": self.samples, "skipped": self.pairing.skipped, "dropped": self.dropped,
              "safe_events": self.failsafe.safe_events, "watchdog_stalls": self.failsafe.stalls,
              "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time(),
              "joint_states_decoded_in_full": self._js_reader.full_decodes,

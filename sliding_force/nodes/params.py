@@ -25,6 +25,7 @@ from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from sliding_force.core import scenario as sc_mod
 from sliding_force.core import schema
 from sliding_force.core.schema import NODE_SPECS, ParamSpec
 
@@ -45,6 +46,14 @@ TYPE_NAME = {"float": "double", "int": "integer", "bool": "bool", "str": "string
 def node_specs(node: str) -> list[ParamSpec]:
     """Every parameter ``node`` declares: the scenario's, then the node-level ones."""
     return schema.specs_for(node) + [s for s in NODE_SPECS if node in s.nodes]
+
+
+def scenario_of(values: dict[str, Any], node: str) -> sc_mod.Scenario:
+    """The scenario that ``node``'s parameter values (by dotted name) describe: the scenario
+    keys among them validated and built, named after the node (raises ScenarioError, a
+    ValueError, naming the parameter)."""
+    flat = {k: v for k, v in values.items() if k in sc_mod.BY_NAME}
+    return sc_mod.build_scenario(sc_mod.validate_values(flat, node), node, node)
 
 
 def to_ros(spec: ParamSpec, value: Any) -> Any:

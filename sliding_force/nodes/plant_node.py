@@ -29,7 +29,6 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
 
-from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
 from sliding_force.core.faults import FaultInjector, SensorOutput
 from sliding_force.core.lockstep import Handshake
@@ -56,8 +55,7 @@ class PlantNode(Node):
     def _setup(self) -> None:
         self.specs = params.node_specs(PLANT)
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
-        self.scenario = sc_mod.build_scenario(sc_mod.validate_values(
-            {k: v for k, v in self.values.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
+        self.scenario = params.scenario_of(self.values, PLANT)
         self.plant, _ = simulation.build_loop(self.scenario)
         runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.faults = FaultInjector(self.scenario.faults, self.scenario.control_rate,
@@ -130,8 +128,7 @@ class PlantNode(Node):
 
     # -- parameters ---------------------------------------------------------------------
     def _rebuild(self, new: dict[str, Any], changed: set[str]):
-        scen = sc_mod.build_scenario(sc_mod.validate_values(
-            {k: v for k, v in new.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
+        scen = params.scenario_of(new, PLANT)
         # build_scenario refuses a stiffness step whose environment would not be passive
         plant = Plant(self.plant.arm, Sensor(scen.sensor), scen.environment, scen.limits)
 
