@@ -37,7 +37,7 @@ def test_joint_state_template_equals_rclpy_and_reads_back():
                                     effort=[0.0] * 2),
                          [f"{f}[{i}]" for f in ("position", "velocity", "effort")
                           for i in (0, 1)])
-    reader = wire.JointStateReader(NAMES)
+    reader = cdr.JointStateReader(NAMES)
     for k in (0, 1, 999, 12_345_678):
         v = _values(6)
         sec, nsec = runtime.stamp_parts(k, 1000.0)
@@ -154,12 +154,12 @@ def test_a_joint_state_with_any_padding_bytes_is_read_at_its_offsets(monkeypatch
         raise AssertionError("decoded in full")
 
     monkeypatch.setattr(wire, "deserialize_message", full_decode)
-    assert wire.JointStateReader(NAMES).read(bytes(raw)) == (12, 345, (1.5, -2.5),
+    assert cdr.JointStateReader(NAMES).read(bytes(raw)) == (12, 345, (1.5, -2.5),
                                                                 (3.5, -4.5))
 
 
 def test_a_joint_state_of_another_shape_is_read_by_name():
-    reader = wire.JointStateReader(NAMES)
+    reader = cdr.JointStateReader(NAMES)
     msg = JointState(name=["gripper", "joint2", "joint1"], position=[9.0, 2.0, 1.0],
                      velocity=[9.0, 20.0, 10.0])
     msg.header.frame_id = "base_link"
@@ -219,4 +219,4 @@ def test_big_endian_messages_are_decoded_in_full():
     for name in ("gripper", "joint2", "joint1"):
         b.text(name)
     js = b.doubles([9.0, 2.0, 1.0]).doubles([9.0, 20.0, 10.0]).doubles([]).bytes()
-    assert wire.JointStateReader(NAMES).read(js) == (5, 6, (1.0, 2.0), (10.0, 20.0))
+    assert cdr.JointStateReader(NAMES).read(js) == (5, 6, (1.0, 2.0), (10.0, 20.0))

@@ -7,24 +7,29 @@ readers such as ``rosbags`` reject data with more than 3 trailing bytes. :func:`
 computes the real CDR length from the message fields (XCDR1 alignment, 4-byte encapsulation
 header) and cuts the buffer there; the alignment padding, which the rmw leaves
 uninitialised (heap bytes on the wire and in bags, and equal messages giving unequal bytes),
-is set to zero. For each message class the first trimmed buffer is
-deserialized and compared with the message; if that ever fails (or the class has fields this
-module cannot size, e.g. wstring) buffers of that class are left untrimmed.
+is set to zero. It is also the one reader of CDR in place (the nodes' hot subscriptions,
+`run`'s monitor, the bags): header stamps, the force or vector after a Header, a
+Float64MultiArray's data and label, a JointState's values. For each message class the first
+trimmed buffer is deserialized and compared with the message; if that ever fails (or the
+class has fields this module cannot size, e.g. wstring) buffers of that class are left
+untrimmed.
 """
 
 from __future__ import annotations
 
 import struct
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from rclpy.serialization import deserialize_message, serialize_message
 from rosidl_parser import definition as idl
+from sensor_msgs.msg import JointState
 
 from .msgdefs import UnknownMessageTypeError, message_class
 
-__all__ = ["align", "cdr_size", "doubles", "float64_array", "header_stamp", "padding",
-           "serialize", "stamped_xy", "string_end", "strings_end"]
+__all__ = ["JointStateReader", "align", "array_label", "cdr_size", "doubles", "float64_array",
+           "header_stamp", "joint_state", "padding", "serialize", "stamped_xy", "string_end",
+           "strings_end"]
 
 _PRIMITIVE_SIZES = {
     "boolean": 1,
@@ -263,3 +268,81 @@ def float64_array(data: bytes) -> tuple[float, ...] | None:
     pos += 4  # data_offset
     (n,) = U32.unpack_from(data, pos)
     return doubles(data, pos, n)[0]
+
+
+def array_label(data: bytes) -> bytes | None:
+    """The label of a Float64MultiArray's first layout dimension (without its NUL); None
+    unless little-endian CDR or without a dimension."""
+    if data[:2] != LE:
+        return None
+    (dims,) = U32.unpack_from(data, 4)
+    if not dims:
+        return None
+    (n,) = U32.unpack_from(data, 8)
+    return data[12:12 + n - 1]
+
+
+def joint_state(data: bytes, most: int) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
+    """(sec, nanosec, the first ``most`` positions, velocities) of a little-endian JointState,
+    its names walked whatever they are."""
+    sec, nsec, pos = header_stamp(data)
+    q, pos = doubles(data, strings_end(data, align(pos, 4)), most)
+    dq, _ = doubles(data, pos, most)
+    return sec, nsec, q, dq
+
+
+class JointStateReader:
+    """Position and velocity of the joints ``names`` (in that order) from a raw JointState:
+    read at their offsets when the message names exactly these joints in this order (or
+    none), else decoded in full and looked up by name. The name sequence is compared
+    without its alignment padding: CDR leaves those bytes unspecified (rclpy's serializer
+    leaves them uninitialised, so a template's padding is whatever the heap held)."""
+
+    def __init__(self, names: Sequence[str]) -> None:
+        self.names = list(names)
+        n = len(self.names)
+        # (offset from the sequence's 4-aligned start, bytes) of each run between paddings
+        self._runs: list[tuple[int, bytes]] = []
+        run = bytearray(U32.pack(n))
+        at = 0
+        for name in self.names:
+            b = name.encode() + b"\x00"
+            run += U32.pack(len(b)) + b
+            self._runs.append((at, bytes(run)))
+            at += len(run) + (-len(run) % 4)
+            run = bytearray()
+        self._names_len = at  # up to the 4-aligned offset after the names (n > 0)
+        self._none = U32.pack(0)
+        self._n = n
+        self.full_decodes = 0  # messages read by name (another shape, or big-endian)
+
+    def _named(self, data: bytes, pos: int) -> bool:
+        return all(data.startswith(run, pos + at) for at, run in self._runs)
+
+    def read(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
+        """(sec, nanosec, positions, velocities); raises ValueError (or IndexError) when the
+        message lacks one of the joints."""
+        if data[:2] != LE:
+            return self._by_name(data)
+        sec, nsec, pos = header_stamp(data)
+        pos = align(pos, 4)
+        if self._n and self._named(data, pos):
+            pos += self._names_len
+        elif data.startswith(self._none, pos):
+            pos += 4
+        else:
+            return self._by_name(data)
+        q, pos = doubles(data, pos, self._n)
+        dq, _ = doubles(data, pos, self._n)
+        if len(q) < self._n or len(dq) < self._n:
+            raise IndexError("joint_states: fewer values than joints")
+        return sec, nsec, q, dq
+
+    def _by_name(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
+        self.full_decodes += 1
+        msg = deserialize_message(data, JointState)
+        idx = (range(self._n) if not msg.name or list(msg.name) == self.names
+               else [list(msg.name).index(n) for n in self.names])
+        s = msg.header.stamp
+        return (s.sec, s.nanosec, tuple(msg.position[i] for i in idx),
+                tuple(msg.velocity[i] for i in idx))

@@ -204,9 +204,7 @@ def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] |
     if key != "js":  # force / vector x, y
         sec, nsec, x, y = cdr.stamped_xy(data)
         return sec * 1_000_000_000 + nsec, (x, y)
-    sec, nsec, pos = cdr.header_stamp(data)
-    q, pos = cdr.doubles(data, cdr.strings_end(data, cdr.align(pos, 4)), 2)  # position[:2]
-    dq, _ = cdr.doubles(data, pos, 2)  # velocity[:2]
+    sec, nsec, q, dq = cdr.joint_state(data, 2)  # position[:2], velocity[:2]
     return sec * 1_000_000_000 + nsec, q + dq
 
 

@@ -33,6 +33,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
 
+from sliding_force.bag import cdr
 from sliding_force.core import simulation
 from sliding_force.core.failsafe import FailSafe
 from sliding_force.core.law import Reference, Sample
@@ -68,7 +69,7 @@ class ControllerNode(Node):
             self, self.specs, self.values, self._rebuild)
         names = self.values["arm.joint_names"]
         self.joint_names = tuple(names)
-        self._js_reader = wire.JointStateReader(names)  # raw joint_states: q, dq by name
+        self._js_reader = cdr.JointStateReader(names)  # raw joint_states: q, dq by name
         # joint state and wrench halves matched by stamp (a joint state k+1 arriving before
         # wrench k must not replace joint state k: a skipped sample breaks the Ḟ_s difference)
         self.pairing = Pairing(1.0e9 / self.scenario.control_rate)

@@ -7,9 +7,9 @@ fixed for a run (frame, joint names, array layout), only the stamp and a few dou
 change, so :class:`CdrTemplate` keeps the serialized bytes of one message and rewrites
 those fields; rclpy publishes ``bytes`` as they are
 (``publish_raw``), and the subscriptions of the nodes take ``raw=True`` and read the doubles
-at their offsets when the message has the expected shape (:class:`JointStateReader`,
-:func:`wrench_force`, :func:`effort`; the CDR reading itself is bag/cdr.py's, which
-`run`'s monitor uses too), otherwise they decode it in full (another encoding, other names).
+at their offsets when the message has the expected shape (bag/cdr's :class:`JointStateReader`,
+:func:`wrench_force`, :func:`effort`; every CDR reader is bag/cdr.py's, which `run`'s
+monitor and the bags use too), otherwise they decode it in full (another encoding, other names).
 test_wire.py checks every template and reader against ``serialize_message`` /
 ``deserialize_message``.
 """
@@ -22,7 +22,6 @@ from typing import Any
 
 from geometry_msgs.msg import WrenchStamped
 from rclpy.serialization import deserialize_message
-from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
 from sliding_force.bag import cdr
@@ -161,66 +160,5 @@ def effort(data: bytes) -> tuple[tuple[float, ...], tuple[int, int] | None]:
         msg = deserialize_message(data, Float64MultiArray)
         dims = msg.layout.dim
         return tuple(msg.data), _answered(dims[0].label) if dims else None
-    (dims,) = cdr.U32.unpack_from(data, 4)
-    stamp = None
-    if dims:
-        (n,) = cdr.U32.unpack_from(data, 8)
-        stamp = _answered(data[12:12 + n - 1])  # the label without its NUL
-    return cdr.float64_array(data), stamp
-
-
-class JointStateReader:
-    """Position and velocity of the joints ``names`` (in that order) from a raw JointState:
-    read at their offsets when the message names exactly these joints in this order (or
-    none), else decoded in full and looked up by name. The name sequence is compared
-    without its alignment padding: CDR leaves those bytes unspecified (rclpy's serializer
-    leaves them uninitialised, so a template's padding is whatever the heap held)."""
-
-    def __init__(self, names: Sequence[str]) -> None:
-        self.names = list(names)
-        n = len(self.names)
-        # (offset from the sequence's 4-aligned start, bytes) of each run between paddings
-        self._runs: list[tuple[int, bytes]] = []
-        run = bytearray(cdr.U32.pack(n))
-        at = 0
-        for name in self.names:
-            b = name.encode() + b"\x00"
-            run += cdr.U32.pack(len(b)) + b
-            self._runs.append((at, bytes(run)))
-            at += len(run) + (-len(run) % 4)
-            run = bytearray()
-        self._names_len = at  # up to the 4-aligned offset after the names (n > 0)
-        self._none = cdr.U32.pack(0)
-        self._n = n
-        self.full_decodes = 0  # messages read by name (another shape, or big-endian)
-
-    def _named(self, data: bytes, pos: int) -> bool:
-        return all(data.startswith(run, pos + at) for at, run in self._runs)
-
-    def read(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
-        """(sec, nanosec, positions, velocities); raises ValueError (or IndexError) when the
-        message lacks one of the joints."""
-        if data[:2] != cdr.LE:
-            return self._by_name(data)
-        sec, nsec, pos = cdr.header_stamp(data)
-        pos = cdr.align(pos, 4)
-        if self._n and self._named(data, pos):
-            pos += self._names_len
-        elif data.startswith(self._none, pos):
-            pos += 4
-        else:
-            return self._by_name(data)
-        q, pos = cdr.doubles(data, pos, self._n)
-        dq, _ = cdr.doubles(data, pos, self._n)
-        if len(q) < self._n or len(dq) < self._n:
-            raise IndexError("joint_states: fewer values than joints")
-        return sec, nsec, q, dq
-
-    def _by_name(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
-        self.full_decodes += 1
-        msg = deserialize_message(data, JointState)
-        idx = (range(self._n) if not msg.name or list(msg.name) == self.names
-               else [list(msg.name).index(n) for n in self.names])
-        s = msg.header.stamp
-        return (s.sec, s.nanosec, tuple(msg.position[i] for i in idx),
-                tuple(msg.velocity[i] for i in idx))
+    label = cdr.array_label(data)
+    return cdr.float64_array(data), None if label is None else _answered(label)
