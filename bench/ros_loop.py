@@ -3,7 +3,7 @@ one process on one executor (``sliding_force_composed``); nothing else subscribe
 
     python bench/ros_loop.py [--duration 60] [--lockstep-duration 10]
         [--layout both|processes|composed] [--executor events|single|both]
-        [--scenario config/scenarios/example1.yaml] [--deadline-periods 0]
+        [--scenario config/scenarios/example1_real_sensor.yaml] [--deadline-periods 0]
         [--thread-priority 0] [--cpu-affinity 0,1 | 0/1]
 
 Realtime (wall-clock 1 kHz): efforts on time under the loop's declared timing (the plant's
@@ -39,7 +39,9 @@ from sliding_force.core.schema import CONTROLLER, PLANT  # noqa: E402
 from sliding_force.nodes.export import params_document  # noqa: E402
 from sliding_force.nodes.params import NODE_BY_NAME  # noqa: E402
 
-SCENARIO = ROOT / "config" / "scenarios" / "example1.yaml"
+# the launch file's scenario (config/example1_real_sensor.yaml): the design shipped for
+# a wall clock
+SCENARIO = ROOT / "config" / "scenarios" / "example1_real_sensor.yaml"
 NAN = float("nan")
 
 

@@ -1,4 +1,6 @@
 # Node parameters for scenario 'example1_real_sensor_dds' (generated from config/scenarios/example1_real_sensor_dds.yaml by `sliding-force param export`; do not edit)
+# mode realtime: the design declares 2 periods of actuation delay, so an effort has 3 periods to
+# arrive
 /**/plant_sim:
   ros__parameters:
     arm:

@@ -1,4 +1,7 @@
 # Node parameters for scenario 'example2' (generated from config/scenarios/example2.yaml by `sliding-force param export`; do not edit)
+# mode lockstep: the design declares no actuation delay (simulation.actuation_delay_periods: 0),
+# so one late effort is a delay it was not designed for; in realtime it can diverge
+# (docs/benchmarks.md). Override with mode:=realtime to try
 /**/plant_sim:
   ros__parameters:
     arm:
@@ -49,7 +52,7 @@
       nan_spacing: 1
       stiffness_step_time: -1.0
       stiffness_step_factor: 10.0
-    mode: realtime
+    mode: lockstep
     executor: events
     thread_priority: 0
     cpu_affinity: []
@@ -142,7 +145,7 @@
       blend_time: 0.05
       max_force: 10000.0
       max_joint_speed: 100.0
-    mode: realtime
+    mode: lockstep
     executor: events
     thread_priority: 0
     cpu_affinity: []

@@ -1,4 +1,6 @@
 # Node parameters for scenario 'example2_real_sensor' (generated from config/scenarios/example2_real_sensor.yaml by `sliding-force param export`; do not edit)
+# mode realtime: the design declares 1 period of actuation delay, so an effort has 2 periods to
+# arrive
 /**/plant_sim:
   ros__parameters:
     arm:

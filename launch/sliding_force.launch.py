@@ -5,7 +5,10 @@
 
 ``params_file`` defaults to the installed config/example1_real_sensor.yaml: example 1's
 design for a real sensor and a real clock (a declared one-period actuation delay, so an
-effort has two periods to arrive across processes; docs/benchmarks.md). ``composed:=true``
+effort has two periods to arrive across processes; docs/benchmarks.md). ``mode`` defaults
+to the file's own (realtime for the real-sensor files, lockstep for the ideal-sensor
+config/example1.yaml and example2.yaml, whose designs declare no actuation delay).
+``composed:=true``
 holds both nodes in one process on one executor (``sliding_force_composed``; same node
 names, topics and parameters). Unlike `run`, nothing records metrics and the plant starts
 as soon as the controller is connected (`paused` stays as in the file, false in the
@@ -18,7 +21,12 @@ import os  # noqa: I001  (ruff sees launch/ as first-party here)
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, EmitEvent, RegisterEventHandler
+from launch.actions import (
+    DeclareLaunchArgument,
+    EmitEvent,
+    OpaqueFunction,
+    RegisterEventHandler,
+)
 from launch.conditions import IfCondition, UnlessCondition
 from launch.event_handlers import OnProcessExit
 from launch.events import Shutdown
@@ -31,29 +39,33 @@ def _shutdown_when_done(action):
         EmitEvent(event=Shutdown(reason="plant_sim finished"))]))
 
 
-def generate_launch_description():
-    share = get_package_share_directory("sliding_force")
+def _nodes(context):
     params = LaunchConfiguration("params_file")
-    mode = LaunchConfiguration("mode")
     namespace = LaunchConfiguration("namespace")
     composed = LaunchConfiguration("composed")
-    overrides = {"mode": mode}
+    mode = LaunchConfiguration("mode").perform(context)
+    overrides = [{"mode": mode}] if mode else []  # "": the file's own mode
     apart = UnlessCondition(composed)
     # /clock is global by ROS convention; remapped to the relative `clock` it stays /clock in
     # the root namespace and becomes /<ns>/clock in a namespace, so lockstep suites run side
     # by side in one domain
     remap = [("/clock", "clock")]
     plant = Node(package="sliding_force", executable="plant_sim", name="plant_sim",
-                 namespace=namespace, parameters=[params, overrides], remappings=remap,
+                 namespace=namespace, parameters=[params, *overrides], remappings=remap,
                  output="screen", condition=apart)
     controller = Node(package="sliding_force", executable="sliding_force_controller",
                       name="sliding_force_controller", namespace=namespace,
-                      parameters=[params, overrides, {"exit_when_plant_done": True}],
+                      parameters=[params, *overrides, {"exit_when_plant_done": True}],
                       remappings=remap, output="screen", condition=apart)
     # no name=: it would rename both nodes; the overrides go to every node (/**)
     both = Node(package="sliding_force", executable="sliding_force_composed",
-                namespace=namespace, parameters=[params, overrides], remappings=remap,
+                namespace=namespace, parameters=[params, *overrides], remappings=remap,
                 output="screen", condition=IfCondition(composed))
+    return [plant, controller, both, _shutdown_when_done(plant), _shutdown_when_done(both)]
+
+
+def generate_launch_description():
+    share = get_package_share_directory("sliding_force")
     return LaunchDescription([
         DeclareLaunchArgument(
             "params_file",
@@ -62,15 +74,16 @@ def generate_launch_description():
                         "`/**/sliding_force_controller:` sections, e.g. from `sliding-force "
                         "param export`)"),
         DeclareLaunchArgument(
-            "mode", default_value="realtime", choices=["realtime", "lockstep"],
-            description="timing: realtime (1 kHz wall clock, as config/example*.yaml) or "
-                        "lockstep (the plant waits for each effort, publishes /clock)"),
+            "mode", default_value="", choices=["", "realtime", "lockstep"],
+            description="timing: realtime (1 kHz wall clock) or lockstep (the plant waits "
+                        "for each effort, publishes /clock); default '': the file's mode "
+                        "(realtime in config/example*_real_sensor*.yaml, lockstep in "
+                        "config/example1.yaml and example2.yaml)"),
         DeclareLaunchArgument(
             "namespace", default_value="",
             description="ROS namespace of both nodes and their topics (e.g. arm1)"),
         DeclareLaunchArgument(
             "composed", default_value="false",
             description="true: both nodes in one process on one executor"),
-        plant, controller, both,
-        _shutdown_when_done(plant), _shutdown_when_done(both),
+        OpaqueFunction(function=_nodes),
     ])

@@ -52,6 +52,8 @@ def test_realtime_run_is_paced_by_the_wall_clock_and_counts_its_deadlines(tmp_pa
             "--mode", "realtime", "--json")
     assert r.returncode == 3, r.stderr  # 2 s are too short for example 1's claims
     assert "loop closed (realtime)" in r.stderr
+    # example 1 declares no actuation delay: the plant says once what a late effort means
+    assert r.stderr.count("declares no actuation delay") == 1, r.stderr
     got = json.loads(r.stdout)
     ros = got["ros"]
     assert (ros["mode"], ros["layout"], ros["deadline_periods"]) == ("realtime", "processes", 1)

@@ -39,7 +39,8 @@ def test_launch_file_compiles(tmp_path):
 
 def test_launch_file_defaults_match_example1_real_sensor():
     """The launch file's default file is config/example1_real_sensor.yaml (the design that
-    holds across processes in realtime) and its default mode that file's, and it
+    holds across processes in realtime), its default mode the file's own ('': no override),
+    and it
     ends with the plant (OnProcessExit → Shutdown); launch_ros is not installable here, so the
     file is read, not run."""
     import ast
@@ -58,7 +59,8 @@ def test_launch_file_defaults_match_example1_real_sensor():
     assert [getattr(a, "value", None) for a in default.args][-2:] == [
         "config", "example1_real_sensor.yaml"]
     doc = yaml.safe_load((ROOT / "config" / "example1_real_sensor.yaml").read_text())
-    assert args["mode"]["default_value"].value == doc["/**/plant_sim"]["ros__parameters"]["mode"]
+    assert doc["/**/plant_sim"]["ros__parameters"]["mode"] == "realtime"
+    assert args["mode"]["default_value"].value == ""
     names = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)}
     assert {"OnProcessExit", "Shutdown", "EmitEvent"} <= names
 

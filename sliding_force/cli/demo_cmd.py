@@ -1,5 +1,7 @@
-"""`sliding-force demo`: example 1 through plant_sim and sliding_force_controller in
-lockstep, recorded to bags/, plotted; prints the metrics and where the bag and figure are."""
+"""`sliding-force demo`: example 1's design for a real sensor (example1_real_sensor.yaml: a
+noisy, quantised, delayed sensor, the design the README recommends) through plant_sim and
+sliding_force_controller in lockstep, recorded to bags/, plotted; prints the metrics and
+where the bag and figure are."""
 
 from __future__ import annotations
 
@@ -11,12 +13,14 @@ from sliding_force.cli import plot_cmd, simulate_cmd
 from sliding_force.cli.exits import NOT_MET, OK
 
 ROOT = Path(__file__).resolve().parents[2]
-EXAMPLE = ROOT / "config" / "scenarios" / "example1.yaml"
+EXAMPLE = ROOT / "config" / "scenarios" / "example1_real_sensor.yaml"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    p = sub.add_parser("demo", help="run example 1 through the ROS nodes, record and plot it")
-    p.add_argument("--scenario", default=str(EXAMPLE), help="scenario file (default example 1)")
+    p = sub.add_parser("demo", help="run example 1's real-sensor design through the "
+                       "ROS nodes, record and plot it")
+    p.add_argument("--scenario", default=str(EXAMPLE), help="scenario file (default "
+                   "config/scenarios/example1_real_sensor.yaml)")
     p.add_argument("--headless", action="store_true",
                    help="no ROS: the same scenario with `simulate`")
     p.add_argument("--bag", help="bag folder (default bags/demo_<scenario>_<time>)")

@@ -6,6 +6,7 @@ call these; tests check that the committed files equal their output.
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import Any
 
@@ -74,9 +75,31 @@ def params_yaml(scenario: Scenario, source: str = "", node_values: dict | None =
     return head + body
 
 
+def default_mode(scenario: Scenario) -> tuple[str, str]:
+    """(the timing mode a node file of ``scenario`` defaults to, why): realtime only for a
+    design that declares an actuation delay, i.e. gives a late effort a period to arrive;
+    one that declares none needs every effort within its own period, which lockstep
+    guarantees and a wall clock on a shared machine does not."""
+    d = scenario.actuation_delay
+    if d > 0:
+        return "realtime", (f"realtime: the design declares {d} period{'s' if d > 1 else ''} "
+                            f"of actuation delay, so an effort has {d + 1} periods to arrive")
+    return "lockstep", ("lockstep: the design declares no actuation delay "
+                        "(simulation.actuation_delay_periods: 0), so one late effort is a "
+                        "delay it was not designed for; in realtime it can diverge "
+                        "(docs/benchmarks.md). Override with mode:=realtime to try")
+
+
 def export_scenario(path: str | Path) -> str:
-    """The parameter file text for a scenario file (path shown relative as given)."""
-    return params_yaml(load_scenario(path), f"config/scenarios/{Path(path).name}")
+    """The parameter file text for a scenario file (path shown relative as given), in the
+    mode its design holds (:func:`default_mode`)."""
+    scenario = load_scenario(path)
+    mode, why = default_mode(scenario)
+    text = params_yaml(scenario, f"config/scenarios/{Path(path).name}", {"mode": mode})
+    head, _, body = text.partition("\n")
+    why = "\n".join(textwrap.wrap(f"mode {why}", 96, initial_indent="# ",
+                                   subsequent_indent="# "))
+    return f"{head}\n{why}\n{body}"
 
 
 def parameters_markdown() -> str:

@@ -40,6 +40,11 @@ from sliding_force.nodes.stats import Deadlines, Histogram, WallPeriods, percent
 from sliding_force.nodes.viz import PlantViz
 
 EXIT_DIVERGED = 2
+UNDECLARED_DELAY = (  # logged once at the start of a realtime run of such a design
+    "this design declares no actuation delay (simulation.actuation_delay_periods: 0): in "
+    "realtime an effort that misses its period acts a period late, a delay it was not "
+    "designed for (it may diverge); run it in lockstep, or use a design that declares one "
+    "(config/example1_real_sensor.yaml)")
 
 
 class PlantNode(Node):
@@ -214,6 +219,8 @@ class PlantNode(Node):
             self.started = True
             self._wall0 = time.perf_counter()
             self.get_logger().info("controller connected: loop closed")
+            if self.mode == "realtime" and self.scenario.actuation_delay == 0:
+                self.get_logger().warning(UNDECLARED_DELAY)
             if not self._publish_sample():  # the sensor's delay line fills: nothing to answer
                 self._step(until_published=True)
         elif self.mode == "lockstep" and not self.values["paused"]:
