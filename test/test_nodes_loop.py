@@ -58,6 +58,8 @@ def test_realtime_run_is_paced_by_the_wall_clock_and_counts_its_deadlines(tmp_pa
     ros = got["ros"]
     assert (ros["mode"], ros["layout"], ros["deadline_periods"]) == ("realtime", "processes", 1)
     assert not got["diverged"], got["divergence_reason"]
+    # the environment's oscillation is measured in realtime too (it read None without --record)
+    assert all(a["velocity_pp_mps"] is not None for a in got["environment_oscillation"]), got
     assert ros["realtime_factor"] <= 1.01, ros  # lockstep runs ~5x faster on an idle box
     misses = ros["deadline_misses"]
     assert isinstance(misses, int) and 0 <= misses <= 2000, misses

@@ -83,13 +83,19 @@ def test_scene_is_the_forward_kinematics_and_magnifies_about_the_contact_point()
     assert mid == pytest.approx(arm.x0)  # the near face is centred on the contact point
 
 
-def test_the_foxglove_layout_names_topics_that_bags_and_live_runs_carry():
-    layout = json.loads((ROOT / "config" / "foxglove" / "sliding_force.json").read_text())
+def _named(layout: dict) -> set[str]:
+    """The topics a Foxglove layout's panels show."""
     panels = layout["configById"]
     named = set(panels["3D!arm"]["topics"])
     for cfg in panels.values():
         for p in cfg.get("paths", ()):
             named.add(re.match(r"(/[^.]+)\.", p["value"])[1])
+    return named
+
+
+def test_the_foxglove_layout_names_topics_that_bags_and_live_runs_carry():
+    layout = json.loads((ROOT / "config" / "foxglove" / "sliding_force.json").read_text())
+    named = _named(layout)
     simulate_bag = {*SUITE, MARKERS_TOPIC, DESCRIPTION_TOPIC}
     recorded = {*TOPICS, *EXTRA_RECORDED}
     assert named <= simulate_bag and named <= recorded, named - (simulate_bag & recorded)
@@ -97,7 +103,7 @@ def test_the_foxglove_layout_names_topics_that_bags_and_live_runs_carry():
             "/sliding_force_controller/state/desired_force"} <= named
     # the layout's panels are all placed
     placed = set(re.findall(r'"([^"]+![^"]+)"', json.dumps(layout["layout"])))
-    assert placed == set(panels)
+    assert placed == set(layout["configById"])
 
 
 def test_the_live_view_advertises_every_channel_and_sends_a_subscribed_wrench():
@@ -142,6 +148,40 @@ def test_the_live_view_advertises_every_channel_and_sends_a_subscribed_wrench():
                 time.sleep(0.05)
             op, sub, log_time = struct.unpack_from("<BIQ", frame)
             assert (op, sub, log_time, frame[13:]) == (1, 7, 123, data)
+    finally:
+        view.close()
+
+
+def test_a_late_client_gets_the_robot_description_and_the_layout_follows_the_namespace():
+    """robot_description is latched on ROS: a Foxglove client that subscribes after it was
+    sent still gets it. The layout `run --namespace arm1 --foxglove` writes names /arm1/...
+    for every topic the shipped one names."""
+    from websockets.sync.client import connect
+
+    from sliding_force.bag.suite import in_namespace
+    from sliding_force.cli.live_view import LiveView, layout
+    from sliding_force.cli.monitor import recorded_topics
+
+    shipped, moved = _named(layout("/")), _named(layout("/arm1"))
+    assert len(shipped) > 5 and moved == {in_namespace(t, "/arm1") for t in shipped}
+    topics = recorded_topics("/arm1")
+    view = LiveView(0, topics)
+    try:
+        view.write("/arm1/robot_description", b"\x00\x01\x00\x00urdf", 42)  # before anyone
+        with connect(f"ws://127.0.0.1:{view.port}", open_timeout=10,
+                     subprotocols=["foxglove.sdk.v1"]) as ws:
+            channels = {}
+            while len(channels) < len(topics):
+                msg = json.loads(ws.recv(timeout=10))
+                if msg["op"] == "advertise":
+                    channels.update({c["topic"]: c for c in msg["channels"]})
+            ch = channels["/arm1/robot_description"]
+            ws.send(json.dumps({"op": "subscribe",
+                                "subscriptions": [{"id": 3, "channelId": ch["id"]}]}))
+            frame = ws.recv(timeout=10)
+            while not isinstance(frame, bytes):
+                frame = ws.recv(timeout=10)
+            assert frame[13:] == b"\x00\x01\x00\x00urdf"
     finally:
         view.close()
 

@@ -50,12 +50,13 @@ TOPICS: dict[str, tuple[type, str, bool]] = {
     topic: (message_class(type_name), key, stamped)
     for topic, (type_name, key, stamped, _) in SUITE.items()
 }
-# What summary() needs (true force, final K̂_e and D_k) plus the efforts (loop closed): the
-# set listened to unless recording or ``full`` (and the true K_e under a stiffness step);
-# assembled: these, with loop_metrics' columns (ẋ_e, true K_e) when recording, every topic
-# with ``full`` (light on a realtime loop).
-ESSENTIAL = ("F", "tau", "Khat", "Dk")
-LOOP_METRICS = ("dxe", "K")
+# What summary() needs (true force, ẋ_e for the environment's oscillation, final K̂_e and
+# D_k) plus the efforts (loop closed, the effort's peak-to-peak): the set listened to unless
+# recording or ``full`` (and the true K_e under a stiffness step); assembled: these, with
+# the true K_e when recording, every topic with ``full`` (light on a realtime loop: a
+# diagnostic topic costs its node ~20 µs a sample).
+ESSENTIAL = ("F", "dxe", "tau", "Khat", "Dk")
+LOOP_METRICS = ("K",)
 MAX_PENDING = 5000  # samples waiting for their other halves (RowAssembler bound; QoS depth)
 FLUSH_ROWS = 200  # complete rows handed to the summary at a time
 # topic -> (type, QoS): "suite" a sensor-like stream of the suite (the mode's profile),

@@ -87,11 +87,15 @@ class Session:
                 _err(f"run: recording to {self.record}" if recorder else
                      "run: recording unavailable (sliding_force.bag.writer not importable)")
             if self.foxglove is not None:
-                from sliding_force.cli.live_view import HOST, LiveView
+                from sliding_force.cli.live_view import HOST, LiveView, write_layout
 
                 view = LiveView(self.foxglove, recorded_topics(self.namespace))
                 recorder = Sinks(recorder, view)  # the bag (if any) and the WebSocket
                 _err(f"run: Foxglove WebSocket on ws://{HOST}:{view.port}")
+                if self.namespace != "/":
+                    where = write_layout(self.namespace)
+                    _err(f"run: Foxglove layout for {self.namespace}: {where} (Layouts → "
+                         "Import from file)")
             monitor = Monitor(self.scenario, recorder, self.full, self.mode, self.namespace)
             from sliding_force.nodes.runtime import make_executor
 
