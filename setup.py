@@ -32,9 +32,10 @@ setup(
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
-            "plant_sim = sliding_force.nodes.plant_node:main",
-            "sliding_force_controller = sliding_force.nodes.controller_node:main",
-            "sliding_force_composed = sliding_force.nodes.composed:main",
+            # sliding_force.nodes.entry: Ctrl-C is quiet even while the node imports
+            "plant_sim = sliding_force.nodes.entry:plant_sim",
+            "sliding_force_controller = sliding_force.nodes.entry:sliding_force_controller",
+            "sliding_force_composed = sliding_force.nodes.entry:sliding_force_composed",
             "sliding-force = sliding_force.cli.main:main",
         ],
     },

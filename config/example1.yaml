@@ -57,6 +57,8 @@
     thread_priority: 0
     cpu_affinity: []
     deadline_periods: 0
+    sensor_reliability: reliable
+    start_timeout: 30.0
     paused: false
     viz:
       rate: 30.0
@@ -149,5 +151,6 @@
     executor: events
     thread_priority: 0
     cpu_affinity: []
+    sensor_reliability: reliable
     reference_timeout_periods: 100
     exit_when_plant_done: false

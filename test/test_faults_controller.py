@@ -77,6 +77,9 @@ def test_nan_and_impossible_wrenches_never_reach_the_actuators() -> None:
     values = [v for e in out["efforts"] for v in e[1:]]
     assert values and all(math.isfinite(v) for v in values)
     assert all(abs(v) < 1e3 for v in values)
+    # one status per node, named by its fully qualified name (two suites stay apart)
+    assert {(d[4], d[5]) for d in out["diagnostics"]} == {
+        ("/sliding_force_controller: safety", "/sliding_force_controller")}
     dropped = [int(d[3]["dropped_samples"]) for d in out["diagnostics"]]
     assert dropped and max(dropped) >= 2
     assert "sample dropped: non-finite force" in out["controller_log"]

@@ -283,7 +283,7 @@ def test_lockstep_soak_no_growth_in_memory_or_cost():
         wait_for_line(run.stderr, "loop closed", 60)
         threading.Thread(target=read_err, daemon=True).start()
         kids = children(run.pid)
-        names = {p: ("plant" if "plant_node" in _cmdline(p) else "controller") for p in kids}
+        names = {p: ("plant" if " plant_sim " in _cmdline(p) else "controller") for p in kids}
         t0 = time.monotonic()
         # (model min, MB) and (wall min, model s, CPU s) per node
         rss: dict[str, list[tuple[float, float]]] = {n: [] for n in names.values()}

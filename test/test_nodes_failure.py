@@ -34,7 +34,7 @@ def test_killed_controller_stops_the_run():
     try:
         wait_for_line(run.stderr, "loop closed", 30)
         kids = children(run.pid)
-        ctrl = [p for p in kids if "controller_node" in _cmdline(p)]
+        ctrl = [p for p in kids if "sliding_force_controller" in _cmdline(p)]
         assert len(ctrl) == 1 and len(kids) == 2
         time.sleep(0.5)
         os.kill(ctrl[0], signal.SIGKILL)
@@ -67,7 +67,7 @@ def test_killed_plant_sends_the_controller_safe_and_leaves_a_readable_bag(tmp_pa
     try:
         wait_for_line(run.stderr, "loop closed", 30)
         kids = children(run.pid)
-        plant = [p for p in kids if "plant_node" in _cmdline(p)]
+        plant = [p for p in kids if "plant_sim" in _cmdline(p)]
         assert len(plant) == 1
         wait_for_line(run.stderr, "run: t =", 30)  # t = 0 at the start
         wait_for_line(run.stderr, "run: t =", 30)  # the next report, ~2 s of wall later

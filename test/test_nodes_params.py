@@ -65,11 +65,40 @@ def test_live_sets_through_the_param_command():
             r = cli(d, "param", "list", c)
             assert "  controller.Lambda" in r.stdout.splitlines()
 
+        def dump_then_load() -> None:
+            """`ros2 param dump` then `ros2 param load` (the same YAML, the same rclpy call):
+            only the read-only parameters are refused; the doubles written without a point
+            (1e-05) and the empty integer list load as what they are (issue 26)."""
+            import json
+            import subprocess
+            import sys
+            import tempfile
+
+            from ros_helpers import ROOT, ros_env
+
+            r = cli(d, "param", "dump", c)
+            assert r.returncode == 0, r.stderr
+            assert "cpu_affinity: []" in r.stdout and "e-0" in r.stdout  # the cases at stake
+            with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
+                f.write(r.stdout)
+                f.flush()
+                load = subprocess.run([sys.executable, str(ROOT / "test" / "tools" /
+                                                           "param_load.py"), f"/{c}", f.name],
+                                      env=ros_env(d), capture_output=True, text=True,
+                                      timeout=60, cwd=ROOT)
+            assert load.returncode == 0, load.stderr
+            results = json.loads(load.stdout)
+            refused = {n: why for n, (ok, why) in results.items() if not ok}
+            assert len(results) > 50 and all("read-only" in why for why in refused.values()), (
+                refused)
+            assert "estimator.mu" not in refused and "cpu_affinity" in refused
+
         # independent clients at once (each is a process that discovers the graph)
         with ThreadPoolExecutor(4) as pool:
             for job in [pool.submit(f) for f in (controller_gain, plant_stiffness, read_only,
                                                  dump_and_list)]:
                 job.result()
+        dump_then_load()  # after the sets: what it dumps is what it loads back
         assert run.poll() is None, "run ended while being tuned"
         run.send_signal(signal.SIGINT)  # Ctrl-C
         _, err = run.communicate(timeout=20)

@@ -207,3 +207,41 @@ def test_undelivered_names_the_topics_short_of_what_was_published() -> None:
     arrived = {"/joint_states": 571, "/a/state": 101, "/b/state": 601}
     published = {"/joint_states": 571, "/a/state": 601, "/b/state": 601, "/unheard": 601}
     assert undelivered(arrived, published) == {"/a/state": [101, 601]}
+
+
+def test_efforts_that_answer_nothing_are_left_out_and_the_last_samples_hold():
+    """The controller's safe, idle and shutdown efforts name a sample already answered (or
+    none): they answer nothing. A run with a one-period sensor delay leaves the controller
+    one sample short; at the end that sample holds the last effort and F_d (issue 23)."""
+    from sliding_force.messages import NO_ANSWER
+
+    ms = 1_000_000
+    asm = RowAssembler(["F", "tau", "Fd"], max_pending=100, epoch_ns=5 * ms)
+    for k in range(3):
+        stamp = 5 * ms + k * ms
+        asm.add("F", stamp, (10.0 + k, 0.0))
+        if k < 2:  # sample 2 never reaches the controller
+            asm.add("Fd", stamp, (10.0, 10.0))
+            asm.add("tau", stamp, (float(k), -float(k)))
+    asm.add("tau", 6 * ms, (0.0, 0.0))  # the idle effort names sample 1 again
+    asm.add("tau", NO_ANSWER, (0.0, 0.0))  # a safe effort before any sample
+    got = asm.take(finish=True)
+    c = {name: COLUMNS.index(name) for name in ("t", "tau_1", "Fd_x", "F_x")}
+    assert got[:, c["t"]].tolist() == [0.0, 0.001, 0.002]  # offsets from the epoch
+    assert got[:, c["tau_1"]].tolist() == [0.0, 1.0, 1.0]  # held, not the idle 0
+    assert got[:, c["Fd_x"]].tolist() == [10.0, 10.0, 10.0]
+    assert asm.non_answers == 2
+
+
+def test_rows_wait_for_the_epoch_and_a_bag_without_one_is_model_time():
+    from sliding_force.bag.suite import _epoch
+
+    asm = RowAssembler(["F"], max_pending=10, epoch_ns=None)
+    E = 1_797_853_891_000_000_000
+    asm.add("F", E, (1.0, 1.0))
+    assert len(asm.take()) == 0  # no epoch yet
+    asm.set_epoch(E)
+    asm.add("F", E + 1_000_000, (2.0, 2.0))
+    assert asm.take(finish=True)[:, 0].tolist() == [0.0, 0.001]
+    assert _epoch([], {"F": {0: (), 1_000_000: ()}}) == 0  # a bag from before the epoch
+    assert _epoch([], {"F": {E: ()}}) is None  # wall-clock stamps: the first sample's

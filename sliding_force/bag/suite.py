@@ -3,7 +3,10 @@
 
 A run's scenario travels with it on ``/sliding_force/scenario`` (std_msgs/String, YAML of the
 validated dotted values plus ``name`` and ``claims``), so `plot` can print the same metrics
-as `simulate` from the bag alone.
+as `simulate` from the bag alone. The plant's epoch (``/plant_sim/epoch``, the stamp of
+sample 0) gives the model time of a stamp: 0 in lockstep and in `simulate` bags (stamps are
+model time, as in every bag before the epoch existed), the ROS time of sample 0 in a
+realtime recording.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ from sliding_force.core.schema import CONTROLLER, NODE_SPECS, PLANT
 from sliding_force.core.simulation import COLUMNS, SimResult
 from sliding_force.core.urdf import arm_urdf
 from sliding_force.markers import marker_array
-from sliding_force.messages import matrix2, stamp_ns, vector3, wrench
+from sliding_force.messages import NO_ANSWER, answer_ns, matrix2, stamp_ns, vector3, wrench
 
 from . import cdr
 from .errors import BagTruncatedWarning
@@ -38,6 +41,7 @@ from .writer import BagWriter
 
 P, C = f"/{PLANT}", f"/{CONTROLLER}"
 SCENARIO_TOPIC = "/sliding_force/scenario"
+EPOCH_TOPIC = f"{P}/epoch"  # builtin_interfaces/msg/Time: the stamp of sample 0 (latched)
 # topic -> (type name, key, stamped, COLUMNS it fills)
 SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
     "/joint_states": ("sensor_msgs/msg/JointState", "js", True, ("q_1", "q_2", "dq_1", "dq_2")),
@@ -96,11 +100,13 @@ def scenario_message(scenario: Scenario, outcome: dict[str, Any] | None = None) 
     return String(data=yaml.safe_dump(doc, sort_keys=True))
 
 
-def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: bool = True
-                ) -> list[str]:
+def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: bool = True,
+                unseen: int = 0) -> list[str]:
     """What the metrics of a suite bag lack, from message counts per topic: a needed topic
     with no messages, or with fewer than ``samples`` (default: the most of the wrench and
-    joint-state topics). [] for a bag holding no suite topic at all."""
+    joint-state topics). [] for a bag holding no suite topic at all. The controller's topics
+    may lack the ``unseen`` last samples: a sensor delay of that many periods keeps them
+    from the controller (they hold the last effort)."""
     if not any(counts.get(t) for t in (*SUITE, SCENARIO_TOPIC)):
         return []
     have = {key: counts.get(topic, 0) for key, topic in TOPIC_OF.items()}
@@ -111,9 +117,10 @@ def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: boo
             continue
         got = max(have[k] for k in keys)
         names = " or ".join(TOPIC_OF[k] for k in keys)
+        owed = n - unseen if keys in (("tau",), ("Khat",)) else n
         if got == 0:
             out.append(f"no {names} messages: no {what}")
-        elif got < n:
+        elif got < owed:
             out.append(f"{names}: {got} messages for {n} samples: {what} from part of the run")
     return out
 
@@ -129,11 +136,13 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
     made = {WALL_CLOCK_KEY: str(time.time_ns())}
     with BagWriter(path, chunk_size=chunk_size, custom_data=made) as bag:
         bag.add_topic(SCENARIO_TOPIC, "std_msgs/msg/String")
+        bag.add_topic(EPOCH_TOPIC, "builtin_interfaces/msg/Time")
         for topic, (type_name, *_rest) in SUITE.items():
             bag.add_topic(topic, type_name)
         bag.add_topic(MARKERS_TOPIC, "visualization_msgs/msg/MarkerArray")
         bag.add_topic(DESCRIPTION_TOPIC, "std_msgs/msg/String")
         bag.write(SCENARIO_TOPIC, scenario_message(sc, outcome), 0)
+        bag.write(EPOCH_TOPIC, stamp_ns(0), 0)  # stamps are model time
         bag.write(DESCRIPTION_TOPIC, String(data=arm_urdf(sc.arm, names)), 0)
         arm = Arm(sc.arm)
         every = max(1, round(sc.control_rate / BY_NAME_NODE["viz.rate"].default))
@@ -199,6 +208,8 @@ def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] |
     ``test_run_stream.py`` checks it against ``payload(deserialize_message(...))``."""
     if data[:2] != cdr.LE:
         return None
+    if key == "tau":  # the effort: the stamp of the sample its label says it answers
+        return answer_ns(cdr.array_label(data)), cdr.float64_array(data)
     if not KEYS[key][0]:
         return None, cdr.float64_array(data)
     if key != "js":  # force / vector x, y
@@ -213,6 +224,16 @@ KEYS: dict[str, tuple[bool, list[int]]] = {
     key: (stamped, [COLUMNS.index(c) for c in cols]) for _, key, stamped, cols in SUITE.values()
 }
 BASES = ("F", "Fm", "js")  # the topic whose stamps define the samples, in order of preference
+# at the end, a sample without its effort or desired force holds the previous one (the plant
+# holds the effort; F_d is the one last asked): the last samples of a run with a sensor delay,
+# which the controller never sees
+HELD = ("tau", "Fd")
+
+
+def effort_answer(msg: Any) -> int | None:
+    """:func:`messages.answer_ns` of a decoded effort (Float64MultiArray)."""
+    dims = msg.layout.dim
+    return answer_ns(dims[0].label) if dims else None
 
 
 class RowAssembler:
@@ -225,10 +246,16 @@ class RowAssembler:
     or when more than ``max_pending`` samples wait; missing values are NaN. So at most
     ``max_pending`` samples, and about as many messages per key, are held whatever the run's
     length (``max_pending=None``: no bound, for a whole bag). Without ground truth the true
-    force columns repeat the sensor's.
+    force columns repeat the sensor's. An effort whose label names no sample, or one already
+    answered (the controller's safe, idle and shutdown efforts), answers nothing and is left
+    out; at the end (``take(finish=True)``) a sample left without an effort or desired force
+    holds the previous one (:data:`HELD`). A row's time is its stamp's offset from ``epoch_ns``
+    (the plant's epoch); with ``epoch_ns=None`` rows wait for :meth:`set_epoch` (at most
+    ``max_pending`` samples: then the first waiting stamp is taken as the epoch).
     """
 
-    def __init__(self, keys: Iterable[str], max_pending: int | None = 2000) -> None:
+    def __init__(self, keys: Iterable[str], max_pending: int | None = 2000,
+                 epoch_ns: int | None = 0) -> None:
         keys = set(keys)
         self.base = next((k for k in BASES if k in keys), None)
         if self.base is None:
@@ -244,6 +271,10 @@ class RowAssembler:
         self.last_base = self.last_emitted = -1
         self.ready: list[np.ndarray] = []
         self.copy_sensor = "F" not in keys and "Fm" in keys
+        self.epoch_ns = epoch_ns
+        self.answered: dict[str, int] = {}  # ordered key -> newest stamp an effort answered
+        self.non_answers = 0  # efforts that answered nothing (safe, idle, shutdown)
+        self._held: dict[str, tuple[float, ...]] = {}  # HELD key -> its last value
         self.dropped = 0  # messages that matched no sample (out of order, beyond the bound)
 
     def add(self, key: str, stamp: int | None, payload: tuple[float, ...]) -> None:
@@ -263,6 +294,11 @@ class RowAssembler:
                 return
             held[stamp] = payload
         elif key in self.ordered:
+            if stamp is not None:  # an effort that names the sample it answers
+                if stamp == NO_ANSWER or stamp <= self.answered.get(key, NO_ANSWER):
+                    self.non_answers += 1
+                    return
+                self.answered[key] = stamp
             queue = self.ordered[key]
             if self.owed[key]:  # the value of a sample that already left without it
                 self.owed[key] -= 1
@@ -272,6 +308,14 @@ class RowAssembler:
                 self.dropped += 1
                 return
             queue.append(payload)
+        self._emit(False)
+
+    def set_epoch(self, epoch_ns: int) -> None:
+        """The stamp of sample 0 (ns): rows' times are offsets from it."""
+        self.epoch_ns = epoch_ns
+        self.answered: dict[str, int] = {}  # ordered key -> newest stamp an effort answered
+        self.non_answers = 0  # efforts that answered nothing (safe, idle, shutdown)
+        self._held: dict[str, tuple[float, ...]] = {}  # HELD key -> its last value
         self._emit(False)
 
     def held(self) -> int:
@@ -284,15 +328,24 @@ class RowAssembler:
                 and all(self.ordered.values()))
 
     def _emit(self, force: bool) -> None:
+        over = self.max_pending is not None and len(self.pending) > self.max_pending
+        if self.epoch_ns is None:
+            if not (force or over) or not self.pending:
+                return
+            self.epoch_ns = self.pending[0][0]  # no epoch came: time from the first sample
         while self.pending and (force or self._known(self.pending[0][0]) or (
                 self.max_pending is not None and len(self.pending) > self.max_pending)):
             stamp, payload = self.pending.popleft()
             self.last_emitted = stamp
             row = np.full(len(COLUMNS), math.nan)
-            row[0] = stamp * 1e-9
+            row[0] = (stamp - self.epoch_ns) * 1e-9
             row[KEYS[self.base][1]] = payload
             for k, held in self.stamped.items():
                 value = held.pop(stamp, None)
+                if value is None and k in HELD and force:
+                    value = self._held.get(k)
+                elif k in HELD:
+                    self._held[k] = value
                 if value is not None:
                     row[KEYS[k][1]] = value
                 while held and next(iter(held)) < stamp:  # stamps no sample has: drop
@@ -300,9 +353,13 @@ class RowAssembler:
                     self.dropped += 1
             for k, queue in self.ordered.items():
                 if queue:
-                    row[KEYS[k][1]] = queue.popleft()
+                    row[KEYS[k][1]] = value = queue.popleft()
+                    if k in HELD:
+                        self._held[k] = value
                 else:
                     self.owed[k] += 1
+                    if force and k in self._held:
+                        row[KEYS[k][1]] = self._held[k]
             if self.copy_sensor:
                 row[KEYS["F"][1]] = row[KEYS["Fm"][1]]
             self.ready.append(row)
@@ -317,7 +374,7 @@ class RowAssembler:
 
 
 def assemble(stamped: dict[str, dict[int, tuple[float, ...]]],
-             ordered: dict[str, list[tuple[float, ...]]]) -> np.ndarray:
+             ordered: dict[str, list[tuple[float, ...]]], epoch_ns: int = 0) -> np.ndarray:
     """Rows in COLUMNS order from messages grouped by SUITE key (see RowAssembler).
 
     ``stamped[key]`` maps a header stamp (ns) to the payload; ``ordered[key]`` lists the
@@ -327,7 +384,7 @@ def assemble(stamped: dict[str, dict[int, tuple[float, ...]]],
     keys = [k for k, v in (*stamped.items(), *ordered.items()) if v]
     if not any(k in BASES for k in keys):
         return np.full((0, len(COLUMNS)), math.nan)
-    rows = RowAssembler(keys, max_pending=None)
+    rows = RowAssembler(keys, max_pending=None, epoch_ns=epoch_ns)
     for key, held in stamped.items():
         if key != rows.base:
             for stamp, payload in held.items():
@@ -344,13 +401,20 @@ def group(records: Iterable[tuple[str, Any]]) -> tuple[dict, dict]:
     """(stamped, ordered) payloads per SUITE key from (topic, decoded message) pairs."""
     stamped: dict[str, dict[int, tuple[float, ...]]] = {}
     ordered: dict[str, list[tuple[float, ...]]] = {}
+    answered = NO_ANSWER
     for topic, msg in records:
         _, key, is_stamped, _ = SUITE[topic]
         if is_stamped:
             s = msg.header.stamp
             stamped.setdefault(key, {})[s.sec * 1_000_000_000 + s.nanosec] = payload(key, msg)
-        else:
-            ordered.setdefault(key, []).append(payload(key, msg))
+            continue
+        if key == "tau":  # a safe, idle or shutdown effort answers nothing (RowAssembler)
+            named = effort_answer(msg)
+            if named is not None:
+                if named <= answered:
+                    continue
+                answered = named
+        ordered.setdefault(key, []).append(payload(key, msg))
     return stamped, ordered
 
 
@@ -387,15 +451,16 @@ def read_run(path: str | Path) -> RunData:
     scenario's duration."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", BagTruncatedWarning)
-        messages = list(read_messages(path, topics=[SCENARIO_TOPIC, *SUITE]))
+        messages = list(read_messages(path, topics=[SCENARIO_TOPIC, EPOCH_TOPIC, *SUITE]))
     truncated = [w for w in caught if issubclass(w.category, BagTruncatedWarning)]
     if truncated and not messages:
         why = truncated[0].message
         raise BagError(Path(path), f"truncated, no complete chunk to read ({why}); "
                        "try `sliding-force bag repair`")
     docs = [yaml.safe_load(m.message.data) for m in messages if m.topic == SCENARIO_TOPIC]
+    epochs = [m.message for m in messages if m.topic == EPOCH_TOPIC]
     stamped, ordered = group((m.topic, m.message) for m in messages
-                             if m.topic != SCENARIO_TOPIC)
+                             if m.topic not in (SCENARIO_TOPIC, EPOCH_TOPIC))
     if not ({"js", "F", "Fm"} & set(stamped)):
         raise BagError(Path(path), "no /joint_states or wrench messages: not a sliding_force bag")
     scenario, outcome = None, None
@@ -405,7 +470,7 @@ def read_run(path: str | Path) -> RunData:
         scenario = build_scenario(values, doc.get("name", "bag"), str(path),
                                   claims=doc.get("claims") or {})
         outcome = doc.get("outcome") if isinstance(doc.get("outcome"), dict) else None
-    data = assemble(stamped, ordered)
+    data = assemble(stamped, ordered, _epoch(epochs, stamped))
     problems = [f"truncated: {w.message}" for w in truncated]
     repaired = repaired_note(path)
     if repaired:
@@ -414,7 +479,8 @@ def read_run(path: str | Path) -> RunData:
     for m in messages:
         counts[m.topic] = counts.get(m.topic, 0) + 1
     sliding = scenario is None or scenario.controller_type == "sliding"
-    problems += metric_gaps(counts, len(data), sliding)
+    unseen = scenario.sensor.delay_periods if scenario is not None else 0
+    problems += metric_gaps(counts, len(data), sliding, unseen)
     if scenario is not None and len(data) and outcome is None:  # a recording: did it end?
         end = float(data[-1, 0])
         if end < scenario.duration - 0.5 * scenario.period:
@@ -422,3 +488,16 @@ def read_run(path: str | Path) -> RunData:
                             f"{scenario.duration:g} s (stopped, killed or diverged)")
     return RunData(data, scenario, problems, outcome)
 
+
+WALL_CLOCK_NS = 10**17  # stamps beyond ~3 years after 1970 are on a wall clock, not model time
+
+
+def _epoch(epochs: list[Any], stamped: dict[str, dict[int, Any]]) -> int | None:
+    """The bag's epoch (ns): its epoch message; without one 0 (bags before the epoch existed
+    and `simulate` bags are stamped in model time), unless the stamps are on a wall clock (a
+    realtime recording without the epoch topic): then None, the first sample's stamp."""
+    if epochs:
+        e = epochs[-1]
+        return e.sec * 1_000_000_000 + e.nanosec
+    first = min((min(v) for v in stamped.values() if v), default=0)
+    return None if first > WALL_CLOCK_NS else 0

@@ -22,9 +22,7 @@ LOG_FORMAT = "[{severity}] [{time}] [{name}]: {message}"  # rcutils' default
 # the INFO line each node logs at shutdown: "[INFO] [<time>] [<node>]: summary: {json}"
 SUMMARY = re.compile(r"\[([\w.]+)\]: summary: (\{.*\})\s*$")
 DIVERGED = re.compile(r"model diverged at t=([-+0-9.eE]+) s: (.*?); state")
-MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
-           "sliding_force_controller": "sliding_force.nodes.controller_node",
-           "sliding_force_composed": "sliding_force.nodes.composed"}
+ENTRY = "sliding_force.nodes.entry"  # quiet on Ctrl-C from the first instruction
 
 
 def ros_env(base: dict[str, str] | None = None) -> dict[str, str]:
@@ -54,7 +52,7 @@ class NodeProcess:
     def __init__(self, name: str, ros_args: list[str],
                  echo: Callable[[str, str], None] | None = None) -> None:
         self.name = name
-        cmd = [sys.executable, "-m", MODULES[name], "--ros-args", *ros_args]
+        cmd = [sys.executable, "-m", ENTRY, name, "--ros-args", *ros_args]
         self.proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      stdin=subprocess.DEVNULL, env=ros_env(),
                                      start_new_session=True, text=True, bufsize=1,

@@ -19,17 +19,21 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from std_msgs.msg import String, UInt64
 from visualization_msgs.msg import MarkerArray
 
+from sliding_force.bag.cdr import serialize
 from sliding_force.bag.msgdefs import message_class
 from sliding_force.bag.suite import (
+    EPOCH_TOPIC,
     SCENARIO_TOPIC,
     SUITE,
     RowAssembler,
+    effort_answer,
     in_namespace,
     payload,
     raw_payload,
@@ -50,12 +54,12 @@ TOPICS: dict[str, tuple[type, str, bool]] = {
     topic: (message_class(type_name), key, stamped)
     for topic, (type_name, key, stamped, _) in SUITE.items()
 }
-# What summary() needs (true force, ẋ_e for the environment's oscillation, final K̂_e and
-# D_k) plus the efforts (loop closed, the effort's peak-to-peak): the set listened to unless
-# recording or ``full`` (and the true K_e under a stiffness step); assembled: these, with
-# the true K_e when recording, every topic with ``full`` (light on a realtime loop: a
-# diagnostic topic costs its node ~20 µs a sample).
-ESSENTIAL = ("F", "dxe", "tau", "Khat", "Dk")
+# What summary() needs (true force, the desired force asked, ẋ_e for the environment's
+# oscillation, final K̂_e and D_k) plus the efforts (loop closed, the effort's
+# peak-to-peak): the set listened to unless recording or ``full`` (and the true K_e under a
+# stiffness step); assembled: these, with the true K_e when recording, every topic with
+# ``full`` (light on a realtime loop: a diagnostic topic costs its node ~20 µs a sample).
+ESSENTIAL = ("F", "Fd", "dxe", "tau", "Khat", "Dk")
 LOOP_METRICS = ("K",)
 MAX_PENDING = 5000  # samples waiting for their other halves (RowAssembler bound; QoS depth)
 FLUSH_ROWS = 200  # complete rows handed to the summary at a time
@@ -92,7 +96,9 @@ class Monitor(Node):
         keys = (*ESSENTIAL, *truth, *(LOOP_METRICS if recorder is not None else ()))
         assembled = {t: v for t, v in self.topics.items() if full or v[1] in keys}
         self.received: dict[str, int] = {key: 0 for _, key, _ in self.topics.values()}
-        self.assembler = RowAssembler((v[1] for v in assembled.values()), MAX_PENDING)
+        # rows wait for the plant's epoch (their time is the stamp's offset from it)
+        self.assembler = RowAssembler((v[1] for v in assembled.values()), MAX_PENDING,
+                                      epoch_ns=None)
         self.check = [COLUMNS.index(c) for t in assembled for c in SUITE[t][3]]
         self.force_cols = [COLUMNS.index("F_x"), COLUMNS.index("F_y")]
         self.stream = SummaryStream(scenario)
@@ -106,12 +112,19 @@ class Monitor(Node):
             name = in_namespace(topic, namespace)
             self.subs.append(self.create_subscription(
                 cls, name, self._handler(name, key, stamped, decode), qos, raw=True))
+        self.epoch_topic = in_namespace(EPOCH_TOPIC, namespace)
+        self.create_subscription(Time, self.epoch_topic, self._on_epoch, LATCHED_QOS)
         if recorder is not None:
             profiles = {"suite": qos, "any": QOS["realtime"], "latched": LATCHED_QOS}
             for topic, (cls, kind) in EXTRA_RECORDED.items():
                 name = in_namespace(topic, namespace)
                 self.create_subscription(cls, name, self._record_only(name), profiles[kind],
                                          raw=True)
+
+    def _on_epoch(self, msg: Time) -> None:
+        if self.recorder is not None:
+            self.recorder.write(self.epoch_topic, serialize(msg), time.time_ns())
+        self.assembler.set_epoch(msg.sec * 1_000_000_000 + msg.nanosec)
 
     def _handler(self, topic: str, key: str, stamped: bool,
                  cls: type | None) -> Callable[[bytes], None]:
@@ -128,7 +141,8 @@ class Monitor(Node):
             if got is None:  # not little-endian CDR: the general decoder
                 msg = deserialize_message(data, cls)
                 s = msg.header.stamp if stamped else None
-                got = (None if s is None else s.sec * 1_000_000_000 + s.nanosec,
+                got = (effort_answer(msg) if key == "tau" else
+                       None if s is None else s.sec * 1_000_000_000 + s.nanosec,
                        payload(key, msg))
             rows.add(key, *got)
             if key == rows.base:  # once a sample
@@ -196,6 +210,7 @@ def open_recorder(path: str, scenario: Scenario, namespace: str = "/") -> Any:
     writer.write(scenario_topic, scenario_message(scenario), time.time_ns())
     for topic, type_ in recorded_topics(namespace).items():
         writer.add_topic(topic, type_)
+    writer.add_topic(in_namespace(EPOCH_TOPIC, namespace), "builtin_interfaces/msg/Time")
     return writer
 
 

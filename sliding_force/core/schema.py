@@ -365,6 +365,16 @@ NODE_SPECS: tuple[ParamSpec, ...] = (
               "simulation.actuation_delay_periods + 1; 1: within the period)", min=0, max=10,
               read_only=True,
               nodes=(PLANT,)),
+    ParamSpec("sensor_reliability", "str", "reliable", "", "realtime QoS reliability of the "
+              "sensor-like streams the node publishes (joint_states, ft_sensor/wrench, ground "
+              "truth, markers; the controller's ~/state/*): reliable (default-QoS and "
+              "best-effort subscribers both match) or best_effort (only best-effort ones do); "
+              "lockstep is always reliable", choices=("reliable", "best_effort"),
+              read_only=True),
+    ParamSpec("start_timeout", "float", 30.0, "s", "realtime: wall time the plant waits, once "
+              "a controller is connected, for the effort answering its first sample before the "
+              "world starts; past it the run ends with one error (exit 1)", min=0.0,
+              exclusive_min=True, read_only=True, nodes=(PLANT,)),
     ParamSpec("paused", "bool", False, "", "hold the model (no integration, no samples); the "
               "loop starts when this is false and the controller is connected", nodes=(PLANT,)),
     # display only (plant_sim's ~/markers, docs/nodes.md "Seeing the arm"); live-settable

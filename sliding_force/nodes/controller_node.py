@@ -3,7 +3,9 @@
 Subscribes ``joint_states`` and ``ft_sensor/wrench``; when both carry the same stamp (one
 sample), runs ``controller.update`` once and publishes ``effort_controller/commands``
 (Float64MultiArray, N·m per joint) and its state on ``~/state/...`` (see docs/nodes.md).
-The model time of a sample is its stamp; the period is ``simulation.control_rate``.
+A sample's index k (and model time k·T) follows from its stamp and the plant's latched
+epoch (``plant_sim/epoch``, messages.SampleTimes; without one, the first sample's stamp is
+the epoch); the period is ``simulation.control_rate``.
 ``~/reference`` (WrenchStamped, force.x/y in N) overrides the reference profile until
 ``reference_timeout_periods`` samples pass without a new message.
 
@@ -40,6 +42,7 @@ from sliding_force.core.law import Reference, Sample
 from sliding_force.core.pairing import Paired, Pairing
 from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
+from sliding_force.messages import SampleTimes
 from sliding_force.nodes import heap, params, runtime, wire
 from sliding_force.nodes.stats import Histogram, percentiles
 
@@ -73,12 +76,15 @@ class ControllerNode(Node):
         # joint state and wrench halves matched by stamp (a joint state k+1 arriving before
         # wrench k must not replace joint state k: a skipped sample breaks the Ḟ_s difference)
         self.pairing = Pairing(1.0e9 / self.scenario.control_rate)
+        self.times: SampleTimes | None = None  # from the plant's epoch (or the first sample)
         self._last_k = -1
+        self._last_stamp: int | None = None  # ns, the stamp of the newest sample run
         self._override: Reference | None = None
         self._override_left = 0
         self.samples = 0
         self.dropped = 0  # samples refused by the input guard
         self.finished: int | None = None
+        self.stopping = False  # set by runtime.run_nodes on SIGINT / SIGTERM
         self.idle = False  # the plant said the run is over; nothing more is sent
         self._done_at: int | None = None  # the plant's last sample, once it said so
         self.failsafe = FailSafe(self.scenario.safety, self.scenario.period,
@@ -91,7 +97,7 @@ class ControllerNode(Node):
                                         [f"data[{i}]" for i in range(4)])
         self._vector = wire.CdrTemplate(runtime.vector3(Time(), runtime.SENSOR_FRAME,
                                                         (0.0, 0.0)), ["vector.x", "vector.y"])
-        st, q = "~/state/", runtime.sensor_qos(self.mode)
+        st, q = "~/state/", runtime.sensor_qos(self.mode, self.values["sensor_reliability"])
         self.pub_s = self.create_publisher(Vector3Stamped, st + "sliding_surface", q)
         self.pub_fd = self.create_publisher(Vector3Stamped, st + "desired_force", q)
         self.pub_dfs = self.create_publisher(Vector3Stamped, st + "force_rate", q)
@@ -112,6 +118,7 @@ class ControllerNode(Node):
                                  runtime.SENSOR_SUB_QOS)
         self.create_subscription(UInt64, runtime.PLANT_DONE, self._on_plant_done,
                                  runtime.LATCHED_QOS)
+        self.create_subscription(Time, runtime.PLANT_EPOCH, self._on_epoch, runtime.LATCHED_QOS)
         self.get_logger().info(f"mode={self.mode} executor={self.executor_kind}; waiting for "
                                f"{self.resolve_topic_name(runtime.JOINT_STATES)} and "
                                f"{self.resolve_topic_name(runtime.WRENCH)}")
@@ -171,6 +178,13 @@ class ControllerNode(Node):
         if self._last_k >= self._done_at:
             self._go_idle()
 
+    def _on_epoch(self, msg: Time) -> None:
+        """The plant's epoch (ns of ROS time at sample 0): the stamps' origin. It may come
+        after the first samples (another topic); it is never later than their stamps, so
+        the indices only move forward."""
+        self.times = SampleTimes(self.scenario.control_rate,
+                                 msg.sec * 1_000_000_000 + msg.nanosec)
+
     def _fresh(self, name: str) -> None:
         self.failsafe.fresh(name)
         if self._watchdog is None and not self.idle:
@@ -182,7 +196,10 @@ class ControllerNode(Node):
         """A sample the pairing completed (None: none): run it unless the run is over."""
         if got is None or self.idle:
             return
-        k = runtime.index_of(*divmod(got.stamp, 1_000_000_000), self.scenario.control_rate)
+        if self.times is None:  # no epoch from a plant (yet): model time starts here
+            self.times = SampleTimes(self.scenario.control_rate, got.stamp)
+        k = self.times.index(got.stamp)
+        self._last_stamp = got.stamp
         if got.skipped:
             # samples lost: the law's derivatives use the stamps, so the next Ḟ_s is the
             # slope over the gap (kernel/law.py, differentiate)
@@ -203,7 +220,8 @@ class ControllerNode(Node):
             why = self.failsafe.resume()
             self.get_logger().info(f"inputs fresh again after {why}: resuming")
             self._publish_diagnostics()
-        ref = self._reference(t + self.ctrl.lead_time)  # when the effort acts
+        override = self._override_now()
+        ref = override or self.reference(t + self.ctrl.lead_time)  # when the effort acts
         out = self.ctrl.update(t, Sample(q, dq, F), ref)
         tau = self.failsafe.blend(out.tau)
         if not all(map(math.isfinite, tau)):  # never reaches the actuators
@@ -215,8 +233,12 @@ class ControllerNode(Node):
         read = self._state_listeners
         if not read:
             return
-        sec, nsec = runtime.stamp_parts(k, self.scenario.control_rate)
-        for pub, v in ((self.pub_s, out.s), (self.pub_fd, out.F_d), (self.pub_dfs, out.dF_s),
+        sec, nsec = divmod(self._last_stamp, 1_000_000_000)
+        # F_d as asked for this sample's own time t_k (the override, or the profile with any
+        # live change), not the law's internal one (taken a prediction lead ahead, with the
+        # damping injected through the reference: ControlOutput.F_d)
+        asked = override.F_d if override is not None else self.reference(t).F_d
+        for pub, v in ((self.pub_s, out.s), (self.pub_fd, asked), (self.pub_dfs, out.dF_s),
                        (self.pub_err, out.estimator_error)):
             if read.read(pub):  # only what someone reads: each publish costs ~20 µs
                 read.publish(pub, self._vector.fill(v, sec, nsec))
@@ -229,8 +251,8 @@ class ControllerNode(Node):
         """Publish ``tau`` (N·m), naming the newest sample run (the one it answers, or for
         the safe and idle efforts the last one seen)."""
         self.failsafe.sent(tau)
-        k = self._last_k
-        stamp = runtime.stamp_parts(k, self.scenario.control_rate) if k >= 0 else (None, 0)
+        last = self._last_stamp
+        stamp = divmod(last, 1_000_000_000) if last is not None else (None, 0)
         self.pub_effort.publish(self._effort_msg.fill(tau, *stamp))
 
     def _drop(self, why: str) -> None:
@@ -239,7 +261,11 @@ class ControllerNode(Node):
                                   throttle_duration_sec=1.0)
 
     def _on_watchdog(self) -> None:
-        """Steady-clock tick: a stale input sends the safe effort (core.failsafe)."""
+        """Steady-clock tick: a stale input sends the safe effort (core.failsafe). Not once
+        this process is being stopped (Ctrl-C of a launch stops the plant too: its silence
+        is then no fault)."""
+        if self.stopping:
+            return
         tau, entered = self.failsafe.tick()
         if tau is None:
             return
@@ -268,7 +294,8 @@ class ControllerNode(Node):
             self.finished = 0
 
     def _publish_diagnostics(self) -> None:
-        st = DiagnosticStatus(name=f"{CONTROLLER}: safety", hardware_id=CONTROLLER)
+        me = self.get_fully_qualified_name()  # /arm1/sliding_force_controller: one per suite
+        st = DiagnosticStatus(name=f"{me}: safety", hardware_id=me)
         fs = self.failsafe
         if fs.safe:
             st.level, st.message = DiagnosticStatus.ERROR, f"safe effort: {fs.why}"
@@ -288,14 +315,15 @@ class ControllerNode(Node):
         arr.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(arr)
 
-    def _reference(self, t: float) -> Reference:
+    def _override_now(self) -> Reference | None:
+        """The ~/reference override for this sample (counted down), or None: the profile."""
         if self._override is not None:
             if self._override_left > 0:
                 self._override_left -= 1
                 return self._override
             self._override = None
             self.get_logger().info("~/reference timed out: back to the reference profile")
-        return self.reference(t)
+        return None
 
     def on_shutdown(self) -> None:
         # Leave the actuators with no force command rather than the last one (an effort

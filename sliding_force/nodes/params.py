@@ -191,10 +191,49 @@ def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
     return callback
 
 
+def _number(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def coerce(spec: ParamSpec, p: Parameter) -> Parameter:
+    """``p`` in ``spec``'s declared type where the tools lose it: ``ros2 param load`` (rclpy's
+    ``parameter_dict_from_yaml_file``) re-parses ``str(value)``, so a double whose repr has no
+    point (``1e-05``) comes as a string, an empty list as a bool array; ``ros2 param set``
+    sends ``250`` as an integer. Anything else is left for the type check to refuse."""
+    t, v = p.type_, p.value
+    if spec.kind == "float":
+        if t == Parameter.Type.INTEGER:
+            return Parameter(p.name, Parameter.Type.DOUBLE, float(v))
+        if t == Parameter.Type.STRING and _number(v) is not None:
+            return Parameter(p.name, Parameter.Type.DOUBLE, _number(v))
+    elif spec.kind in ("vec2", "mat2"):
+        if t == Parameter.Type.INTEGER_ARRAY or (t == Parameter.Type.BOOL_ARRAY and not v):
+            return Parameter(p.name, Parameter.Type.DOUBLE_ARRAY, [float(x) for x in v])
+    elif spec.kind == "intlist" and t == Parameter.Type.BOOL_ARRAY and not v:
+        return Parameter(p.name, Parameter.Type.INTEGER_ARRAY, [])
+    return p
+
+
+def pre_set_callback(specs: list[ParamSpec]) -> Callable[[list[Parameter]], list[Parameter]]:
+    """An ``add_pre_set_parameters_callback`` callback (it runs before rclpy's type check):
+    :func:`coerce` for every declared parameter, so a dump loads back (docs/nodes.md)."""
+    by_name = {s.name: s for s in specs}
+
+    def callback(params: list[Parameter]) -> list[Parameter]:
+        return [coerce(by_name[p.name], p) if p.name in by_name else p for p in params]
+
+    return callback
+
+
 def start_validation(node: Node, specs: list[ParamSpec], values: dict[str, Any],
                      rebuild: Callable) -> tuple[str, str]:
-    """What both nodes do once their parameters are declared: validate live sets through
-    ``rebuild``, and in lockstep run on /clock. Returns (mode, executor kind)."""
+    """What both nodes do once their parameters are declared: coerce what the tools send
+    (:func:`coerce`), validate live sets through ``rebuild``, and in lockstep run on /clock.
+    Returns (mode, executor kind)."""
+    node.add_pre_set_parameters_callback(pre_set_callback(specs))
     node.add_on_set_parameters_callback(on_set_callback(node, specs, values, rebuild))
     mode = values["mode"]
     if mode == "lockstep" and not node.get_parameter("use_sim_time").value:

@@ -1,6 +1,8 @@
 """``plant_sim``: the arm, F/T sensor and environment of a scenario, as a ROS 2 node.
 
-Publishes, once per control period and stamped with the model time of the sample:
+Publishes, once per control period, stamped epoch + k·T for sample k (the epoch, latched on
+``~/epoch``, is 0 in lockstep, where the plant publishes ``/clock``, and the ROS time of sample
+0 in realtime, so the stamps are the node's clock):
 ``joint_states`` (JointState: position rad, velocity rad/s, effort N·m being applied),
 ``ft_sensor/wrench`` (WrenchStamped, frame ``ft_sensor``, measured force N) and the ground
 truth ``~/ground_truth/{wrench,deformation,deformation_rate,stiffness}``; in lockstep mode
@@ -35,11 +37,13 @@ from sliding_force.core.lockstep import Handshake
 from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
+from sliding_force.messages import SampleTimes, stamp_ns
 from sliding_force.nodes import heap, params, runtime, wire
 from sliding_force.nodes.stats import Deadlines, Histogram, WallPeriods, percentiles
 from sliding_force.nodes.viz import PlantViz
 
 EXIT_DIVERGED = 2
+EXIT_NO_CONTROLLER = 1  # realtime: the controller never answered the first sample
 UNDECLARED_DELAY = (  # logged once at the start of a realtime run of such a design
     "this design declares no actuation delay (simulation.actuation_delay_periods: 0): in "
     "realtime an effort that misses its period acts a period late, a delay it was not "
@@ -76,6 +80,7 @@ class PlantNode(Node):
         self._answers: deque[tuple[int, tuple[float, float]]] = deque()  # (sample, effort)
         self.started = False
         self.handshake = Handshake(time.perf_counter)  # lockstep: which effort answers
+        self.times = SampleTimes(self.scenario.control_rate)  # stamps; epoch set at the start
         self.deadlines = Deadlines(self.values["deadline_periods"]  # realtime: on time?
                                    or self.scenario.actuation_delay + 1)
         self.wall = WallPeriods(self.scenario.period, time.monotonic)  # realtime ticks
@@ -103,7 +108,7 @@ class PlantNode(Node):
                                       ["vector.x", "vector.y"])
         self._gt_m = wire.CdrTemplate(runtime.matrix2((0.0,) * 4),
                                       [f"data[{i}]" for i in range(4)])
-        q = runtime.sensor_qos(self.mode)
+        q = runtime.sensor_qos(self.mode, self.values["sensor_reliability"])
         self.pub_js = self.create_publisher(JointState, runtime.JOINT_STATES, q)
         self.pub_wrench = self.create_publisher(WrenchStamped, runtime.WRENCH, q)
         gt = "~/ground_truth/"
@@ -118,6 +123,7 @@ class PlantNode(Node):
                             self.mode)  # ~/markers, robot_description
         self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", runtime.COMMAND_QOS)
         self.pub_done = self.create_publisher(UInt64, "~/done", runtime.LATCHED_QOS)
+        self.pub_epoch = self.create_publisher(Time, runtime.EPOCH, runtime.LATCHED_QOS)
         self.pub_clock = (self.create_publisher(ClockMsg, runtime.CLOCK, runtime.CLOCK_QOS)
                           if self.mode == "lockstep" else None)
         self.sub_effort = self.create_subscription(Float64MultiArray, runtime.EFFORT,
@@ -156,7 +162,7 @@ class PlantNode(Node):
     def _on_effort(self, raw: bytes) -> None:
         data, answers = wire.effort(raw)
         stamp = (None if answers is None
-                 else runtime.index_of(*answers, self.scenario.control_rate))
+                 else self.times.index(answers[0] * 1_000_000_000 + answers[1]))
         self.unnamed += stamp is None
         valid = len(data) == 2 and all(math.isfinite(v) for v in data)
         self.handshake.reply(valid, stamp)
@@ -218,6 +224,10 @@ class PlantNode(Node):
                 return
             self.started = True
             self._wall0 = time.perf_counter()
+            # stamps: model time in lockstep (the /clock published), else ROS time from now
+            epoch = 0 if self.mode == "lockstep" else self.get_clock().now().nanoseconds
+            self.times = SampleTimes(self.scenario.control_rate, epoch)
+            self.pub_epoch.publish(stamp_ns(epoch))
             self.get_logger().info("controller connected: loop closed")
             if self.mode == "realtime" and self.scenario.actuation_delay == 0:
                 self.get_logger().warning(UNDECLARED_DELAY)
@@ -233,10 +243,13 @@ class PlantNode(Node):
                     f"going on with the held effort ({hs.stalls} so far)")
                 self._step()
         elif (self.mode == "realtime" and self.tick_timer is None
-              and time.perf_counter() - self._wall0 > 1.0):
-            self.get_logger().warning("no effort within 1 s of the first sample; starting "
-                                      "the realtime clock anyway")
-            self._start_ticks()
+              and time.perf_counter() - self._wall0 > self.values["start_timeout"]):
+            # the world never starts uncontrolled: no answer, no run
+            self.get_logger().error(
+                f"no effort answered the first sample within {self.values['start_timeout']:g} "
+                "s (start_timeout) of the controller connecting; the world was not started")
+            self.finished = EXIT_NO_CONTROLLER
+            self._publish_done()
 
     def _controller_connected(self) -> bool:
         return (self.sub_effort.get_publisher_count() >= 1
@@ -285,8 +298,8 @@ class PlantNode(Node):
             self._publish_done()
             return False
         Fm = self.plant.sensor.measure(F, self.k)
-        stamp = runtime.stamp_of(self.k, sc.control_rate)
-        if self.pub_clock is not None:
+        stamp = stamp_ns(self.times.ns(self.k))
+        if self.pub_clock is not None:  # lockstep: the epoch is 0, the stamp is model time
             self.pub_clock.publish(ClockMsg(clock=stamp))
         out, events = self.faults.apply(self.k, (x[0], x[1], x[2], x[3], *self.applied), Fm)
         for line in events:
@@ -316,8 +329,8 @@ class PlantNode(Node):
         return out is not None
 
     def _publish_sensor(self, out: SensorOutput) -> None:
-        """Joint state and wrench of sample ``out.k`` (stamped with its own model time)."""
-        sec, nsec = runtime.stamp_parts(out.k, self.scenario.control_rate)
+        """Joint state and wrench of sample ``out.k`` (with its own stamp)."""
+        sec, nsec = self.times.parts(out.k)
         self.pub_js.publish(self._js.fill(out.joint[:6], sec, nsec))
         self.pub_wrench.publish(self._w.fill(out.wrench[:2], sec, nsec))
         self.sensor_sent += 1

@@ -49,16 +49,24 @@ JOINT_STATES = "joint_states"
 WRENCH = "ft_sensor/wrench"
 EFFORT = "effort_controller/commands"
 PLANT_DONE = f"{PLANT}/done"  # the plant's ~/done, as the controller finds it
+EPOCH = "~/epoch"  # the plant's latched epoch: ROS time of sample 0 (messages.SampleTimes)
+PLANT_EPOCH = f"{PLANT}/epoch"  # as the controller and `run` find it
 DESIRED_FORCE = f"{CONTROLLER}/state/desired_force"  # the controller's F_d, as the plant finds it
 ROBOT_DESCRIPTION = "robot_description"  # the URDF, latched (robot_state_publisher's name)
 CLOCK = "/clock"
 DIAGNOSTICS = "/diagnostics"
 SENSOR_FRAME = "ft_sensor"
 
-# QoS by convention (docs/nodes.md, "QoS"). Sensor-like streams: the sensor-data profile
-# (best effort, volatile, keep-last 5); their subscriptions are best effort, so reliable and
-# best-effort publishers (a real F/T driver) both connect. Commands: reliable, volatile.
-SENSOR_QOS = qos_profile_sensor_data
+# QoS by convention (docs/nodes.md, "QoS"). Sensor-like streams are published reliable
+# (volatile, keep-last 5: a reliable writer with keep-last history never blocks the loop),
+# which reliable (default-QoS) and best-effort subscribers both match, as ros2_control's
+# broadcasters do; the ``sensor_reliability`` parameter may choose best effort. Their
+# subscriptions are best effort, so reliable and best-effort publishers (a real F/T
+# driver's SensorDataQoS) both connect. Commands: reliable, volatile.
+SENSOR_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=5,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
+BEST_EFFORT_SENSOR_QOS = qos_profile_sensor_data
 
 
 def profile(depth: int, reliable: bool, latched: bool) -> QoSProfile:
@@ -84,9 +92,12 @@ LOCKSTEP_SUB_QOS = profile(1000, reliable=True, latched=False)
 CLOCK_QOS = COMMAND_QOS
 
 
-def sensor_qos(mode: str) -> QoSProfile:
-    """Publishers of sensor-like streams (joint states, wrench, state, ground truth)."""
-    return LOCKSTEP_QOS if mode == "lockstep" else SENSOR_QOS
+def sensor_qos(mode: str, reliability: str = "reliable") -> QoSProfile:
+    """Publishers of sensor-like streams (joint states, wrench, state, ground truth); in
+    realtime ``reliability`` (the ``sensor_reliability`` parameter) chooses the profile."""
+    if mode == "lockstep":
+        return LOCKSTEP_QOS
+    return SENSOR_QOS if reliability == "reliable" else BEST_EFFORT_SENSOR_QOS
 
 
 def sensor_sub_qos(mode: str) -> QoSProfile:
@@ -305,22 +316,25 @@ def run_nodes(factories: Sequence[Callable[[], Node]], args: list[str] | None = 
     SIGINT / SIGTERM only set a flag that the spin loop checks (every ≤ 0.1 s), so Ctrl-C
     never raises inside a callback (the EventsExecutor would print that as a traceback).
     A node may define ``executor_kind`` (str, the first node's is used), ``finished`` (exit
-    code or None), ``values`` (its parameters: ``thread_priority``, ``cpu_affinity``) and
-    ``on_shutdown()`` (logs its summary; called in order). A constructor that cannot start
-    raises :class:`StartupError` (see :func:`fatal`): exit code 1, no traceback.
+    code or None), ``stopping`` (set True by the signal: the process ends), ``values`` (its
+    parameters: ``thread_priority``, ``cpu_affinity``) and ``on_shutdown()`` (logs its
+    summary; called in order). A constructor that cannot start raises
+    :class:`StartupError` (see :func:`fatal`): exit code 1, no traceback.
     """
     args = sys.argv if args is None else args
     stop: list[int] = []
+    nodes: list[Node] = []
 
     def on_signal(signum: int, _frame: object) -> None:
         stop.append(signum)
+        for node in nodes:  # the process is ending: no fail-safe from a peer that ended too
+            node.stopping = True
 
     previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
     code = 0
     try:
         # Jazzy's init is not a context manager; our own handlers replace rclpy's
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-        nodes: list[Node] = []
         try:
             for factory in factories:
                 nodes.append(factory())

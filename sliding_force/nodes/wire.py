@@ -26,6 +26,7 @@ from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayou
 
 from sliding_force.bag import cdr
 from sliding_force.bag.cdr import serialize
+from sliding_force.messages import ANSWERS, NO_SAMPLE, answered, stamp_text
 
 # sentinels: values no real message holds, found in the serialized bytes to get offsets
 _SEC, _NSEC = 0x5A17_C0DE, 0x3C0F_FEE5
@@ -107,50 +108,21 @@ def wrench_force(data: bytes) -> tuple[int, int, float, float]:
     return got
 
 
-# The effort names the sample it answers: forward_command_controller reads only ``data``,
-# so the one layout dimension (the joints) carries in its label the header stamp of the
-# joint_states / wrench sample the effort was computed from (fixed width, so the bytes of
-# the effort keep their offsets). An effort without it (any other controller) is matched by
-# arrival order (nodes.stats.Deadlines).
-ANSWERS = "joints; answers "
-_PREFIX = ANSWERS.encode()
-_SEC_DIGITS = 10  # int32 seconds
-_STAMP_TEXT = "{:0" + str(_SEC_DIGITS) + "d}.{:09d}"
-_STAMP_WIDTH = len(_STAMP_TEXT.format(0, 0))
-_NO_SAMPLE = "none".ljust(_STAMP_WIDTH)  # the safe effort before any sample ran
-
-
-def _stamp_text(sec: int | None, nanosec: int = 0) -> bytes:
-    """The stamp part of the effort's label: the sample (sec, nanosec) it answers, or none."""
-    return (_NO_SAMPLE if sec is None else _STAMP_TEXT.format(sec, nanosec)).encode()
-
-
+# The effort names the sample it answers (the label's format: messages.ANSWERS).
 class EffortTemplate:
     """The controller's effort (Float64MultiArray, one value per joint, N·m) as bytes,
     naming the sample it answers (:data:`ANSWERS`)."""
 
     def __init__(self, n: int) -> None:
-        dim = MultiArrayDimension(label=ANSWERS + _NO_SAMPLE, size=n, stride=n)
+        dim = MultiArrayDimension(label=ANSWERS + NO_SAMPLE, size=n, stride=n)
         self._t = CdrTemplate(Float64MultiArray(layout=MultiArrayLayout(dim=[dim]),
                                                 data=[0.0] * n),
-                              [f"data[{i}]" for i in range(n)], text=_NO_SAMPLE)
+                              [f"data[{i}]" for i in range(n)], text=NO_SAMPLE)
 
     def fill(self, tau: Sequence[float], sec: int | None, nanosec: int = 0) -> bytes:
         """The bytes of effort ``tau`` answering the sample stamped (sec, nanosec) (None:
         no sample)."""
-        return self._t.fill(tau, text=_stamp_text(sec, nanosec))
-
-
-def _answered(label: str | bytes) -> tuple[int, int] | None:
-    if isinstance(label, str):
-        label = label.encode()
-    head = len(_PREFIX)
-    if len(label) != head + _STAMP_WIDTH or not label.startswith(_PREFIX):
-        return None
-    try:  # seconds, the separator, nanoseconds
-        return int(label[head:head + _SEC_DIGITS]), int(label[head + _SEC_DIGITS + 1:])
-    except ValueError:  # "none", or not ours
-        return None
+        return self._t.fill(tau, text=stamp_text(sec, nanosec))
 
 
 def effort(data: bytes) -> tuple[tuple[float, ...], tuple[int, int] | None]:
@@ -159,6 +131,6 @@ def effort(data: bytes) -> tuple[tuple[float, ...], tuple[int, int] | None]:
     if data[:2] != cdr.LE:
         msg = deserialize_message(data, Float64MultiArray)
         dims = msg.layout.dim
-        return tuple(msg.data), _answered(dims[0].label) if dims else None
+        return tuple(msg.data), answered(dims[0].label) if dims else None
     label = cdr.array_label(data)
-    return cdr.float64_array(data), None if label is None else _answered(label)
+    return cdr.float64_array(data), None if label is None else answered(label)

@@ -63,7 +63,8 @@ def main() -> None:
     node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diags.append(
         [time.monotonic(), int.from_bytes(m.status[0].level, "little") if isinstance(
             m.status[0].level, bytes) else int(m.status[0].level), m.status[0].message,
-         {kv.key: kv.value for kv in m.status[0].values}]), 10)
+         {kv.key: kv.value for kv in m.status[0].values}, m.status[0].name,
+         m.status[0].hardware_id]), 10)
     deadline = time.monotonic() + 20.0
     while time.monotonic() < deadline and (pub_js.get_subscription_count() == 0
                                            or pub_w.get_subscription_count() == 0
