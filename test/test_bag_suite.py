@@ -12,7 +12,8 @@ from PIL import Image
 
 from helpers import ROOT, SCENARIOS
 from sliding_force.bag import BagError
-from sliding_force.bag.suite import load_run, write_result_bag
+from sliding_force.bag.headless import write_result_bag
+from sliding_force.bag.suite import load_run
 from sliding_force.cli import outputs
 from sliding_force.cli.main import main as cli
 from sliding_force.core.arm import Arm

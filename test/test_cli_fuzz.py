@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from helpers import SCENARIOS
-from sliding_force.bag.suite import write_result_bag
+from sliding_force.bag.headless import write_result_bag
 from sliding_force.cli.exits import DOCUMENTED
 from sliding_force.cli.main import main as cli
 from sliding_force.core import schema

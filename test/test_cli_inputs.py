@@ -16,7 +16,8 @@ import pytest
 
 from helpers import SCENARIOS
 from sliding_force.bag import BagWriter, read_messages
-from sliding_force.bag.suite import SCENARIO_TOPIC, write_result_bag
+from sliding_force.bag.headless import write_result_bag
+from sliding_force.bag.suite import SCENARIO_TOPIC
 from sliding_force.cli.main import main as cli
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import SimResult, simulate, summary

@@ -13,7 +13,7 @@ import pytest
 
 from ros_helpers import DDS_TIMING, ROOT, cli, next_domain, start_cli
 from sliding_force.bag import BagTruncatedWarning, bag_info, read_messages
-from sliding_force.bag.suite import write_result_bag
+from sliding_force.bag.headless import write_result_bag
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import simulate
 

@@ -245,3 +245,19 @@ def test_rows_wait_for_the_epoch_and_a_bag_without_one_is_model_time():
     assert asm.take(finish=True)[:, 0].tolist() == [0.0, 0.001]
     assert _epoch([], {"F": {0: (), 1_000_000: ()}}) == 0  # a bag from before the epoch
     assert _epoch([], {"F": {E: ()}}) is None  # wall-clock stamps: the first sample's
+
+
+def test_the_run_process_loads_no_numba():
+    """`run`'s own process (its monitor, recorder, live view, metrics) runs no kernel: it
+    must not import numba (142 MB peak before; bench/monitor_rss.py measures it)."""
+    import subprocess
+    import sys
+
+    code = ("import sys\n"
+            "from sliding_force.cli import main, run_cmd, session, monitor, live_view\n"
+            "import sliding_force.analysis.report, sliding_force.bag.writer\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('numba', 'llvmlite')))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "[]", r.stdout

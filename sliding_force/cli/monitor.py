@@ -41,7 +41,7 @@ from sliding_force.bag.suite import (
 )
 from sliding_force.core.scenario import Scenario
 from sliding_force.core.schema import CONTROLLER, PLANT
-from sliding_force.core.simulation import COLUMNS, SummaryStream
+from sliding_force.core.summary import COLUMNS, SummaryStream
 from sliding_force.nodes.runtime import LATCHED_QOS, profile
 
 # lockstep: reliable, transient-local (the history a node published before this reader was

@@ -32,7 +32,7 @@ from sliding_force.core.scenario import (
     validate_values,
 )
 from sliding_force.core.schema import CONTROLLER, PLANT
-from sliding_force.core.simulation import summary
+from sliding_force.core.summary import summary
 from sliding_force.nodes.export import params_yaml
 from sliding_force.nodes.params import NODE_BY_NAME
 

@@ -26,7 +26,7 @@ from sliding_force.cli.monitor import (
 )
 from sliding_force.core.scenario import Scenario
 from sliding_force.core.schema import CONTROLLER, PLANT
-from sliding_force.core.simulation import SimResult
+from sliding_force.core.summary import SimResult
 
 STARTUP_TIMEOUT = 60.0  # s of wall time for the processes to start and the loop to close
 DRAIN_TIMEOUT = 2.0  # s to receive the last samples after the plant finished

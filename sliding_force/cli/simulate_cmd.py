@@ -69,7 +69,7 @@ def write_outputs(result: SimResult, out: Path, figure: bool = True,
             paper_figure(series, title, tmp)
         written["figure"] = str(targets["figure"])
     if bag:
-        from sliding_force.bag.suite import write_result_bag
+        from sliding_force.bag.headless import write_result_bag
 
         with outputs.atomic_dir(targets["bag"]) as tmp:
             write_result_bag(result, tmp)

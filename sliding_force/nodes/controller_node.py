@@ -44,7 +44,7 @@ from sliding_force.core.reference import ReferenceSignal
 from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
 from sliding_force.messages import SampleTimes
-from sliding_force.nodes import heap, params, runtime, wire
+from sliding_force.nodes import heap, params, runtime, warm, wire
 from sliding_force.nodes.stats import Histogram, percentiles
 
 # Initial values of the estimator state and the derivative filter: fixed at start
@@ -67,7 +67,7 @@ class ControllerNode(Node):
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
         self.scenario = params.scenario_of(self.values, CONTROLLER)
         _, self.ctrl = simulation.build_loop(self.scenario)
-        runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
+        warm.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.reference = ReferenceSignal(self.scenario.reference)
         self.mode, self.executor_kind = params.start_validation(
             self, self.specs, self.values, self._rebuild)

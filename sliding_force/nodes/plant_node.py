@@ -38,7 +38,7 @@ from sliding_force.core.plant import Plant
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
 from sliding_force.messages import SampleTimes, stamp_ns
-from sliding_force.nodes import heap, params, runtime, wire
+from sliding_force.nodes import heap, params, runtime, warm, wire
 from sliding_force.nodes.stats import Deadlines, Histogram, WallPeriods, percentiles
 from sliding_force.nodes.viz import PlantViz
 
@@ -66,7 +66,7 @@ class PlantNode(Node):
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
         self.scenario = params.scenario_of(self.values, PLANT)
         self.plant, _ = simulation.build_loop(self.scenario)
-        runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
+        warm.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.faults = FaultInjector(self.scenario.faults, self.scenario.control_rate,
                                     self.scenario.sensor.delay_periods)
         self.mode, self.executor_kind = params.start_validation(

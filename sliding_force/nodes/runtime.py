@@ -9,7 +9,9 @@ used (no way to stop it from the loop; an earlier session saw it deliver nothing
 processes). The single-threaded executor keeps ``spin_once``.
 Ctrl-C and an external shutdown end it quietly. :func:`run_nodes` holds several nodes in one
 process on one executor (the composed layout); :func:`apply_scheduling` applies the
-``thread_priority`` / ``cpu_affinity`` parameters to the process's threads.
+``thread_priority`` / ``cpu_affinity`` parameters to the process's threads. Nothing here
+loads the compiled kernel (nodes/warm.py does, for the nodes): `run`'s monitor spins with it
+without numba.
 """
 
 from __future__ import annotations
@@ -36,9 +38,6 @@ from rclpy.qos import (
 )
 from rclpy.signals import SignalHandlerOptions
 
-from sliding_force.core import simulation
-from sliding_force.core.law import Sample
-from sliding_force.core.reference import ReferenceSignal
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.messages import matrix2, vector3  # noqa: F401 - re-exported for the nodes
 from sliding_force.nodes import heap
@@ -177,17 +176,6 @@ def wrench_message() -> WrenchStamped:
     msg = WrenchStamped()
     msg.header.frame_id = SENSOR_FRAME
     return msg
-
-
-def warm_up(scenario: Any) -> None:
-    """One throwaway period of the compiled loop (law and plant), so the first real sample
-    does not pay for loading or compiling the kernel (~1 s on a loaded box: a realtime run's
-    first periods, or a sensor's first samples, would be lost to it)."""
-    plant, ctrl = simulation.build_loop(scenario)
-    x = plant.initial_state()
-    ref = ReferenceSignal(scenario.reference)(0.0)
-    ctrl.update(0.0, Sample((x[0], x[1]), (x[2], x[3]), (0.0, 0.0)), ref)
-    plant.advance(x, (0.0, 0.0), scenario.period, min(scenario.integration_step, scenario.period))
 
 
 class StartupError(Exception):
