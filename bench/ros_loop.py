@@ -5,6 +5,7 @@ one process on one executor (``sliding_force_composed``); nothing else subscribe
         [--layout both|processes|composed] [--executor events|single|both]
         [--scenario config/scenarios/example1_real_sensor.yaml] [--deadline-periods 0]
         [--thread-priority 0] [--cpu-affinity 0,1 | 0/1]
+        [--reliability reliable|best_effort|both] [--repeat 1]
 
 Realtime (wall-clock 1 kHz): efforts on time under the loop's declared timing (the plant's
 ``deadline_periods``, by default the scenario's declared timing: sample k answered before
@@ -13,8 +14,11 @@ designs do), effort period jitter |Δt − T| p50/p99/max, sensor→effort
 latency p50/p99 (plant: sample published → the effort answering it), CPU % per process,
 controller compute p50/p99 (law + effort publish). Lockstep: control periods per second and
 the realtime factor. ``--thread-priority`` / ``--cpu-affinity`` set the nodes' scheduling
-parameters (``0/1``: plant on CPU 0, controller on CPU 1). The last lines are
-``<layout>.<measure>=<value>`` of the first executor.
+parameters (``0/1``: plant on CPU 0, controller on CPU 1). ``--reliability`` chooses the
+sensor streams' QoS (the nodes' ``sensor_reliability``; ``both`` alternates the two, run by
+run, ``--repeat`` times); the realtime line also gives the age of the wrench's stamp at the
+controller against its ROS clock (p50/p99). The last lines are
+``<layout>.<measure>=<value>`` of the first executor (medians over the repeats).
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ import argparse
 import json
 import os
 import platform
+import statistics
 import sys
 import tempfile
 import time
@@ -74,7 +79,9 @@ def run_once(mode: str, executor: str, duration: float, layout: str = "processes
             ctrl.stop()
     p, c = plant.summaries.get(PLANT) or {}, ctrl.summaries.get(CONTROLLER) or {}
     wall = p.get("wall_time_s") or NAN
+    reliability = (node_values or {}).get("sensor_reliability", "reliable")
     return {"mode": mode, "executor": executor, "layout": layout, "plant": p, "controller": c,
+            "reliability": reliability,
             "plant_cpu_pct": 100.0 * p.get("cpu_s", NAN) / wall,
             "controller_cpu_pct": (NAN if ctrl is plant
                                    else 100.0 * c.get("cpu_s", NAN) / wall),
@@ -100,12 +107,15 @@ def realtime_line(r: dict, duration: float) -> str:
     p = r["plant"]
     d = p.get("deadline_periods") or 1
     jit, lat = p.get("effort_period_jitter_us"), p.get("latency_us")
-    line = (f"{r['layout']:9s} realtime {r['executor']:6s} {duration:g} s: on time within "
+    age = r["controller"].get("stamp_age_us")
+    line = (f"{r['layout']:9s} realtime {r['reliability']:11s} {r['executor']:6s} "
+            f"{duration:g} s: on time within "
             f"{d} period{'s' if d > 1 else ''} {p.get('deadline_met_pct', NAN):.2f} % "
             f"({p.get('deadline_misses')} misses of {p.get('samples')}), effort period "
             f"jitter p50/p99/max {fmt(jit, 'p50')}/{fmt(jit, 'p99')}/{fmt(jit, 'max')} us, "
             f"latency p50/p99 {fmt(lat, 'p50')}/{fmt(lat, 'p99')} us, {_cpu(r)}, "
-            f"{_compute(r)}, skipped samples {r['controller'].get('skipped')}")
+            f"{_compute(r)}, stamp age p50/p99 {fmt(age, 'p50')}/{fmt(age, 'p99')} us, "
+            f"skipped samples {r['controller'].get('skipped')}")
     if r["exit"] != 0:
         why = [ln for ln in r["tail"] if "diverged" in ln][-1:]
         line += f"  [plant exit {r['exit']}: {why}]"
@@ -130,7 +140,11 @@ def main() -> int:
     ap.add_argument("--thread-priority", type=int, default=0, help="SCHED_FIFO priority of "
                     "the nodes (0: off)")
     ap.add_argument("--cpu-affinity", default="", help="CPU indices, e.g. 0,1 (empty: off)")
+    ap.add_argument("--reliability", choices=("reliable", "best_effort", "both"),
+                    default="reliable", help="QoS of the sensor streams (sensor_reliability)")
+    ap.add_argument("--repeat", type=int, default=1, help="realtime runs per setting")
     a = ap.parse_args()
+    kinds = ("reliable", "best_effort") if a.reliability == "both" else (a.reliability,)
     os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     layouts = ("processes", "composed") if a.layout == "both" else (a.layout,)
@@ -152,12 +166,19 @@ def main() -> int:
           f"RMW {os.environ.get('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp (default)')}; "
           f"thread_priority {a.thread_priority}, cpu_affinity {cpus}; {a.scenario.name}",
           flush=True)
-    results = {}
+    results: dict = {}
+    on_time: dict = {}
     for layout in layouts:
         for executor in executors:
-            r = run_once("realtime", executor, a.duration, layout, nv, per_node, a.scenario)
-            print(realtime_line(r, a.duration), flush=True)
-            results[(layout, "realtime", executor)] = r
+            for _ in range(a.repeat):
+                for kind in kinds:  # alternated, so both see the same box
+                    r = run_once("realtime", executor, a.duration, layout,
+                                 {**nv, "sensor_reliability": kind}, per_node, a.scenario)
+                    print(realtime_line(r, a.duration), flush=True)
+                    results.setdefault((layout, "realtime", executor), r)
+                    on_time.setdefault((layout, executor, kind), []).append(
+                        (r["plant"].get("deadline_met_pct", NAN),
+                         (r["controller"].get("stamp_age_us") or {}).get("p50", NAN)))
         for executor in executors:
             r = run_once("lockstep", executor, a.lockstep_duration, layout, nv, per_node,
                          a.scenario)
@@ -167,7 +188,12 @@ def main() -> int:
         rt = results[(layout, "realtime", executors[0])]["plant"]
         ls = results[(layout, "lockstep", executors[0])]["plant"]
         print(f"{layout}.deadline_periods={rt.get('deadline_periods')}")
-        print(f"{layout}.deadline_met_pct={rt.get('deadline_met_pct', NAN):.2f}")
+        for kind in kinds:
+            got = on_time[(layout, executors[0], kind)]
+            print(f"{layout}.{kind}.deadline_met_pct_median="
+                  f"{statistics.median(g[0] for g in got):.2f}")
+            print(f"{layout}.{kind}.stamp_age_p50_us_median="
+                  f"{statistics.median(g[1] for g in got):.0f}")
         print(f"{layout}.latency_p99_us={fmt(rt.get('latency_us'), 'p99')}")
         print(f"{layout}.lockstep_realtime_factor={(ls.get('realtime_factor') or NAN):.2f}")
     return 0

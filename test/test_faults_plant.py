@@ -326,11 +326,13 @@ def test_lockstep_soak_no_growth_in_memory_or_cost():
             late = (z[2] - y[2]) / max(1e-9, z[1] - y[1])
             report[name]["cpu_per_model_s_early"] = early
             report[name]["cpu_per_model_s_late"] = late
+            report[name]["cpu_late_over_early"] = late / early  # goal <= 1.02 (issue 27)
         fifth = max(1, len(progress) // 5)
         pa, pb = progress[fifth], progress[2 * fifth]
         py, pz = progress[-fifth - 1], progress[-1]
         report["rate_early"] = (pb[1] - pa[1]) / (pb[0] - pa[0])
         report["rate_late"] = (pz[1] - py[1]) / (pz[0] - py[0])
+        report["rate_late_over_early"] = report["rate_late"] / report["rate_early"]
         got = json.loads(out)
         report["plant_latency_us"] = got["ros"]["latency_us"]
         report["run_buffered_max"] = got["ros"]["buffered_max"]

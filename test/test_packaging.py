@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import py_compile
 import shutil
 import subprocess
@@ -65,9 +66,9 @@ def test_launch_file_defaults_match_example1_real_sensor():
     assert {"OnProcessExit", "Shutdown", "EmitEvent"} <= names
 
 
-def test_colcon_build_installs_an_ament_python_package(tmp_path):
-    if not COLCON.exists():
-        pytest.skip("colcon not installed in this environment")
+def _colcon_build(tmp_path: Path, warm: bool) -> tuple[subprocess.CompletedProcess, Path]:
+    """colcon build of a copy of the package in a workspace under ``tmp_path``: (the build,
+    the install tree of the package); ``warm``: with the install-time kernel compilation."""
     src = tmp_path / "ws" / "src" / "sliding_force"
     src.mkdir(parents=True)
     ignore = shutil.ignore_patterns("__pycache__", "*.egg-info")
@@ -85,10 +86,22 @@ def test_colcon_build_installs_an_ament_python_package(tmp_path):
     desc = identify(get_package_identification_extensions(), str(src))
     assert (desc.type, desc.name) == ("ros.ament_python", "sliding_force")
     ws = tmp_path / "ws"
-    r = subprocess.run([str(COLCON), "build"], cwd=ws, capture_output=True, text=True,
-                       timeout=180)
+    env = dict(os.environ)
+    if not warm:
+        env["SLIDING_FORCE_SKIP_WARMUP"] = "1"
+    r = subprocess.run([str(COLCON), "build", "--event-handlers", "console_direct+"], cwd=ws,
+                       capture_output=True, text=True, timeout=900, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
-    inst = ws / "install" / "sliding_force"
+    return r, ws / "install" / "sliding_force"
+
+
+def test_colcon_build_installs_an_ament_python_package(tmp_path):
+    """The install tree (without the kernel's compilation, which the slow test below
+    checks: the hook that runs it says it was skipped)."""
+    if not COLCON.exists():
+        pytest.skip("colcon not installed in this environment")
+    r, inst = _colcon_build(tmp_path, warm=False)
+    assert "kernel warm-up skipped" in r.stdout + r.stderr
     for rel in ("lib/sliding_force/plant_sim", "lib/sliding_force/sliding_force_controller",
                 "lib/sliding_force/sliding_force_composed",
                 "share/ament_index/resource_index/packages/sliding_force",
@@ -100,3 +113,16 @@ def test_colcon_build_installs_an_ament_python_package(tmp_path):
                 "share/sliding_force/config/foxglove/sliding_force.json",
                 "share/sliding_force/launch/sliding_force.launch.py"):
         assert (inst / rel).exists(), rel
+
+
+@pytest.mark.slow
+def test_colcon_build_compiles_the_kernel_into_the_install_tree(tmp_path):
+    """The first run of an installed node loads the kernel instead of compiling it while its
+    plant waits (issue 26): the build leaves the cache of the installed copy filled."""
+    if not COLCON.exists():
+        pytest.skip("colcon not installed in this environment")
+    r, inst = _colcon_build(tmp_path, warm=True)
+    assert "kernel compiled and cached in" in r.stdout + r.stderr
+    caches = list(inst.glob("lib/python*/site-packages/sliding_force/core/kernel/__pycache__/"
+                            "kernel-*"))
+    assert len(caches) == 1 and any(caches[0].rglob("*.nbi")), caches

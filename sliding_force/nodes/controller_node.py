@@ -25,6 +25,8 @@ import json
 import math
 import sys
 import time
+from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 from builtin_interfaces.msg import Time
@@ -45,6 +47,7 @@ from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
 from sliding_force.messages import SampleTimes
 from sliding_force.nodes import heap, params, runtime, warm, wire
+from sliding_force.nodes.param_thread import ParameterThread
 from sliding_force.nodes.stats import Histogram, percentiles
 
 # Initial values of the estimator state and the derivative filter: fixed at start
@@ -56,11 +59,26 @@ class ControllerNode(Node):
     """Callbacks store the newest joint state and wrench; a complete sample runs the law."""
 
     def __init__(self) -> None:
-        super().__init__(CONTROLLER)
+        # the parameter services answer from their own thread (nodes/param_thread.py)
+        super().__init__(CONTROLLER, start_parameter_services=False)
+        self.param_thread: ParameterThread | None = None
+        self._deferred: deque[Callable[[], None]] = deque()  # live sets, for the loop thread
         try:
             self._setup()
         except ValueError as exc:  # a parameter or a combination of them: one FATAL line
             raise runtime.fatal(self, exc) from None
+        self.param_thread = ParameterThread(self)
+
+    def _apply_sets(self) -> None:
+        """Install the live parameter sets accepted since the last call (loop thread)."""
+        while self._deferred:
+            self._deferred.popleft()()
+
+    def destroy_node(self) -> None:
+        if self.param_thread is not None:
+            self.param_thread.close()
+            self.param_thread = None
+        super().destroy_node()
 
     def _setup(self) -> None:
         self.specs = params.node_specs(CONTROLLER)
@@ -70,7 +88,7 @@ class ControllerNode(Node):
         warm.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.reference = ReferenceSignal(self.scenario.reference)
         self.mode, self.executor_kind = params.start_validation(
-            self, self.specs, self.values, self._rebuild)
+            self, self.specs, self.values, self._rebuild, self._deferred.append)
         names = self.values["arm.joint_names"]
         self.joint_names = tuple(names)
         self._js_reader = cdr.JointStateReader(names)  # raw joint_states: q, dq by name
@@ -91,6 +109,8 @@ class ControllerNode(Node):
         self.failsafe = FailSafe(self.scenario.safety, self.scenario.period,
                                  self.mode == "realtime", time.monotonic)
         self.compute = Histogram()  # bounded: constant memory over any run length
+        # realtime: a wrench's stamp against this node's ROS clock (the wall clock) at receipt
+        self.stamp_age = Histogram() if self.mode == "realtime" else None
         self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
                                                 runtime.command_qos(self.mode))
         self._effort_msg = wire.EffortTemplate(2)  # bytes, reused; names its sample
@@ -165,7 +185,10 @@ class ControllerNode(Node):
             self._drop(why)
             return
         self._fresh("wrench")
-        self._run(self.pairing.wrench(sec * 1_000_000_000 + nsec, (fx, fy)))
+        stamp = sec * 1_000_000_000 + nsec
+        if self.stamp_age is not None:
+            self.stamp_age.add((time.time_ns() - stamp) * 1e-9)
+        self._run(self.pairing.wrench(stamp, (fx, fy)))
 
     def _on_reference(self, msg: WrenchStamped) -> None:
         if self._override is None:
@@ -213,7 +236,8 @@ class ControllerNode(Node):
 
     def _step(self, k: int, q: tuple[float, float], dq: tuple[float, float],
               F: tuple[float, float]) -> None:
-        """One sample: read -> core -> write."""
+        """One sample: read -> core -> write (live parameter sets first)."""
+        self._apply_sets()
         self._last_k = k
         t = k * self.scenario.period
         c0 = time.perf_counter()
@@ -295,6 +319,7 @@ class ControllerNode(Node):
             self.finished = 0
 
     def _publish_diagnostics(self) -> None:
+        self._apply_sets()  # also while no sample comes (1 Hz)
         me = self.get_fully_qualified_name()  # /arm1/sliding_force_controller: one per suite
         st = DiagnosticStatus(name=f"{me}: safety", hardware_id=me)
         fs = self.failsafe
@@ -336,6 +361,8 @@ class ControllerNode(Node):
         s = {"samples": self.samples, "skipped": self.pairing.skipped, "dropped": self.dropped,
              "safe_events": self.failsafe.safe_events, "watchdog_stalls": self.failsafe.stalls,
              "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time(),
+             "stamp_age_us": (None if self.stamp_age is None
+                              else percentiles(self.stamp_age, 1e6)),
              "joint_states_decoded_in_full": self._js_reader.full_decodes,
              "published": self._state_listeners.sent(),  # `run` checks what arrived
              "gc_pause_us": percentiles(heap.PAUSES.hist, 1e6)}

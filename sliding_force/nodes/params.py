@@ -150,19 +150,23 @@ Builder = Callable[[dict[str, Any], set[str]], Callable[[], None]]
 
 
 def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
-                    build: Builder) -> Callable[[list[Parameter]], SetParametersResult]:
+                    build: Builder, defer: Callable[[Callable[[], None]], None] | None = None
+                    ) -> Callable[[list[Parameter]], SetParametersResult]:
     """An ``add_on_set_parameters_callback`` callback.
 
-    Each new value is validated with its spec and overlaid on a copy of ``values``;
+    Each new value is validated with its spec and overlaid on the values accepted so far;
     ``build(new_values, changed_names)`` must construct every affected model object (raising
     ValueError/ScenarioError with the reason) and return a function that installs them. The
     install runs, and ``values`` is updated, only if everything succeeded: a rejected set
-    changes nothing.
+    changes nothing. With ``defer`` (the parameter services answer on their own thread,
+    nodes/param_thread.py) the install and the update are handed to it, to run on the loop's
+    thread at its next sample; a later set builds on the accepted ones meanwhile.
     """
     by_name = {s.name: s for s in specs}
+    staged = dict(values)  # values with every accepted set, installed or not yet
 
     def callback(params: list[Parameter]) -> SetParametersResult:
-        new = dict(values)
+        new = dict(staged)
         changed: set[str] = set()
         for p in params:
             spec = by_name.get(p.name)
@@ -175,7 +179,7 @@ def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
                 new[p.name] = spec.validate(from_ros(spec, p.value))
             except (ValueError, TypeError) as exc:
                 return SetParametersResult(successful=False, reason=f"{p.name}: {exc}")
-            if new[p.name] != values[p.name]:
+            if new[p.name] != staged[p.name]:
                 changed.add(p.name)
         if not changed:
             return SetParametersResult(successful=True)
@@ -183,9 +187,18 @@ def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
             install = build(new, changed)
         except ValueError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
-        install()
-        values.update(new)
-        node.get_logger().info("parameters changed: " + ", ".join(sorted(changed)))
+        staged.update(new)
+        changes = {name: new[name] for name in changed}
+
+        def apply() -> None:
+            install()
+            values.update(changes)
+            node.get_logger().info("parameters changed: " + ", ".join(sorted(changed)))
+
+        if defer is None:
+            apply()
+        else:
+            defer(apply)
         return SetParametersResult(successful=True)
 
     return callback
@@ -229,13 +242,15 @@ def pre_set_callback(specs: list[ParamSpec]) -> Callable[[list[Parameter]], list
 
 
 def start_validation(node: Node, specs: list[ParamSpec], values: dict[str, Any],
-                     rebuild: Callable) -> tuple[str, str]:
+                     rebuild: Callable, defer: Callable[[Callable[[], None]], None] | None = None
+                     ) -> tuple[str, str]:
     """What both nodes do once their parameters are declared: coerce what the tools send
-    (:func:`coerce`), validate live sets through ``rebuild``, and in lockstep run on /clock.
-    Returns (mode, executor kind)."""
+    (:func:`coerce`), validate live sets through ``rebuild`` (installed through ``defer``,
+    see :func:`on_set_callback`), and in lockstep run on /clock. Returns (mode, executor
+    kind)."""
     node.add_pre_set_parameters_callback(pre_set_callback(specs))
-    node.add_on_set_parameters_callback(on_set_callback(node, specs, values, rebuild))
     mode = values["mode"]
     if mode == "lockstep" and not node.get_parameter("use_sim_time").value:
         node.set_parameters([Parameter("use_sim_time", value=True)])
+    node.add_on_set_parameters_callback(on_set_callback(node, specs, values, rebuild, defer))
     return mode, values["executor"]

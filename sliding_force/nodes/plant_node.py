@@ -21,6 +21,7 @@ import math
 import sys
 import time
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 from builtin_interfaces.msg import Time
@@ -39,6 +40,7 @@ from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
 from sliding_force.messages import SampleTimes, stamp_ns
 from sliding_force.nodes import heap, params, runtime, warm, wire
+from sliding_force.nodes.param_thread import ParameterThread
 from sliding_force.nodes.stats import Deadlines, Histogram, WallPeriods, percentiles
 from sliding_force.nodes.viz import PlantViz
 
@@ -55,11 +57,26 @@ class PlantNode(Node):
     """Integrates the model one period per sample; all physics is in ``core``."""
 
     def __init__(self) -> None:
-        super().__init__(PLANT)
+        # the parameter services answer from their own thread (nodes/param_thread.py)
+        super().__init__(PLANT, start_parameter_services=False)
+        self.param_thread: ParameterThread | None = None
+        self._deferred: deque[Callable[[], None]] = deque()  # live sets, for the loop thread
         try:
             self._setup()
         except ValueError as exc:  # a parameter or a combination of them: one FATAL line
             raise runtime.fatal(self, exc) from None
+        self.param_thread = ParameterThread(self)
+
+    def _apply_sets(self) -> None:
+        """Install the live parameter sets accepted since the last call (loop thread)."""
+        while self._deferred:
+            self._deferred.popleft()()
+
+    def destroy_node(self) -> None:
+        if self.param_thread is not None:
+            self.param_thread.close()
+            self.param_thread = None
+        super().destroy_node()
 
     def _setup(self) -> None:
         self.specs = params.node_specs(PLANT)
@@ -70,7 +87,7 @@ class PlantNode(Node):
         self.faults = FaultInjector(self.scenario.faults, self.scenario.control_rate,
                                     self.scenario.sensor.delay_periods)
         self.mode, self.executor_kind = params.start_validation(
-            self, self.specs, self.values, self._rebuild)
+            self, self.specs, self.values, self._rebuild, self._deferred.append)
         self.finished: int | None = None
         self.x = self.plant.initial_state()
         self.k = 0
@@ -204,6 +221,7 @@ class PlantNode(Node):
         world does not wait: every period that ended is integrated, the effort held)."""
         if self.finished is not None:
             return
+        self._apply_sets()
         if self.values["paused"]:
             self.wall.pause()
             return
@@ -219,6 +237,7 @@ class PlantNode(Node):
         """Slow steady-clock timer: start the loop, resume lockstep after a pause."""
         if self.finished is not None:
             return
+        self._apply_sets()
         if not self.started:
             if self.values["paused"] or not self._controller_connected():
                 return
@@ -264,6 +283,7 @@ class PlantNode(Node):
         still in the sensor's delay line): a sample that did not reach the sensor topics
         (dropout, delay filling) expects no answer, so the plant goes on at once with the
         held effort."""
+        self._apply_sets()
         while self.finished is None:
             if self.k >= self.n_samples:
                 self.finished, self._wall_end = 0, time.perf_counter()

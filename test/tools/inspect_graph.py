@@ -39,6 +39,7 @@ def one_round(stats: dict) -> None:
         while time.monotonic() < end:
             rclpy.spin_once(node, timeout_sec=0.05)
         stats["messages"] += len(got)
+        stats["messages_min"] = min(stats.get("messages_min", len(got)), len(got))
         stats["topics"] = max(stats["topics"], len(node.get_topic_names_and_types()))
         node.get_node_names_and_namespaces()
         for target in NODES:
