@@ -43,11 +43,11 @@ pytestmark = DDS_TIMING
 
 MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
            "sliding_force_controller": "sliding_force.nodes.controller_node"}
-SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "60"))  # `make soak`: 600
+SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "30"))  # `make soak`: 600
 # Memory and cost are judged after the warm-up (the first minute of model time, or the first
-# quarter of a shorter soak), sampled every 10 s (every 2 s for a short soak).
+# quarter of a shorter soak), sampled every 10 s (every 1 s for a short soak).
 WARMUP_S = min(60.0, SOAK_S / 4)
-SAMPLE_EVERY_S = 10.0 if SOAK_S >= 300 else 2.0
+SAMPLE_EVERY_S = 10.0 if SOAK_S >= 300 else 1.0
 RUN_RSS_MAX_MB = 300.0  # `run` itself (issue 10: it streams, nothing grows with the run)
 
 

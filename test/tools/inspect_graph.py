@@ -14,6 +14,7 @@ import time
 
 import rclpy
 from rcl_interfaces.msg import Parameter as ParameterMsg
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import get_parameter_value
 from rclpy.parameter_client import AsyncParameterClient
 from sensor_msgs.msg import JointState
@@ -23,8 +24,8 @@ SETS = {"/plant_sim": ("viz.rate", "30.0"),
         "/sliding_force_controller": ("reference_timeout_periods", "100")}
 
 
-def _call(node, future, timeout: float = 5.0):
-    rclpy.spin_until_future_complete(node, future, timeout_sec=timeout)
+def _call(executor, future, timeout: float = 5.0):
+    executor.spin_until_future_complete(future, timeout_sec=timeout)
     return future.result() if future.done() else None
 
 
@@ -32,12 +33,14 @@ def one_round(stats: dict) -> None:
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     node = rclpy.create_node(f"_inspect_{time.monotonic_ns()}", context=ctx)
+    executor = SingleThreadedExecutor(context=ctx)
+    executor.add_node(node)
     try:
         got = []
         node.create_subscription(JointState, "joint_states", got.append, 10)  # default QoS
         end = time.monotonic() + 1.0
         while time.monotonic() < end:
-            rclpy.spin_once(node, timeout_sec=0.05)
+            executor.spin_once(timeout_sec=0.05)
         stats["messages"] += len(got)
         stats["messages_min"] = min(stats.get("messages_min", len(got)), len(got))
         stats["topics"] = max(stats["topics"], len(node.get_topic_names_and_types()))
@@ -46,17 +49,18 @@ def one_round(stats: dict) -> None:
             client = AsyncParameterClient(node, target)
             if not client.wait_for_services(timeout_sec=5.0):
                 continue
-            names = _call(node, client.list_parameters())
+            names = _call(executor, client.list_parameters())
             if names is None:
                 continue
             listed = sorted(names.result.names)
-            if _call(node, client.get_parameters(listed)) is not None:
+            if _call(executor, client.get_parameters(listed)) is not None:
                 stats["gets"] += 1
             name, text = SETS[target]
-            res = _call(node, client.set_parameters(
+            res = _call(executor, client.set_parameters(
                 [ParameterMsg(name=name, value=get_parameter_value(string_value=text))]))
             stats["sets"] += bool(res and res.results[0].successful)
     finally:
+        executor.shutdown(timeout_sec=0.5)
         node.destroy_node()
         rclpy.shutdown(context=ctx)
     stats["rounds"] += 1
