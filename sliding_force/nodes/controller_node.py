@@ -2,7 +2,9 @@
 
 Subscribes ``joint_states`` and ``ft_sensor/wrench``; when both carry the same stamp (one
 sample), runs ``controller.update`` once and publishes ``effort_controller/commands``
-(Float64MultiArray, N·m per joint) and its state on ``~/state/...`` (see docs/nodes.md).
+(Float64MultiArray, N·m per joint) and its state on ``~/state/...`` (see docs/nodes.md);
+``~/state/desired_force`` is the force asked for the sample's own time (the profile, a live
+change crossing over, or the override), not the law's internal, predicted one.
 A sample's index k (and model time k·T) follows from its stamp and the plant's latched
 epoch (``plant_sim/epoch``, messages.SampleTimes; without one, the first sample's stamp is
 the epoch); the period is ``simulation.control_rate``.
@@ -156,7 +158,9 @@ class ControllerNode(Node):
             self.ctrl.set_params(scen.law_params)  # the selected law's parameters, blended
             self.ctrl.set_safety(scen.safety)
             self.failsafe.set_params(scen.safety)
-            self.reference = ReferenceSignal(scen.reference)
+            if scen.reference != self.scenario.reference:  # crossed over from the old one
+                now = max(self._last_k, 0) * self.scenario.period + self.ctrl.lead_time
+                self.reference = self.reference.change(scen.reference, now)
             self.scenario = scen
 
         return install
