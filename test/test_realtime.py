@@ -224,3 +224,21 @@ def test_the_measuring_process_yields_the_cpu_to_the_loop():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
     assert out == ["7", "7", "0"]
+
+
+def test_a_start_from_an_earlier_sample_keeps_the_timers_phase():
+    """The world's periods run from when sample 0 was taken (its stamp is the epoch); the
+    timer starts at the first answer, 7.6 periods later: the first tick integrates the 8
+    whole periods since, and every on-time tick after it exactly one (a grid 0.6 periods off
+    the ticks would integrate 0 and 2 in turn)."""
+    from sliding_force.nodes.stats import WallPeriods
+
+    now = [10.0]
+    w = WallPeriods(0.001, lambda: now[0])
+    w.start(now[0] - 0.0076)
+    got = []
+    for _ in range(6):
+        now[0] += 0.001 + 0.0002  # each tick a little late, as ROS timers are
+        got.append(w.due())
+        now[0] -= 0.0002
+    assert got == [9, 1, 1, 1, 1, 1] and w.late_ticks == 1

@@ -46,6 +46,11 @@ from sliding_force.nodes.viz import PlantViz
 
 EXIT_DIVERGED = 2
 EXIT_NO_CONTROLLER = 1  # realtime: the controller never answered the first sample
+# realtime: s from seeing the controller connected to publishing sample 0. The plant sees
+# the controller's readers matched before the controller has matched the plant's writers;
+# sample 0 sent in between waited for a resend (two processes: the first answer took
+# 50-90 ms, and every stamp then trailed the clock by that much)
+SETTLE_S = 0.5
 UNDECLARED_DELAY = (  # logged once at the start of a realtime run of such a design
     "this design declares no actuation delay (simulation.actuation_delay_periods: 0): in "
     "realtime an effort that misses its period acts a period late, a delay it was not "
@@ -110,6 +115,9 @@ class PlantNode(Node):
         self.jitter = Histogram()  # s, |time between effort arrivals - period|
         self._wall0 = 0.0
         self._wall_end: float | None = None  # when the model finished (not the shutdown)
+        self._first_answer_s: float | None = None  # realtime: sample 0 published -> answered
+        self._connected_at: float | None = None  # monotonic s the controller was first seen
+        self._t_sample0: float | None = None  # monotonic s sample 0 was taken (realtime)
         names = self.values["arm.joint_names"]
         self.joint_names = list(names)
         # the sensor messages as bytes, built once; each sample writes its stamp and values
@@ -213,7 +221,12 @@ class PlantNode(Node):
                 and self.handshake.answered)
 
     def _start_ticks(self) -> None:
-        self.wall.start()
+        """The answer to the first sample arrived: the world's clock runs from when that
+        sample was taken (its stamp is the epoch), so every stamp is on the wall clock's grid;
+        the periods that ended while it was answered are integrated at the first tick, with
+        that answer held (a slow first answer costs deadlines, never the stamps)."""
+        self._first_answer_s = time.perf_counter() - self._wall0  # sample 0 out -> answer
+        self.wall.start(self._t_sample0)
         self.tick_timer = self.create_timer(self.scenario.period, self._tick, clock=self.steady)
 
     def _tick(self) -> None:
@@ -240,11 +253,18 @@ class PlantNode(Node):
         self._apply_sets()
         if not self.started:
             if self.values["paused"] or not self._controller_connected():
+                self._connected_at = None
                 return
+            now = time.monotonic()
+            if self._connected_at is None:
+                self._connected_at = now
+            if self.mode == "realtime" and now - self._connected_at < SETTLE_S:
+                return  # discovery completes both ways: sample 0 is not held up by it
             self.started = True
             self._wall0 = time.perf_counter()
             # stamps: model time in lockstep (the /clock published), else ROS time from now
             epoch = 0 if self.mode == "lockstep" else self.get_clock().now().nanoseconds
+            self._t_sample0 = time.monotonic()  # realtime: the world's period 0 began
             self.times = SampleTimes(self.scenario.control_rate, epoch)
             self.pub_epoch.publish(stamp_ns(epoch))
             self.get_logger().info("controller connected: loop closed")
@@ -376,6 +396,8 @@ class PlantNode(Node):
             "deadline_met_pct": (100.0 * (1.0 - self.misses / self.k)
                                  if self.mode == "realtime" and self.k else None),
             "late_ticks": self.wall.late_ticks if self.mode == "realtime" else None,
+            "first_answer_us": (None if self._first_answer_s is None
+                                else self._first_answer_s * 1e6),
             "caught_up_periods": self.wall.caught_up if self.mode == "realtime" else None,
             "rejected_commands": self.rejected, "unnamed_efforts": self.unnamed,
             "cpu_s": time.process_time(),

@@ -173,9 +173,15 @@ class WallPeriods:
         self._done = 0
         self._paused = False
 
-    def start(self) -> None:
-        """The tick timer starts now: its first tick is due one period later."""
-        self._t0, self._done, self._paused = self.clock(), 0, False
+    def start(self, t0: float | None = None) -> None:
+        """The tick timer starts now; period 0 began at ``t0`` (clock s; default now: its
+        first tick is due one period later). A ``t0`` in the past makes the first tick
+        integrate the whole periods that have passed since (rounded, so the periods keep the
+        timer's phase: a grid offset from the ticks would make them integrate 0 and 2
+        periods in turn)."""
+        now = self.clock()
+        self._t0 = now if t0 is None else now - round((now - t0) / self.period) * self.period
+        self._done, self._paused = 0, False
 
     def pause(self) -> None:
         self._paused = True
