@@ -17,47 +17,56 @@ import sys
 import numpy as np
 import pytest
 
-from ros_helpers import DDS_TIMING, ROOT, cli, next_domain, ros_env, start_cli, wait_for_line
+from ros_helpers import DDS_TIMING, EXAMPLE1, ROOT, cli, next_domain, ros_env, start_cli
 from sliding_force.bag.reader import read_messages
 from sliding_force.bag.suite import EPOCH_TOPIC, read_run
 from sliding_force.core.summary import COLUMNS
 
 pytestmark = DDS_TIMING
 
-REAL_SENSOR = ROOT / "config" / "scenarios" / "example1_real_sensor.yaml"  # one-period delays
 INSPECT = ROOT / "test" / "tools" / "inspect_graph.py"
 
 
 @pytest.fixture(scope="module")
 def inspected(tmp_path_factory) -> dict:
-    """Two processes in realtime, recorded, inspected meanwhile: the real-sensor design, which
-    declares the one-period actuation delay of a digital loop (PI, with gains for an
-    undelayed sensor, diverges on it)."""
+    """Two processes in realtime, recorded, inspected meanwhile. Example 1 with the PI
+    baseline, which stays bounded through a loaded box's deadline misses (the real-sensor
+    design diverged in 3 of 4 such runs at load 5-6 on this box, as main's did): the point is
+    time and the controller's inputs, which the watchdog judges whatever the law. The end of
+    a run with a sensor delay is tested without DDS (test_run_stream.py)."""
     tmp = tmp_path_factory.mktemp("rt")
     d = next_domain()
-    run = start_cli(d, "run", "--scenario", str(REAL_SENSOR), "--mode", "realtime",
+    # the inspector starts first: a Python process's start-up is a CPU second that would
+    # starve a realtime loop on 2 cores (what is tested is the parameter services' wait)
+    inspect = subprocess.Popen([sys.executable, str(INSPECT), "12", "2"], env=ros_env(d),
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               cwd=ROOT)
+    scenario = tmp / "pi.yaml"
+    scenario.write_text(EXAMPLE1.read_text().replace("controller:\n",
+                                                     "controller:\n  type: pi\n", 1))
+    run = start_cli(d, "run", "--scenario", str(scenario), "--mode", "realtime",
                     "--duration", "10", "--record", str(tmp / "rt"), "--json")
     try:
-        wait_for_line(run.stderr, "loop closed", 60)
-        inspect = subprocess.run([sys.executable, str(INSPECT), "7", "2"], env=ros_env(d),
-                                 capture_output=True, text=True, timeout=90, cwd=ROOT)
-        out, err = run.communicate(timeout=90)
+        out, err = run.communicate(timeout=120)
+        seen, why = inspect.communicate(timeout=60)
     finally:
-        if run.poll() is None:
-            run.kill()
+        for p in (run, inspect):
+            if p.poll() is None:
+                p.kill()
+    assert "loop closed" in err, err
     assert run.returncode in (0, 3), err
-    assert inspect.returncode == 0, inspect.stderr
-    return {"run": json.loads(out), "stderr": err, "seen": json.loads(inspect.stdout),
+    assert inspect.returncode == 0, why
+    return {"run": json.loads(out), "stderr": err, "seen": json.loads(seen),
             "bag": tmp / "rt", "tmp": tmp}
 
 
 def test_inspection_of_a_realtime_run_sends_no_safe_effort(inspected: dict) -> None:
     seen, got = inspected["seen"], inspected["run"]
-    # every round got both nodes' parameters and set one of each; a default-QoS (reliable)
-    # subscriber received joint states in each of its one-second windows
-    assert seen["rounds"] >= 3 and seen["gets"] == seen["sets"] == 2 * seen["rounds"], (
-        seen, inspected["stderr"])
-    assert seen["messages_min"] > 0, seen
+    # rounds while the nodes were up got both nodes' parameters and set one of each (rounds
+    # before the run started find no node); a default-QoS (reliable) subscriber received
+    # joint states in one-second windows
+    assert seen["gets"] >= 6 and seen["sets"] == seen["gets"], (seen, inspected["stderr"])
+    assert seen["messages"] > 0, seen
     assert got["ros"]["controller"]["safe_events"] == 0, inspected["stderr"]
     assert "going safe" not in inspected["stderr"], inspected["stderr"]
 
@@ -79,11 +88,10 @@ def test_realtime_stamps_are_ros_time_and_its_bag_plots_every_panel(inspected: d
     col = {c: i for i, c in enumerate(COLUMNS)}
     t = run.data[:, col["t"]]
     assert t[0] == 0.0 and abs(t[-1] - 10.0) < 1e-9  # model time from the epoch
-    # the sensor's one-period delay keeps the last sample from the controller: it holds the
-    # last effort and F_d (before, the idle zero effort took its place, and F_d was missing,
-    # so plot drew the error panels empty)
-    for c in ("Fd_x", "Fd_y", "tau_1", "tau_2"):
-        assert np.isfinite(run.data[-1, col[c]]) and run.data[-1, col[c]] == run.data[-2, col[c]]
+    # the last sample's own effort and F_d, not the idle zero effort that followed it (the
+    # PI effort is never exactly 0); F_d for every sample, so plot draws every panel
+    assert np.all(np.isfinite(run.data[:, [col["Fd_x"], col["Fd_y"]]]))
+    assert np.isfinite(run.data[-1, col["tau_1"]]) and run.data[-1, col["tau_1"]] != 0.0
     assert not run.problems, run.problems
     p = cli(0, "plot", str(bag), "-o", str(inspected["tmp"] / "rt.png"), "--json")
     assert p.returncode in (0, 3), p.stderr

@@ -47,7 +47,7 @@ def one_round(stats: dict) -> None:
         node.get_node_names_and_namespaces()
         for target in NODES:
             client = AsyncParameterClient(node, target)
-            if not client.wait_for_services(timeout_sec=5.0):
+            if not client.wait_for_services(timeout_sec=1.0):  # not up (yet, or any more)
                 continue
             names = _call(executor, client.list_parameters())
             if names is None:
