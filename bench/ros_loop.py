@@ -114,7 +114,8 @@ def realtime_line(r: dict, duration: float) -> str:
             f"({p.get('deadline_misses')} misses of {p.get('samples')}), effort period "
             f"jitter p50/p99/max {fmt(jit, 'p50')}/{fmt(jit, 'p99')}/{fmt(jit, 'max')} us, "
             f"latency p50/p99 {fmt(lat, 'p50')}/{fmt(lat, 'p99')} us, {_cpu(r)}, "
-            f"{_compute(r)}, stamp age p50/p99 {fmt(age, 'p50')}/{fmt(age, 'p99')} us, "
+            f"{_compute(r)}, stamp age p50/p99 {fmt(age, 'p50')}/{fmt(age, 'p99')} us "
+            f"(first answer {p.get('first_answer_us') or NAN:.0f} us), "
             f"skipped samples {r['controller'].get('skipped')}")
     if r["exit"] != 0:
         why = [ln for ln in r["tail"] if "diverged" in ln][-1:]
