@@ -94,6 +94,7 @@ from .kernel.layout import (
     CLS_PRIOR_TIME,
     CLS_SIZE,
     CLS_THETA,
+    CONTACTS,
     CONTROLLER_TYPES,
     FIFO_COLS,
     GX,
@@ -111,14 +112,17 @@ from .kernel.layout import (
     P_ADELAY,
     P_BIAS,
     P_CE,
+    P_COUL,
     P_DL_K0,
     P_DL_K1,
     P_DL_N,
     P_DROP_K0,
     P_DROP_K1,
+    P_FRICTION,
     P_HE,
     P_HEI,
     P_KE,
+    P_LAG,
     P_LIM_DQ,
     P_LIM_F,
     P_LIM_X,
@@ -139,6 +143,13 @@ from .kernel.layout import (
     P_SMODEL,
     P_STEP_FACTOR,
     P_STEP_K,
+    P_STIC,
+    P_SURFACE,
+    P_TMAX,
+    P_UNILATERAL,
+    P_VISC,
+    P_VSMOOTH,
+    P_VSTRIBECK,
     PERIOD,
     Q0,
     REFERENCE_KINDS,
@@ -152,12 +163,17 @@ from .kernel.layout import (
     SLIDING,
     STRUCTURES,
     SWITCHINGS,
+    UNILATERAL,
     X0,
+    X_CONTACT,
+    X_Q,
+    X_SIZE,
 )
 from .kernel.observer import expm_taylor
 from .params import (
     AdmittanceParams,
     ArmParams,
+    DriveParams,
     EstimatorParams,
     FaultParams,
     PIParams,
@@ -222,6 +238,12 @@ def pack_shared(a: np.ndarray, arm: ArmParams, k_s: Mat, period: float) -> None:
     a[A_B] = m2 * l1 * lc2
     a[A_C] = m2 * lc2 * lc2 + i2
     a[M1], a[M2], a[LC1], a[LC2] = m1, m2, lc1, lc2
+    mp = arm.payload
+    if mp:  # a point mass at link 2's tip: in H*, and in link 2's mass and centre (for g)
+        a[A_A] += mp * (l1 * l1 + l2 * l2)
+        a[A_B] += mp * l1 * l2
+        a[A_C] += mp * l2 * l2
+        a[M2], a[LC2] = m2 + mp, (m2 * lc2 + mp * l2) / (m2 + mp)
     a[GX], a[GY] = arm.gravity
     q0 = arm.q0
     _put(a, X0, (l1 * math.cos(q0[0]) + l2 * math.cos(q0[0] + q0[1]),
@@ -253,6 +275,8 @@ def pack_environment(P: np.ndarray, env: Environment) -> None:
     _put(P, P_HE, tuple(env.inertia))
     _put(P, P_HEI, _inv(env.inertia))
     _put(P, P_CE, tuple(env.damping))
+    P[P_UNILATERAL] = CONTACTS.index(env.contact) == UNILATERAL
+    _put(P, P_SURFACE, tuple(env.surface))
     st = env.stiffness
     if st.constant:
         P[P_SMODEL] = LINEAR
@@ -262,11 +286,24 @@ def pack_environment(P: np.ndarray, env: Environment) -> None:
         _put(P, P_SLOPE, (st.slope, st.knee, st.plateau, st.coupling))
 
 
+def pack_drive(P: np.ndarray, d: DriveParams) -> None:
+    """The joints' drives: friction (N·m·s/rad, N·m, rad/s), saturation (N·m), lag (s)."""
+    P[P_FRICTION] = d.friction
+    _put(P, P_VISC, tuple(d.viscous))
+    _put(P, P_COUL, tuple(d.coulomb))
+    _put(P, P_STIC, tuple(d.stiction))
+    _put(P, P_VSTRIBECK, tuple(d.stribeck_velocity))
+    _put(P, P_VSMOOTH, tuple(d.smoothing_velocity))
+    _put(P, P_TMAX, tuple(d.max_torque))
+    _put(P, P_LAG, (1e-3 * d.lag_ms[0], 1e-3 * d.lag_ms[1]))
+
+
 def pack_physics(P: np.ndarray, arm: ArmParams, sensor: SensorParams, env: Environment,
-                 period: float) -> None:
-    """Arm, sensor (stiffness and measurement model) and environment slots of P; every
-    fault off."""
+                 period: float, drive: DriveParams | None = None) -> None:
+    """Arm, drives (default ideal), sensor (stiffness and measurement model) and environment
+    slots of P; every fault off."""
     pack_shared(P, arm, sensor_stiffness(sensor), period)
+    pack_drive(P, DriveParams() if drive is None else drive)
     pack_environment(P, env)
     pack_sensor(P, sensor)
     P[P_DROP_K0] = P[P_NB_K0] = P[P_DL_K0] = P[P_NAN_K0] = P[P_STEP_K] = -1
@@ -296,12 +333,24 @@ def pack_plant(sc: Scenario, faults: FaultParams | None = None) -> np.ndarray:
     """P for ``sc`` (faults: a FaultParams, default the scenario's)."""
     P = np.zeros(P_SIZE)
     T = sc.period
-    pack_physics(P, sc.arm, sc.sensor, sc.environment, T)
+    pack_physics(P, sc.arm, sc.sensor, sc.environment, T, sc.drive)
     P[P_NSUB] = substeps(T, sc.integration_step)
     P[P_ADELAY] = sc.actuation_delay
     pack_limits(P, sc.limits)
     pack_faults(P, sc.faults if faults is None else faults, sc.control_rate)
     return P
+
+
+def plant_state(P: np.ndarray, q0: tuple[float, float]) -> np.ndarray:
+    """x at start (layout.X_*): at rest at the contact pose q0 (rad), the environment
+    undeformed, the drives at zero torque, touching a unilateral surface at or behind the
+    tool's start."""
+    x = np.zeros(X_SIZE)
+    x[X_Q], x[X_Q + 1] = q0
+    if P[P_UNILATERAL]:
+        for i in range(2):
+            x[X_CONTACT + i] = 1.0 if P[P_SURFACE + i] <= 0.0 else 0.0
+    return x
 
 
 def fifo_capacity(P: np.ndarray) -> int:
@@ -447,7 +496,7 @@ def pack_controller(sc: Scenario, law: Any = None, safety: SafetyParams | None =
     replace the scenario's (live changes). The other laws' slots hold the scenario's."""
     C = np.zeros(C_SIZE)
     T = sc.period
-    pack_shared(C, sc.arm, sensor_stiffness(sc.sensor), T)
+    pack_shared(C, sc.model_arm, sensor_stiffness(sc.model_sensor), T)  # what it believes
     kind = sc.controller_type
     C[C_TYPE] = CONTROLLER_TYPES.index(kind)
     if kind != "sliding":

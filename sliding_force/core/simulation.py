@@ -21,7 +21,7 @@ from .kernel import loop as kloop
 from .kernel import plant as kplant
 from .kernel.layout import COLUMNS
 from .law import SlidingForceController
-from .pack import controller_state, fifo, pack_controller, pack_plant
+from .pack import controller_state, fifo, pack_controller, pack_plant, plant_state
 from .params import FaultParams
 from .plant import Plant, State
 from .safety import SafeController
@@ -42,7 +42,7 @@ def build_controller_for(scenario: Scenario) -> Controller:
     """The controller ``controller.type`` selects: sliding (core/law.py), pi or admittance
     (core/baselines.py), over the same packed parameters as the headless loop."""
     cls = CONTROLLERS[scenario.controller_type]
-    return cls(Arm(scenario.arm), None, scenario.law_params, scenario.period,
+    return cls(Arm(scenario.model_arm), None, scenario.law_params, scenario.period,
                C=pack_controller(scenario))
 
 
@@ -50,7 +50,7 @@ def build_loop(scenario: Scenario) -> tuple[Plant, SafeController]:
     """The plant and the selected controller (``SlidingForceController`` by default) behind
     the safety pipeline (gain blending, effort saturation and rate limit: core/safety.py)."""
     plant = Plant(Arm(scenario.arm), Sensor(scenario.sensor), scenario.environment,
-                  scenario.limits)
+                  scenario.limits, scenario.drive)
     return plant, SafeController(build_controller_for(scenario), scenario.safety,
                                  scenario.period)
 
@@ -102,9 +102,8 @@ class LoopArrays:
     def of(cls, scenario: Scenario) -> LoopArrays:
         P = pack_plant(scenario)
         C = pack_controller(scenario)
-        x = np.zeros(layout.X_SIZE)
-        x[layout.X_Q:layout.X_Q + 2] = scenario.arm.q0
-        return cls(P, C, controller_state(C), x, np.zeros(layout.FS_SIZE), fifo(P))
+        return cls(P, C, controller_state(C), plant_state(P, scenario.arm.q0),
+                   np.zeros(layout.FS_SIZE), fifo(P))
 
 
 def simulate(scenario: Scenario, duration: float | None = None,

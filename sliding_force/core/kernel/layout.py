@@ -35,6 +35,8 @@ REFERENCE_KINDS = ("constant", "step", "ramp", "sine", "chirp", "trapezoid", "pi
 MAX_WAYPOINTS = 16  # of a piecewise reference
 STIFFNESS_MODELS = ("linear", "saturating")
 LINEAR, SATURATING = codes(STIFFNESS_MODELS)
+CONTACTS = ("bilateral", "unilateral")
+BILATERAL, UNILATERAL = codes(CONTACTS)
 
 # -- the block P and C start with --------------------------------------------------------------
 _sh = Slots()
@@ -70,7 +72,16 @@ P_NB_K0, P_NB_K1, P_NB_STD, P_NB_SEED = _p(), _p(), _p(), _p()
 P_DL_K0, P_DL_K1, P_DL_N = _p(), _p(), _p()
 P_NAN_K0, P_NAN_COUNT, P_NAN_SPACING = _p(), _p(), _p()
 P_STEP_K, P_STEP_FACTOR = _p(), _p()
+P_UNILATERAL = _p()  # contact: 0 bilateral (a spring glued to the tool), 1 unilateral
+P_SURFACE = _p(2)    # where the environment begins, per axis, from the tool's start (m)
 P_ADELAY = _p()      # declared actuation delay, periods
+# the joints' drives (kernel/plant.py): friction, torque saturation and lag per joint
+P_FRICTION = _p()    # any friction at all (0: the frictionless joints of eq. 1)
+P_VISC, P_COUL, P_STIC = _p(2), _p(2), _p(2)  # viscous N·m·s/rad, Coulomb N·m, static excess
+P_VSTRIBECK = _p(2)  # Stribeck velocity, rad/s
+P_VSMOOTH = _p(2)    # velocity of the regularised sign tanh(q̇/v), rad/s
+P_TMAX = _p(2)       # the drive's torque saturation, N·m
+P_LAG = _p(2)        # first-order torque lag time constants, s (0: none)
 P_SIZE = _p.size
 
 # -- C: the controller -------------------------------------------------------------------------
@@ -198,6 +209,8 @@ FIFO_COLS = _q.size
 _x = Slots()
 X_Q, X_DQ = _x(2), _x(2)     # rad, rad/s
 X_XE, X_DXE = _x(2), _x(2)   # environment deformation (m) and its rate (m/s)
+X_TORQUE = _x(2)             # the torque the drives apply (their lag's state), N·m
+X_CONTACT = _x(2)            # unilateral contact: the tool touches the surface (1) or not (0)
 X_SIZE = _x.size
 
 # -- a recorded row: one per control period ----------------------------------------------------
