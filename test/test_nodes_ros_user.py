@@ -223,3 +223,48 @@ def test_a_bad_parameter_at_start_is_one_fatal_line(how, needle, tmp_path):
     fatal = [ln for ln in out.splitlines() if "[FATAL]" in ln]
     assert len(fatal) == 1 and needle in fatal[0], out
     assert "Traceback" not in out
+
+
+def test_ctrl_c_is_quiet_at_any_moment(tmp_path: Path):
+    """Ctrl-C while a node still imports (rclpy, numpy, the kernel: a KeyboardInterrupt
+    traceback and rc 254 before), and Ctrl-C of a whole realtime suite at once, as a
+    terminal or `ros2 launch` delivers it: every process exits 0 without a traceback, and the
+    controller, whose plant stops in the same instant, sends no safe effort."""
+    import signal
+
+    d = next_domain()
+    early = subprocess.Popen([sys.executable, "-m", "sliding_force.nodes.entry", "plant_sim"],
+                             env=ros_env(d), stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                             text=True, cwd=ROOT)
+    maps = Path(f"/proc/{early.pid}/maps")
+    deadline = time.monotonic() + 30
+    while "numba" not in maps.read_text() and time.monotonic() < deadline:
+        time.sleep(0.005)  # until it is importing the kernel's numba (the issue's window)
+    early.send_signal(signal.SIGINT)
+    out, _ = early.communicate(timeout=20)
+    assert early.returncode == 0 and "Traceback" not in out, out
+    assert "mode=" not in out, out  # interrupted before the node was up
+    sc = load_scenario(EXAMPLE1)
+    sc = build_scenario(dict(sc.values, **{"simulation.duration": 60.0,
+                                           "controller.type": "pi"}), sc.name)
+    pfile = tmp_path / "p.yaml"
+    pfile.write_text(params_yaml(sc, node_values={"mode": "realtime"}))
+    ctrl = _node("sliding_force_controller", d, "--params-file", str(pfile))
+    plant = _node("plant_sim", d, "--params-file", str(pfile))
+    try:
+        wait_for_line(plant.stdout, "loop closed", 60)
+        time.sleep(1.0)
+        t_sig = time.time()
+        for p in (plant, ctrl):  # one Ctrl-C for the whole suite
+            p.send_signal(signal.SIGINT)
+        plant_out = plant.communicate(timeout=20)[0]
+        ctrl_out = ctrl.communicate(timeout=20)[0]
+    finally:
+        for p in (plant, ctrl):
+            if p.poll() is None:
+                p.kill()
+    assert (plant.returncode, ctrl.returncode) == (0, 0), plant_out + ctrl_out
+    assert "Traceback" not in plant_out + ctrl_out
+    # (a loaded box may send it safe mid-run, which is right; not at the end)
+    safe_at = [float(m[1]) for m in re.finditer(r"\[ERROR\] \[([0-9.]+)\].*going safe", ctrl_out)]
+    assert all(t < t_sig for t in safe_at), ctrl_out
