@@ -194,7 +194,8 @@ def test_undelivered_names_the_topics_short_of_what_was_published() -> None:
 def test_efforts_that_answer_nothing_are_left_out_and_the_last_samples_hold():
     """The controller's safe, idle and shutdown efforts name a sample already answered (or
     none): they answer nothing. A run with a one-period sensor delay leaves the controller
-    one sample short; at the end that sample holds the last effort and F_d (issue 23)."""
+    one sample short; at the end that sample holds the last effort, and has no F_d: nothing
+    was asked for it (issue 23)."""
     from sliding_force.messages import NO_ANSWER
 
     ms = 1_000_000
@@ -211,7 +212,7 @@ def test_efforts_that_answer_nothing_are_left_out_and_the_last_samples_hold():
     c = {name: COLUMNS.index(name) for name in ("t", "tau_1", "Fd_x", "F_x")}
     assert got[:, c["t"]].tolist() == [0.0, 0.001, 0.002]  # offsets from the epoch
     assert got[:, c["tau_1"]].tolist() == [0.0, 1.0, 1.0]  # held, not the idle 0
-    assert got[:, c["Fd_x"]].tolist() == [10.0, 10.0, 10.0]
+    assert got[:2, c["Fd_x"]].tolist() == [10.0, 10.0] and np.isnan(got[2, c["Fd_x"]])
     assert asm.non_answers == 2
 
 

@@ -16,17 +16,16 @@ from ros_helpers import EXAMPLE1, ROOT
 from sliding_force.bag.suite import DESCRIPTION_TOPIC, MARKERS_TOPIC, SUITE
 from sliding_force.cli.monitor import EXTRA_RECORDED, TOPICS
 from sliding_force.core.arm import Arm
-from sliding_force.core.scenario import build_scenario, load_scenario
+from sliding_force.core.scenario import build_scenario, load_scenario, validate_values
 from sliding_force.core.scene import block, scene, spring
 from sliding_force.core.urdf import arm_urdf
 
 
 def _scenario(lengths, masses, model):
     sc = load_scenario(EXAMPLE1)
-    return build_scenario(dict(sc.values, **{"arm.lengths": lengths, "arm.masses": masses,
-                                             "arm.mass_model": model,
-                                             "arm.joint_names": ["shoulder", "elbow"]}),
-                          sc.name)
+    values = dict(sc.values, **{"arm.lengths": lengths, "arm.masses": masses,
+                                "arm.mass_model": model, "arm.joint_names": ["shoulder", "elbow"]})
+    return build_scenario(validate_values(values, "test"), sc.name)  # validated, as parts need
 
 
 def _urdf_fk(root: ET.Element, q: tuple[float, float]) -> tuple[float, float]:

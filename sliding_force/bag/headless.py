@@ -78,11 +78,14 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
                       vector3(st, "environment", (v("dxe_x"), v("dxe_y"))), ns)
             bag.write(f"{P}/ground_truth/stiffness",
                       matrix2(v(c) for c in ("K_11", "K_12", "K_21", "K_22")), ns)
+            bag.write(f"{P}/ground_truth/contact",
+                      vector3(st, "environment", (v("contact_x"), v("contact_y"))), ns)
             tau = [v("tau_1"), v("tau_2")]
             bag.write("/effort_controller/commands", Float64MultiArray(data=tau), ns)
             for topic, cols in ((f"{C}/state/desired_force", ("Fd_x", "Fd_y")),
                                 (f"{C}/state/sliding_surface", ("s_x", "s_y")),
-                                (f"{C}/state/estimator_error", ("e_x", "e_y"))):
+                                (f"{C}/state/estimator_error", ("e_x", "e_y")),
+                                (f"{C}/state/task", ("task_phase", "task_losses"))):
                 bag.write(topic, vector3(st, FRAME, (v(cols[0]), v(cols[1]))), ns)
             bag.write(f"{C}/state/stiffness_estimate",
                       matrix2(v(c) for c in ("Khat_11", "Khat_12", "Khat_21", "Khat_22")), ns)
