@@ -157,10 +157,10 @@ KEYS: dict[str, tuple[bool, list[int]]] = {
     key: (stamped, [COLUMNS.index(c) for c in cols]) for _, key, stamped, cols in SUITE.values()
 }
 BASES = ("F", "Fm", "js")  # the topic whose stamps define the samples, in order of preference
-# at the end, a sample without its effort or desired force holds the previous one (the plant
-# holds the effort; F_d is the one last asked): the last samples of a run with a sensor delay,
-# which the controller never sees
-HELD = ("tau", "Fd")
+# at the end, a sample without its effort holds the previous one, as the plant did: the last
+# samples of a run with a sensor delay, which the controller never sees (their F_d stays
+# NaN: nothing was asked for them, and the metrics judge only what was)
+HELD = ("tau",)
 
 
 def effort_answer(msg: Any) -> int | None:
@@ -181,8 +181,8 @@ class RowAssembler:
     length (``max_pending=None``: no bound, for a whole bag). Without ground truth the true
     force columns repeat the sensor's. An effort whose label names no sample, or one already
     answered (the controller's safe, idle and shutdown efforts), answers nothing and is left
-    out; at the end (``take(finish=True)``) a sample left without an effort or desired force
-    holds the previous one (:data:`HELD`). A row's time is its stamp's offset from ``epoch_ns``
+    out; at the end (``take(finish=True)``) a sample left without an effort holds the
+    previous one (:data:`HELD`). A row's time is its stamp's offset from ``epoch_ns``
     (the plant's epoch); with ``epoch_ns=None`` rows wait for :meth:`set_epoch` (at most
     ``max_pending`` samples: then the first waiting stamp is taken as the epoch).
     """
@@ -246,9 +246,6 @@ class RowAssembler:
     def set_epoch(self, epoch_ns: int) -> None:
         """The stamp of sample 0 (ns): rows' times are offsets from it."""
         self.epoch_ns = epoch_ns
-        self.answered: dict[str, int] = {}  # ordered key -> newest stamp an effort answered
-        self.non_answers = 0  # efforts that answered nothing (safe, idle, shutdown)
-        self._held: dict[str, tuple[float, ...]] = {}  # HELD key -> its last value
         self._emit(False)
 
     def held(self) -> int:
