@@ -58,9 +58,10 @@ class ParameterThread:
         self.thread.start()
 
     def _spin(self) -> None:
+        # long waits: an idle node's thread costs no CPU (close() wakes it)
         while not self._stop.is_set() and self.helper.context.ok():
             try:
-                self.executor.spin_once(timeout_sec=0.1)
+                self.executor.spin_once(timeout_sec=5.0)
             except Exception:  # the context is shutting down under us
                 if self._stop.is_set() or not self.helper.context.ok():
                     return
@@ -68,6 +69,7 @@ class ParameterThread:
 
     def close(self) -> None:
         self._stop.set()
+        self.executor.wake()
         self.thread.join(1.0)
         self.executor.remove_node(self.helper)
         self.executor.shutdown(timeout_sec=0.2)
