@@ -87,8 +87,11 @@ def test_two_namespaced_lockstep_suites_share_a_domain_without_cross_talk(tmp_pa
         # each monitor saw its own suite only: one message per sample (+ the idle zero effort)
         assert got["ros"]["received"]["F"] == 1001 and got["ros"]["received"]["tau"] <= 1002
         for g, w in zip(got["axes"], want["axes"], strict=True):
-            assert g["steady_state_error_pct"] == pytest.approx(w["steady_state_error_pct"],
-                                                                rel=1e-12)
+            for key in ("steady_state_error_pct", "tracking_rms_N", "chattering_pp_N"):
+                if w[key] is None:  # 1 s: the 1 s ramp still moves, no set-point metric yet
+                    assert g[key] is None, (ns, key, g[key])
+                else:
+                    assert g[key] == pytest.approx(w[key], rel=1e-12), (ns, key)
     for ns in runs:
         counts: dict[str, int] = {}
         for m in read_messages(tmp_path / ns, decode=False):
