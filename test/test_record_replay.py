@@ -65,10 +65,10 @@ def test_recorder_keeps_up_with_every_topic_at_1khz(tmp_path: Path, three_second
     sent, got = _by_topic(three_seconds), _by_topic(bag)
     assert {t: len(v) for t, v in got.items()} == {t: len(v) for t, v in sent.items()}
     assert len(sent["/joint_states"]) == 3001
-    # 12 suite topics x 3001 samples, the scenario, the epoch, 91 marker arrays (30 Hz) and
+    # 14 suite topics x 3001 samples, the scenario, the epoch, 91 marker arrays (30 Hz) and
     # the URDF
-    assert sum(len(v) for v in sent.values()) == 36106
-    assert "recorded 36106 messages" in out
+    assert sum(len(v) for v in sent.values()) == 42108
+    assert "recorded 42108 messages" in out
 
 
 @pytest.mark.slow  # replay and record are in the default run (keeps_up_with_every_topic)

@@ -68,9 +68,12 @@ class ParameterThread:
                 raise
 
     def close(self) -> None:
+        """Stop the thread; a thread still inside a service call is left to end with the
+        process (a daemon), never waited for (Ctrl-C must not hang on it)."""
         self._stop.set()
         self.executor.wake()
-        self.thread.join(1.0)
-        self.executor.remove_node(self.helper)
+        self.thread.join(0.5)
+        if self.thread.is_alive():
+            return
         self.executor.shutdown(timeout_sec=0.2)
         self.helper.destroy_node()
