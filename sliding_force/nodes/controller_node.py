@@ -5,7 +5,9 @@ sample), runs ``controller.update`` once and publishes ``effort_controller/comma
 (Float64MultiArray, N·m per joint) and its state on ``~/state/...`` (see docs/nodes.md);
 ``~/state/desired_force`` is the force asked for the sample's own time (the profile, a live
 change crossing over, or the override), not the law's internal, predicted one.
-The model time of a sample is its stamp; the period is ``simulation.control_rate``.
+A sample's index k (and model time k·T) follows from its stamp and the plant's latched
+epoch (``plant_sim/epoch``, messages.SampleTimes; without one, the first sample's stamp is
+the epoch); the period is ``simulation.control_rate``.
 ``~/reference`` (WrenchStamped, force.x/y in N) overrides the reference profile until
 ``reference_timeout_periods`` samples pass without a new message.
 
@@ -25,6 +27,8 @@ import json
 import math
 import sys
 import time
+from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 from builtin_interfaces.msg import Time
@@ -35,14 +39,17 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
 
-from sliding_force.core import scenario as sc_mod
+from sliding_force.bag import cdr
 from sliding_force.core import simulation
 from sliding_force.core.failsafe import FailSafe
 from sliding_force.core.law import Reference, Sample
+from sliding_force.core.pairing import Paired, Pairing
 from sliding_force.core.reference import ReferenceSignal
 from sliding_force.core.safety import input_problem
 from sliding_force.core.schema import CONTROLLER
-from sliding_force.nodes import heap, params, runtime, wire
+from sliding_force.messages import SampleTimes
+from sliding_force.nodes import heap, params, runtime, warm, wire
+from sliding_force.nodes.param_thread import ParameterThread
 from sliding_force.nodes.stats import Histogram, percentiles
 
 # Initial values of the estimator state and the derivative filter: fixed at start
@@ -54,40 +61,58 @@ class ControllerNode(Node):
     """Callbacks store the newest joint state and wrench; a complete sample runs the law."""
 
     def __init__(self) -> None:
-        super().__init__(CONTROLLER)
+        # the parameter services answer from their own thread (nodes/param_thread.py)
+        super().__init__(CONTROLLER, start_parameter_services=False)
+        self.param_thread: ParameterThread | None = None
+        self._deferred: deque[Callable[[], None]] = deque()  # live sets, for the loop thread
         try:
             self._setup()
         except ValueError as exc:  # a parameter or a combination of them: one FATAL line
             raise runtime.fatal(self, exc) from None
+        self.param_thread = ParameterThread(self)
+
+    def _apply_sets(self) -> None:
+        """Install the live parameter sets accepted since the last call (loop thread)."""
+        while self._deferred:
+            self._deferred.popleft()()
+
+    def destroy_node(self) -> None:
+        if self.param_thread is not None:
+            self.param_thread.close()
+            self.param_thread = None
+        super().destroy_node()
 
     def _setup(self) -> None:
         self.specs = params.node_specs(CONTROLLER)
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
-        self.scenario = self._scenario(self.values)
+        self.scenario = params.scenario_of(self.values, CONTROLLER)
         _, self.ctrl = simulation.build_loop(self.scenario)
-        runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
+        warm.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.reference = ReferenceSignal(self.scenario.reference)
         self.mode, self.executor_kind = params.start_validation(
-            self, self.specs, self.values, self._rebuild)
+            self, self.specs, self.values, self._rebuild, self._deferred.append)
         names = self.values["arm.joint_names"]
         self.joint_names = tuple(names)
-        self._js_reader = wire.JointStateReader(names)  # raw joint_states: q, dq by name
-        # pending halves of samples by index: a joint state k+1 arriving before wrench k
-        # must not replace joint state k (a skipped sample breaks the Ḟ_s difference)
-        self._js: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
-        self._wrench: dict[int, tuple[float, float]] = {}
+        self._js_reader = cdr.JointStateReader(names)  # raw joint_states: q, dq by name
+        # joint state and wrench halves matched by stamp (a joint state k+1 arriving before
+        # wrench k must not replace joint state k: a skipped sample breaks the Ḟ_s difference)
+        self.pairing = Pairing(1.0e9 / self.scenario.control_rate)
+        self.times: SampleTimes | None = None  # from the plant's epoch (or the first sample)
         self._last_k = -1
+        self._last_stamp: int | None = None  # ns, the stamp of the newest sample run
         self._override: Reference | None = None
         self._override_left = 0
         self.samples = 0
-        self.skipped = 0  # samples that never arrived complete
         self.dropped = 0  # samples refused by the input guard
         self.finished: int | None = None
+        self.stopping = False  # set by runtime.run_nodes on SIGINT / SIGTERM
         self.idle = False  # the plant said the run is over; nothing more is sent
         self._done_at: int | None = None  # the plant's last sample, once it said so
         self.failsafe = FailSafe(self.scenario.safety, self.scenario.period,
                                  self.mode == "realtime", time.monotonic)
         self.compute = Histogram()  # bounded: constant memory over any run length
+        # realtime: a wrench's stamp against this node's ROS clock (the wall clock) at receipt
+        self.stamp_age = Histogram() if self.mode == "realtime" else None
         self.pub_effort = self.create_publisher(Float64MultiArray, runtime.EFFORT,
                                                 runtime.command_qos(self.mode))
         self._effort_msg = wire.EffortTemplate(2)  # bytes, reused; names its sample
@@ -95,7 +120,7 @@ class ControllerNode(Node):
                                         [f"data[{i}]" for i in range(4)])
         self._vector = wire.CdrTemplate(runtime.vector3(Time(), runtime.SENSOR_FRAME,
                                                         (0.0, 0.0)), ["vector.x", "vector.y"])
-        st, q = "~/state/", runtime.sensor_qos(self.mode)
+        st, q = "~/state/", runtime.sensor_qos(self.mode, self.values["sensor_reliability"])
         self.pub_s = self.create_publisher(Vector3Stamped, st + "sliding_surface", q)
         self.pub_fd = self.create_publisher(Vector3Stamped, st + "desired_force", q)
         self.pub_task = self.create_publisher(Vector3Stamped, st + "task", q)
@@ -118,15 +143,10 @@ class ControllerNode(Node):
                                  runtime.SENSOR_SUB_QOS)
         self.create_subscription(UInt64, runtime.PLANT_DONE, self._on_plant_done,
                                  runtime.LATCHED_QOS)
+        self.create_subscription(Time, runtime.PLANT_EPOCH, self._on_epoch, runtime.LATCHED_QOS)
         self.get_logger().info(f"mode={self.mode} executor={self.executor_kind}; waiting for "
                                f"{self.resolve_topic_name(runtime.JOINT_STATES)} and "
                                f"{self.resolve_topic_name(runtime.WRENCH)}")
-
-    @staticmethod
-    def _scenario(values: dict[str, Any]) -> sc_mod.Scenario:
-        flat = {k: v for k, v in values.items() if k in sc_mod.BY_NAME}
-        return sc_mod.build_scenario(sc_mod.validate_values(flat, CONTROLLER), CONTROLLER,
-                                     CONTROLLER)
 
     def _rebuild(self, new: dict[str, Any], changed: set[str]):
         # initial estimator/filter state (schema restart_only): set_params keeps the running one
@@ -134,7 +154,7 @@ class ControllerNode(Node):
         if fixed:
             raise ValueError(f"{', '.join(fixed)}: initial state of the estimator/filter, "
                              "fixed at start; restart the node to change it")
-        scen = self._scenario(new)
+        scen = params.scenario_of(new, CONTROLLER)
 
         def install() -> None:
             self.ctrl.set_params(scen.law_params)  # the selected law's parameters, blended
@@ -162,13 +182,7 @@ class ControllerNode(Node):
             self._drop(why)
             return
         self._fresh("joint_states")
-        k = runtime.index_of(sec, nsec, self.scenario.control_rate)
-        F = self._wrench.pop(k, None)
-        if F is None:
-            self._js[k] = (q, dq)
-            self._prune()
-        else:
-            self._complete(k, q, dq, F)
+        self._run(self.pairing.joint(sec * 1_000_000_000 + nsec, (q, dq)))
 
     def _on_wrench(self, raw: bytes) -> None:
         sec, nsec, fx, fy = wire.wrench_force(raw)
@@ -177,13 +191,10 @@ class ControllerNode(Node):
             self._drop(why)
             return
         self._fresh("wrench")
-        k = runtime.index_of(sec, nsec, self.scenario.control_rate)
-        half = self._js.pop(k, None)
-        if half is None:
-            self._wrench[k] = (fx, fy)
-            self._prune()
-        else:
-            self._complete(k, half[0], half[1], (fx, fy))
+        stamp = sec * 1_000_000_000 + nsec
+        if self.stamp_age is not None:
+            self.stamp_age.add((time.time_ns() - stamp) * 1e-9)
+        self._run(self.pairing.wrench(stamp, (fx, fy)))
 
     def _on_reference(self, msg: WrenchStamped) -> None:
         if self._override is None:
@@ -197,6 +208,13 @@ class ControllerNode(Node):
         if self._last_k >= self._done_at:
             self._go_idle()
 
+    def _on_epoch(self, msg: Time) -> None:
+        """The plant's epoch (ns of ROS time at sample 0): the stamps' origin. It may come
+        after the first samples (another topic); it is never later than their stamps, so
+        the indices only move forward."""
+        self.times = SampleTimes(self.scenario.control_rate,
+                                 msg.sec * 1_000_000_000 + msg.nanosec)
+
     def _fresh(self, name: str) -> None:
         self.failsafe.fresh(name)
         if self._watchdog is None and not self.idle:
@@ -204,36 +222,28 @@ class ControllerNode(Node):
                                                clock=self._steady)
 
     # -- samples ---------------------------------------------------------------------------
-    def _complete(self, k: int, q: tuple[float, float], dq: tuple[float, float],
-                  F: tuple[float, float]) -> None:
-        """Sample k is complete (a half arrived whose other half was waiting): halves of
-        older samples can no longer be used; run it if it is newer than the last one. Only
-        the newest half completes a sample, so at most one runs per message."""
-        if self._js or self._wrench:
-            self._drop_upto(k)
-        if k > self._last_k and not self.idle:
-            self._step(k, q, dq, F)
-            if self._done_at is not None and k >= self._done_at:
-                self._go_idle()
-
-    def _prune(self) -> None:
-        if len(self._js) + len(self._wrench) > 100:  # a half that never completes
-            self._drop_upto(max([*self._js, *self._wrench]) - 50)
-
-    def _drop_upto(self, k: int) -> None:
-        for d in (self._js, self._wrench):
-            for old in [i for i in d if i <= k]:
-                del d[old]
+    def _run(self, got: Paired | None) -> None:
+        """A sample the pairing completed (None: none): run it unless the run is over."""
+        if got is None or self.idle:
+            return
+        if self.times is None:  # no epoch from a plant (yet): model time starts here
+            self.times = SampleTimes(self.scenario.control_rate, got.stamp)
+        k = self.times.index(got.stamp)
+        self._last_stamp = got.stamp
+        if got.skipped:
+            # samples lost: the law's derivatives use the stamps, so the next Ḟ_s is the
+            # slope over the gap (kernel/law.py, differentiate)
+            self.get_logger().warning(f"samples {k - got.skipped}..{k - 1} never arrived",
+                                      throttle_duration_sec=1.0)
+        (q, dq), F = got.joint, got.wrench
+        self._step(k, q, dq, F)
+        if self._done_at is not None and k >= self._done_at:
+            self._go_idle()
 
     def _step(self, k: int, q: tuple[float, float], dq: tuple[float, float],
               F: tuple[float, float]) -> None:
-        """One sample: read -> core -> write."""
-        if k != self._last_k + 1 and self._last_k >= 0:
-            # samples lost: the law's derivatives use the stamps, so the next Ḟ_s is the
-            # slope over the gap (kernel/law.py, differentiate)
-            self.skipped += k - self._last_k - 1
-            self.get_logger().warning(f"samples {self._last_k + 1}..{k - 1} never arrived",
-                                      throttle_duration_sec=1.0)
+        """One sample: read -> core -> write (live parameter sets first)."""
+        self._apply_sets()
         self._last_k = k
         t = k * self.scenario.period
         c0 = time.perf_counter()
@@ -243,7 +253,6 @@ class ControllerNode(Node):
             self._publish_diagnostics()
         override = self._override_now()
         ref = override or self.reference(t + self.ctrl.lead_time)  # when the effort acts
-        asked = override.F_d if override else self.reference(t).F_d  # what sample k asks
         out = self.ctrl.update(t, Sample(q, dq, F), ref)
         tau = self.failsafe.blend(out.tau)
         if not all(map(math.isfinite, tau)):  # never reaches the actuators
@@ -255,7 +264,11 @@ class ControllerNode(Node):
         read = self._state_listeners
         if not read:
             return
-        sec, nsec = runtime.stamp_parts(k, self.scenario.control_rate)
+        sec, nsec = divmod(self._last_stamp, 1_000_000_000)
+        # F_d as asked for this sample's own time t_k (the override, or the profile with any
+        # live change), not the law's internal one (taken a prediction lead ahead, with the
+        # damping injected through the reference: ControlOutput.F_d)
+        asked = override.F_d if override is not None else self.reference(t).F_d
         for pub, v in ((self.pub_s, out.s), (self.pub_fd, asked), (self.pub_dfs, out.dF_s),
                        (self.pub_err, out.estimator_error), (self.pub_task, out.task)):
             if read.read(pub):  # only what someone reads: each publish costs ~20 µs
@@ -269,8 +282,8 @@ class ControllerNode(Node):
         """Publish ``tau`` (N·m), naming the newest sample run (the one it answers, or for
         the safe and idle efforts the last one seen)."""
         self.failsafe.sent(tau)
-        k = self._last_k
-        stamp = runtime.stamp_parts(k, self.scenario.control_rate) if k >= 0 else (None, 0)
+        last = self._last_stamp
+        stamp = divmod(last, 1_000_000_000) if last is not None else (None, 0)
         self.pub_effort.publish(self._effort_msg.fill(tau, *stamp))
 
     def _drop(self, why: str) -> None:
@@ -279,7 +292,11 @@ class ControllerNode(Node):
                                   throttle_duration_sec=1.0)
 
     def _on_watchdog(self) -> None:
-        """Steady-clock tick: a stale input sends the safe effort (core.failsafe)."""
+        """Steady-clock tick: a stale input sends the safe effort (core.failsafe). Not once
+        this process is being stopped (Ctrl-C of a launch stops the plant too: its silence
+        is then no fault)."""
+        if self.stopping:
+            return
         tau, entered = self.failsafe.tick()
         if tau is None:
             return
@@ -308,7 +325,9 @@ class ControllerNode(Node):
             self.finished = 0
 
     def _publish_diagnostics(self) -> None:
-        st = DiagnosticStatus(name=f"{CONTROLLER}: safety", hardware_id=CONTROLLER)
+        self._apply_sets()  # also while no sample comes (1 Hz)
+        me = self.get_fully_qualified_name()  # /arm1/sliding_force_controller: one per suite
+        st = DiagnosticStatus(name=f"{me}: safety", hardware_id=me)
         fs = self.failsafe
         if fs.safe:
             st.level, st.message = DiagnosticStatus.ERROR, f"safe effort: {fs.why}"
@@ -321,7 +340,7 @@ class ControllerNode(Node):
         st.values = [KeyValue(key=k, value=str(v)) for k, v in (
             ("state", "safe" if fs.safe else "idle" if self.idle else "running"),
             ("dropped_samples", self.dropped), ("safe_events", fs.safe_events),
-            ("skipped_samples", self.skipped), ("samples", self.samples),
+            ("skipped_samples", self.pairing.skipped), ("samples", self.samples),
             ("watchdog_stalls", fs.stalls),
             ("safe_mode", self.scenario.safety.safe_mode))]
         arr = DiagnosticArray(status=[st])
@@ -329,7 +348,7 @@ class ControllerNode(Node):
         self.pub_diag.publish(arr)
 
     def _override_now(self) -> Reference | None:
-        """The ~/reference override for this sample, while it lasts; else None."""
+        """The ~/reference override for this sample (counted down), or None: the profile."""
         if self._override is not None:
             if self._override_left > 0:
                 self._override_left -= 1
@@ -345,9 +364,11 @@ class ControllerNode(Node):
             self._send((0.0, 0.0))
         if self.samples:
             runtime.flush_publishers(self, 0.2)
-        s = {"samples": self.samples, "skipped": self.skipped, "dropped": self.dropped,
+        s = {"samples": self.samples, "skipped": self.pairing.skipped, "dropped": self.dropped,
              "safe_events": self.failsafe.safe_events, "watchdog_stalls": self.failsafe.stalls,
              "compute_us": percentiles(self.compute, 1e6), "cpu_s": time.process_time(),
+             "stamp_age_us": (None if self.stamp_age is None
+                              else percentiles(self.stamp_age, 1e6)),
              "joint_states_decoded_in_full": self._js_reader.full_decodes,
              "published": self._state_listeners.sent(),  # `run` checks what arrived
              "gc_pause_us": percentiles(heap.PAUSES.hist, 1e6)}
