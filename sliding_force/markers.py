@@ -4,11 +4,12 @@ arm's base frame, the plane z = 0), as RViz and Foxglove draw it.
 One message holds every marker (namespace, id 0), each replacing its previous version:
 ``links`` (LINE_STRIP base → elbow → end point), ``joints`` (SPHERE_LIST base, elbow),
 ``end_effector`` (SPHERE at the end point), ``sensor_spring`` (LINE_STRIP zig-zag from the
-end point to the environment's surface: the sensor's deflection), ``environment`` (CUBE, the
-block at its deformation x_e), ``environment_rest`` (LINE_STRIP, the block's outline at
-rest), ``force`` (ARROW, measured F_s) and ``desired_force`` (ARROW, F_d; DELETE while F_d is
-unknown). Used by ``plant_sim`` (one message reused) and the bags of ``simulate``
-(bag/suite.py).
+end point to the tool: the sensor's deflection), ``environment`` (CUBE, the block with its
+face where the environment is now: at the tool, or for a unilateral surface the surface
+until the tool pushes it in), ``environment_rest`` (LINE_STRIP, the block's outline at rest:
+for a unilateral surface, where the surface is), ``force`` (ARROW, measured F_s) and
+``desired_force`` (ARROW, F_d; DELETE while F_d is unknown). Used by ``plant_sim`` (one
+message reused) and the bags of ``simulate`` (bag/suite.py).
 """
 
 from __future__ import annotations
@@ -80,7 +81,7 @@ class SceneMarkers:
         _set_points(self.links, (sc.base, sc.elbow, sc.end))
         _set_points(self.joints, (sc.base, sc.elbow))
         self.end.pose.position.x, self.end.pose.position.y = sc.end
-        _set_points(self.spring, spring(sc.end, sc.surface, 0.03))
+        _set_points(self.spring, spring(sc.end, sc.tool, 0.03))
         c, s = math.cos(sc.approach), math.sin(sc.approach)
         pos = self.env.pose.position
         pos.x, pos.y = sc.surface[0] + 0.5 * BLOCK * c, sc.surface[1] + 0.5 * BLOCK * s

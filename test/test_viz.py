@@ -17,7 +17,7 @@ from sliding_force.bag.suite import DESCRIPTION_TOPIC, MARKERS_TOPIC, SUITE
 from sliding_force.cli.monitor import EXTRA_RECORDED, TOPICS
 from sliding_force.core.arm import Arm
 from sliding_force.core.scenario import build_scenario, load_scenario, validate_values
-from sliding_force.core.scene import block, scene, spring
+from sliding_force.core.scene import block, drawn_surface, scene, spring
 from sliding_force.core.urdf import arm_urdf
 
 
@@ -198,3 +198,22 @@ def test_run_refuses_a_foxglove_port_in_use_before_any_node_starts(capsys):
     err = capsys.readouterr().err
     assert f"--foxglove {port}: cannot serve on 127.0.0.1:{port}" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_scene_draws_a_unilateral_surface_where_it_is_until_the_tool_pushes_it_in():
+    """Free space: the block's face at the surface, the spring ending at the tool; pressed
+    in: the face at the tool; the outline at rest on the surface (issue 25)."""
+    arm = Arm(load_scenario(EXAMPLE1).arm)
+    q, F, surface = (0.0, math.pi / 2), (0.0, 0.0), (0.005, 0.002)
+    c = arm.x0
+    free = scene(arm, q, (-0.001, -0.001), F, surface=surface)
+    assert free.tool == pytest.approx((c[0] - 0.001, c[1] - 0.001))
+    assert free.surface == pytest.approx((c[0] + 0.005, c[1] + 0.002))
+    assert free.rest == pytest.approx(free.surface)
+    pressed = scene(arm, q, (0.006, 0.001), F, surface=surface)
+    assert pressed.surface == pytest.approx((c[0] + 0.006, c[1] + 0.002))  # x in, y not
+    assert pressed.rest == free.rest
+    rest = block(pressed, 0.2, at_rest=True)
+    assert ((rest[0][0] + rest[3][0]) / 2, (rest[0][1] + rest[3][1]) / 2) == \
+        pytest.approx(free.rest)
+    assert drawn_surface(load_scenario(EXAMPLE1).environment) is None

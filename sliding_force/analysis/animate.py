@@ -45,9 +45,10 @@ def frame_indices(t: np.ndarray, fps: float, max_frames: int) -> np.ndarray:
 
 
 def animate_run(series: Mapping[str, np.ndarray], arm: Arm, out: str | Path, title: str,
-                force_scale: float = 0.02, fps: float = 20.0, max_frames: int = 300) -> int:
+                force_scale: float = 0.02, fps: float = 20.0, max_frames: int = 300,
+                surface: tuple[float, float] | None = None) -> int:
     """Write the GIF of a run's time series (simulation.COLUMNS) to ``out``; the number of
-    frames."""
+    frames. ``surface``: a unilateral surface (core.scene.drawn_surface)."""
     t = series["t"]
     rows = frame_indices(t, fps, max_frames)
     fig, (ax, axf) = plt.subplots(1, 2, figsize=(9.0, 4.0), gridspec_kw={"width_ratios": [1, 1.3]})
@@ -80,9 +81,10 @@ def animate_run(series: Mapping[str, np.ndarray], arm: Arm, out: str | Path, tit
 
     def draw(i: int) -> tuple:
         F, Fd = (col("Fm_x", i), col("Fm_y", i)), (col("Fd_x", i), col("Fd_y", i))
-        sc = scene(arm, (col("q_1", i), col("q_2", i)), (col("xe_x", i), col("xe_y", i)), F, Fd)
+        sc = scene(arm, (col("q_1", i), col("q_2", i)), (col("xe_x", i), col("xe_y", i)), F, Fd,
+                   surface=surface)
         links.set_data(*zip(sc.base, sc.elbow, sc.end, strict=True))
-        sensor.set_data(*zip(*spring(sc.end, sc.surface, 0.03), strict=True))
+        sensor.set_data(*zip(*spring(sc.end, sc.tool, 0.03), strict=True))
         env.set_data(*zip(*block(sc, BLOCK), strict=True))
         rest.set_data(*zip(*block(sc, BLOCK, at_rest=True), strict=True))
         f_arrow.set_data(*zip(*arrow(sc.end, F, force_scale), strict=True))

@@ -10,7 +10,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
 
 from sliding_force.core.arm import Arm
-from sliding_force.core.scene import scene
+from sliding_force.core.scene import drawn_surface, scene
 from sliding_force.core.summary import COLUMNS, SimResult
 from sliding_force.core.urdf import arm_urdf
 from sliding_force.markers import marker_array
@@ -52,6 +52,7 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
         bag.write(EPOCH_TOPIC, stamp_ns(0), 0)  # stamps are model time
         bag.write(DESCRIPTION_TOPIC, String(data=arm_urdf(sc.arm, names)), 0)
         arm = Arm(sc.arm)
+        surface = drawn_surface(sc.environment)
         every = max(1, round(sc.control_rate / BY_NAME_NODE["viz.rate"].default))
         col = {c: result.col(c) for c in COLUMNS}
         prev_tau = (0.0, 0.0)
@@ -94,7 +95,8 @@ def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 <<
             prev_tau = tuple(tau)
             if k % every == 0:  # the plant's markers at its default viz.* values
                 drawn = scene(arm, (v("q_1"), v("q_2")), (v("xe_x"), v("xe_y")),
-                              (v("Fm_x"), v("Fm_y")), (v("Fd_x"), v("Fd_y")))
+                              (v("Fm_x"), v("Fm_y")), (v("Fd_x"), v("Fd_y")),
+                              surface=surface)
                 bag.write(MARKERS_TOPIC, marker_array(
                     drawn, st, BY_NAME_NODE["viz.force_scale"].default), ns)
     return Path(path)

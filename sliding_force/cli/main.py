@@ -18,8 +18,8 @@ from typing import NoReturn
 
 from sliding_force.cli.exits import BAD_INPUT, ERROR, INTERRUPTED, OK, UsageError
 
-COMMANDS = ("simulate", "demo", "run", "param", "record", "bag", "replay", "plot", "compare",
-            "sweep", "tune")
+COMMANDS = ("simulate", "demo", "run", "param", "release", "record", "bag", "replay", "plot",
+            "compare", "sweep", "tune")
 
 
 class Parser(argparse.ArgumentParser):

@@ -22,6 +22,7 @@ from sliding_force.bag.suite import read_run
 from sliding_force.cli import outputs
 from sliding_force.cli.exits import BAD_INPUT, NOT_MET, OK, UsageError, verdict
 from sliding_force.core.arm import Arm
+from sliding_force.core.scene import drawn_surface
 from sliding_force.core.simulation import COLUMNS, summary
 
 
@@ -70,7 +71,8 @@ def main(args: argparse.Namespace) -> int:
                      run.scenario.reference.scale() if run.scenario else None)
     if gif is not None:
         with outputs.atomic_file(gif) as tmp:
-            frames = animate_run(series, Arm(run.scenario.arm), tmp, f"{name} (from {bag.name})")
+            frames = animate_run(series, Arm(run.scenario.arm), tmp, f"{name} (from {bag.name})",
+                                 surface=drawn_surface(run.scenario.environment))
         print(f"animation: {gif} ({frames} frames)", file=sys.stderr)
     if run.scenario is None:
         note = "the bag carries no /sliding_force/scenario message: metrics skipped"

@@ -93,6 +93,30 @@ class SampledController:
             task=(float(S[layout.S_PHASE]), float(S[layout.S_LOSSES])),
         )
 
+    @property
+    def phase(self) -> str:
+        """The task's phase (layout.PHASES: "force" without approach.enabled)."""
+        return layout.PHASES[int(self.S[layout.S_PHASE])]
+
+    @property
+    def located_surface(self) -> tuple[float, float]:
+        """Where the task located the surface at its last contact (m per axis from the
+        tool's start; kernel/task.py, locate_surface)."""
+        return _pair(self.S, layout.S_CONTACT_X)
+
+    def release_refused(self) -> str | None:
+        """Why :meth:`release` would do nothing (the task has no approach: the law runs
+        from the first sample, in contact, as the paper's examples), or None."""
+        if self.C[layout.C_AP_EN] == 0.0:
+            return "approach.enabled is false: there is no task to release"
+        return None
+
+    def release(self) -> None:
+        """Ask the task to let go (kernel/task.py): in contact, the next sample starts the
+        retract; asked during the approach, the retract starts at the contact."""
+        if self.release_refused() is None:
+            self.S[layout.S_RELEASE] = 1.0
+
     def hold(self, tau: tuple[float, float]) -> None:
         """Tell the rate limit what was sent outside ``update`` (a safe effort)."""
         self.S[layout.S_LAST_TAU:layout.S_LAST_TAU + 2] = tau

@@ -27,24 +27,42 @@ class Scene:
     base: Vec2
     elbow: Vec2
     end: Vec2  # the drawn end point (fk(q) at deformation_scale 1)
-    contact: Vec2  # the environment's contact point at rest, fk(q0)
-    surface: Vec2  # the environment's contact point now: c + scale·x_e
+    contact: Vec2  # the tool's start, fk(q0)
+    tool: Vec2  # the tool (the sensor spring's far end) now: c + scale·x_e
+    surface: Vec2  # the environment's face now (bilateral: the tool; unilateral: the
+    #                surface, pushed in to the tool while it penetrates)
+    rest: Vec2  # the environment's face at rest (bilateral: c; unilateral: the surface)
     approach: float  # rad, direction from the base to the contact point (the block's axis)
     force: Vec2  # measured F_s, N
     desired: Vec2 | None  # F_d, N
 
 
 def scene(arm: Arm, q: Vec2, x_e: Vec2, force: Vec2, desired: Vec2 | None = None,
-          deformation_scale: float = 1.0) -> Scene:
-    """The drawing of joint angles ``q`` (rad), deformation ``x_e`` (m), measured force
-    ``force`` and desired force ``desired`` (N)."""
+          deformation_scale: float = 1.0, surface: Vec2 | None = None) -> Scene:
+    """The drawing of joint angles ``q`` (rad), the environment's state ``x_e`` (m; with a
+    unilateral ``surface``, m per axis from the tool's start, the tool's position), measured
+    force ``force`` and desired force ``desired`` (N)."""
     c = arm.x0
     e = arm.fk(q)
     s = deformation_scale
     end = (c[0] + s * (e[0] - c[0]), c[1] + s * (e[1] - c[1]))
-    surface = (c[0] + s * x_e[0], c[1] + s * x_e[1])
-    return Scene(base=(0.0, 0.0), elbow=arm.elbow(q), end=end, contact=c, surface=surface,
-                 approach=math.atan2(c[1], c[0]), force=force, desired=desired)
+    tool = (c[0] + s * x_e[0], c[1] + s * x_e[1])
+    if surface is None:
+        face, rest = tool, c
+    else:
+        face = (c[0] + s * max(x_e[0], surface[0]), c[1] + s * max(x_e[1], surface[1]))
+        rest = (c[0] + s * surface[0], c[1] + s * surface[1])
+    return Scene(base=(0.0, 0.0), elbow=arm.elbow(q), end=end, contact=c, tool=tool,
+                 surface=face, rest=rest, approach=math.atan2(c[1], c[0]), force=force,
+                 desired=desired)
+
+
+def drawn_surface(environment) -> Vec2 | None:
+    """What :func:`scene` takes as ``surface`` for an environment's parameters
+    (core.environment.EnvironmentParams): the unilateral surface (m per axis), else None."""
+    if environment.contact == "unilateral":
+        return (float(environment.surface[0]), float(environment.surface[1]))
+    return None
 
 
 def spring(a: Vec2, b: Vec2, width: float, coils: int = SPRING_COILS) -> list[Vec2]:
@@ -65,7 +83,7 @@ def spring(a: Vec2, b: Vec2, width: float, coils: int = SPRING_COILS) -> list[Ve
 def block(sc: Scene, size: float, at_rest: bool = False) -> list[Vec2]:
     """The environment: a square of side ``size`` (m) beyond the contact point, its near
     face centred on the surface (or, ``at_rest``, on the contact point), closed outline."""
-    p = sc.contact if at_rest else sc.surface
+    p = sc.rest if at_rest else sc.surface
     ux, uy = math.cos(sc.approach), math.sin(sc.approach)
     vx, vy = -uy, ux
     h = 0.5 * size

@@ -37,7 +37,8 @@ from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, UInt64
+from std_msgs.msg import Float64MultiArray, String, UInt64
+from std_srvs.srv import Trigger
 
 from sliding_force.bag import cdr
 from sliding_force.core import simulation
@@ -70,6 +71,7 @@ class ControllerNode(Node):
         except ValueError as exc:  # a parameter or a combination of them: one FATAL line
             raise runtime.fatal(self, exc) from None
         self.param_thread = ParameterThread(self)
+        self.param_thread.serve(Trigger, "release", self._on_release)
 
     def _apply_sets(self) -> None:
         """Install the live parameter sets accepted since the last call (loop thread)."""
@@ -131,6 +133,8 @@ class ControllerNode(Node):
         self._state_listeners = runtime.Listeners([self.pub_s, self.pub_fd, self.pub_task,
                                                    self.pub_dfs, self.pub_err, self.pub_khat,
                                                    self.pub_dk])
+        self.pub_phase = self.create_publisher(String, st + "phase", runtime.LATCHED_QOS)
+        self._phase: str | None = None  # the last published phase
         self.pub_diag = self.create_publisher(DiagnosticArray, runtime.DIAGNOSTICS, 10)
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._watchdog = None  # created by the first input: no 1 kHz timer while nothing runs
@@ -261,6 +265,8 @@ class ControllerNode(Node):
         self._send(tau)
         self.compute.add(time.perf_counter() - c0)
         self.samples += 1
+        if self.ctrl.phase != self._phase:
+            self._phase_changed(t)
         read = self._state_listeners
         if not read:
             return
@@ -276,6 +282,36 @@ class ControllerNode(Node):
         for pub, m in ((self.pub_khat, out.K_hat), (self.pub_dk, out.D_k)):
             if read.read(pub):
                 read.publish(pub, self._matrix.fill(m))
+
+    def _phase_changed(self, t: float) -> None:
+        """The task entered another phase at model time t (s): latched on ~/state/phase,
+        and logged (with where it located the surface, at a contact)."""
+        old, self._phase = self._phase, self.ctrl.phase
+        self.pub_phase.publish(String(data=self._phase))
+        if old is None:
+            return
+        where = ""
+        if self._phase == "contact":
+            xs = self.ctrl.located_surface
+            where = f" (surface located at [{xs[0] * 1e3:.3f}, {xs[1] * 1e3:.3f}] mm)"
+        self.get_logger().info(f"task: {old} -> {self._phase} at t = {t:.3f} s{where}")
+
+    def _on_release(self, request: Trigger.Request, response: Trigger.Response
+                    ) -> Trigger.Response:
+        """~/release (std_srvs/Trigger), on the services' thread: the task lets go at the
+        loop thread's next sample (core.controller.SampledController.release)."""
+        why = self.ctrl.release_refused()
+        response.success = why is None
+        if why is None:
+            self._deferred.append(self._release)
+            response.message = f"release asked in phase {self.ctrl.phase}"
+        else:
+            response.message = why
+        return response
+
+    def _release(self) -> None:
+        self.ctrl.release()
+        self.get_logger().info(f"~/release: letting go (phase {self.ctrl.phase})")
 
     # -- fail-safe ------------------------------------------------------------------------
     def _send(self, tau: tuple[float, float]) -> None:

@@ -1,4 +1,5 @@
-"""A node's parameter services on their own thread, off the 1 kHz loop's path.
+"""A node's parameter services (and its other services) on their own thread, off the 1 kHz
+loop's path.
 
 rmw_fastrtps answers a service request only once the client's response reader is matched:
 ``rmw_send_response`` waits up to the response writer's ``max_blocking_time`` (Fast DDS:
@@ -56,6 +57,13 @@ class ParameterThread:
         self.thread = threading.Thread(target=self._spin, name="parameter_services",
                                        daemon=True)
         self.thread.start()
+
+    def serve(self, srv_type: Any, name: str, callback: Any) -> Any:
+        """Another of the served node's services, ``name`` relative to it (``release`` is
+        ``<node>/release``), answered from this thread: ``callback`` must only hand work to
+        the loop's thread."""
+        full = f"{self._for.get_fully_qualified_name()}/{name}"
+        return self.helper.create_service(srv_type, full, callback)
 
     def _spin(self) -> None:
         # long waits: an idle node's thread costs no CPU (close() wakes it)

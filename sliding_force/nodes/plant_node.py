@@ -37,6 +37,7 @@ from sliding_force.core.faults import FaultInjector, SensorOutput
 from sliding_force.core.kernel import layout
 from sliding_force.core.lockstep import Handshake
 from sliding_force.core.plant import Plant
+from sliding_force.core.scene import drawn_surface
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
 from sliding_force.messages import SampleTimes, stamp_ns
@@ -148,7 +149,8 @@ class PlantNode(Node):
                                                 self.pub_gt_dxe, self.pub_gt_k,
                                                 self.pub_gt_contact])
         self.viz = PlantViz(self, self.plant.arm, self.values, self.scenario.control_rate,
-                            self.mode)  # ~/markers, robot_description
+                            self.mode, drawn_surface(self.scenario.environment))
+        # ~/markers, robot_description
         self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", runtime.COMMAND_QOS)
         self.pub_done = self.create_publisher(UInt64, "~/done", runtime.LATCHED_QOS)
         self.pub_epoch = self.create_publisher(Time, runtime.EPOCH, runtime.LATCHED_QOS)

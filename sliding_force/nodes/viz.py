@@ -28,8 +28,9 @@ class PlantViz:
     """Publishes the drawing of a sample; ``values`` are the node's live parameters."""
 
     def __init__(self, node: Node, arm: Arm, values: dict[str, Any], rate: float,
-                 mode: str) -> None:
+                 mode: str, surface: tuple[float, float] | None = None) -> None:
         self.node, self.arm, self.values, self.rate = node, arm, values, rate
+        self.surface = surface  # a unilateral surface (m per axis from the tool's start)
         self.pub = node.create_publisher(MarkerArray, MARKERS, runtime.sensor_qos(mode))
         self.pub_urdf = node.create_publisher(String, runtime.ROBOT_DESCRIPTION,
                                               runtime.LATCHED_QOS)
@@ -57,5 +58,5 @@ class PlantViz:
             self.sub_fd = self.node.create_subscription(
                 Vector3Stamped, runtime.DESIRED_FORCE, self._on_desired, runtime.SENSOR_SUB_QOS)
         sc = scene(self.arm, (x[0], x[1]), (x[4], x[5]), (float(force[0]), float(force[1])),
-                   self.desired, self.values["viz.deformation_scale"])
+                   self.desired, self.values["viz.deformation_scale"], self.surface)
         self.pub.publish(self.markers.update(sc, stamp, self.values["viz.force_scale"]))
