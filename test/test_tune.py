@@ -9,6 +9,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -166,6 +167,22 @@ def test_constraints_rank_an_infeasible_design_after_every_feasible_one() -> Non
     bad = Evaluation({}, [0.1], [row], [0.3])
     gone = Evaluation({}, [math.inf], [{"diverged": True, "diverged_at_s": 0.5}], [0.0])
     assert ok.rank(1.0) < INFEASIBLE_RANK < bad.rank(1.0) < DIVERGED_RANK < gone.rank(1.0)
+
+
+def test_where_the_hand_design_diverged_its_largest_value_elsewhere_bounds() -> None:
+    """A constraint ``hand`` in a cell where the hand design diverged is not vacuous: it is
+    the hand design's largest value over the cells where it ran (times the factor)."""
+    from sliding_force.tune.runner import constraint_bounds
+
+    spec = SimpleNamespace(constraints={"effort_pp_Nm": ("hand", 2.0),
+                                        "environment_velocity_pp": ("abs", 1e-3)},
+                           duration=1.0)
+    rows = [{"diverged": False, "effort_pp_1_Nm": 0.5, "effort_pp_2_Nm": 0.1},
+            {"diverged": True, "diverged_at_s": 0.2},
+            {"diverged": False, "effort_pp_1_Nm": 0.2, "effort_pp_2_Nm": 0.3}]
+    b = constraint_bounds(spec, rows)
+    assert [x["effort_pp_Nm"] for x in b] == pytest.approx([1.0, 1.0, 0.6])
+    assert {x["environment_velocity_pp"] for x in b} == {1e-3}
 
 
 def test_a_tune_keeps_its_winner_within_the_hand_designs_effort(spec_file: Path,

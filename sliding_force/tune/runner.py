@@ -91,11 +91,19 @@ def violation(row: dict[str, Any], bounds: dict[str, float], duration: float) ->
 
 def constraint_bounds(spec: TuneSpec, hand: list[dict[str, Any]]) -> list[dict[str, float]]:
     """Per scenario, the value each constrained term must not exceed: a number, or the hand
-    design's own value in that scenario times the factor."""
+    design's own value in that scenario times the factor. Where the hand design diverged (its
+    value is not finite) the bound is its largest finite value over the set times the factor,
+    not none: a design must not buy a diverging cell back with any effort (a PI design that
+    limit-cycles at 1,400 N·m where the hand gains diverged met a vacuous bound there)."""
+    terms = [scenario_terms(row, spec.duration) for row in hand]
+    worst = {}
+    for k in spec.constraints:
+        finite = [t[k] for t in terms if math.isfinite(t[k])]
+        worst[k] = max(finite) if finite else math.inf
     out = []
-    for row in hand:
-        terms = scenario_terms(row, spec.duration)
-        out.append({k: (f * terms[k] if kind == "hand" else f)
+    for t in terms:
+        out.append({k: (f * (t[k] if math.isfinite(t[k]) else worst[k]) if kind == "hand"
+                        else f)
                     for k, (kind, f) in spec.constraints.items()})
     return out
 
