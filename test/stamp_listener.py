@@ -3,8 +3,10 @@ sample index and force of every joint_states and ft_sensor/wrench message it rec
 (lockstep QoS: reliable, transient-local).
 
 Usage: python test/stamp_listener.py LAST_K TIMEOUT_S
-It stops once the plant's ground truth reached sample LAST_K (then 1 s more to drain), or
-after TIMEOUT_S s. Runs in its own process so no DDS threads live in the pytest process.
+It prints "listening" once subscribed and "matched" once it knows the plant's three
+writers (on stderr). It stops once the plant's ground truth reached sample LAST_K (then 1 s
+more to drain), or after TIMEOUT_S s. Runs in its own process so no DDS threads live in
+the pytest process.
 """
 
 from __future__ import annotations
@@ -47,8 +49,13 @@ def main() -> None:
     print("listening", file=sys.stderr, flush=True)
     end = time.monotonic() + timeout
     done_at = None
+    matched = False
+    topics = ("joint_states", "ft_sensor/wrench", "plant_sim/ground_truth/wrench")
     while time.monotonic() < end:
         rclpy.spin_once(node, timeout_sec=0.05)
+        if not matched and all(node.count_publishers(t) for t in topics):
+            matched = True  # the plant's writers are known: a paused plant may start
+            print("matched", file=sys.stderr, flush=True)
         if done_at is None and got["gt"] and got["gt"][-1] >= last_k:
             done_at = time.monotonic()
         if done_at is not None and time.monotonic() - done_at > 1.0:

@@ -83,12 +83,13 @@ def _stop(procs: list[subprocess.Popen]) -> None:
 
 def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **values):
     """Plant + controller (lockstep) and a listener process; returns (listener JSON, plant
-    exit code, plant output). With ``before(domain)`` the plant starts paused, ``before``
-    runs (live parameter sets), then the plant is un-paused."""
+    exit code, plant output). The plant starts paused; ``before(domain)``, if given, runs
+    (live parameter sets), and the plant is un-paused once the listener knows its writers
+    (a run of a second could otherwise end before the listener has matched it)."""
     d = next_domain()
     pfile = tmp_path / "p.yaml"
     pfile.write_text(params_yaml(_scenario(duration, **values), node_values={
-        "mode": "lockstep", "paused": before is not None}))
+        "mode": "lockstep", "paused": True}))
     last_k = int(round(duration * 1000))
     listener = subprocess.Popen([sys.executable, str(ROOT / "test" / "stamp_listener.py"),
                                  str(last_k), "150"], env=ros_env(d), stdout=subprocess.PIPE,
@@ -100,13 +101,12 @@ def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **valu
         procs.append(ctrl)
         plant = _node("plant_sim", pfile, d)
         procs.append(plant)
+        head = wait_for_line(plant.stdout, "waiting for the controller", 30)
         if before is not None:
-            head = wait_for_line(plant.stdout, "waiting for the controller", 30)
             before(d)
-            r = cli(d, "param", "set", "plant_sim", "paused", "false")
-            assert r.returncode == 0, r.stderr
-        else:
-            head = []
+        wait_for_line(listener.stderr, "matched", 30)
+        r = cli(d, "param", "set", "plant_sim", "paused", "false")
+        assert r.returncode == 0, r.stderr
         plant_out, _ = plant.communicate(timeout=60)
         plant_out = "".join(head) + plant_out
         got = json.loads(listener.communicate(timeout=160)[0])

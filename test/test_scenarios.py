@@ -67,6 +67,21 @@ def test_run_params_files_read_exponents_as_scenarios_do(tmp_path: Path) -> None
     assert validate_values(scen, str(f))["environment.slope"] == 5.0e5
 
 
+@pytest.mark.parametrize("node_file", sorted((SCENARIOS.parent).glob("*.yaml")),
+                         ids=lambda p: p.stem)
+def test_run_params_reads_every_shipped_node_file_as_its_scenario(node_file: Path) -> None:
+    """`run --params config/X.yaml` builds what config/scenarios/X.yaml holds: matrices and
+    waypoints come back from their flat ROS form (every node file's waypoints were refused)."""
+    from sliding_force.cli.run_cmd import read_param_files
+    from sliding_force.core.scenario import build_scenario
+
+    scen, _ = read_param_files([str(node_file)])
+    built = build_scenario(validate_values(scen, str(node_file)), node_file.stem, "t")
+    source = load_scenario(SCENARIOS / f"{node_file.stem}.yaml")
+    for part in ("reference", "environment", "sensor", "controller", "arm", "approach"):
+        assert getattr(built, part) == getattr(source, part), part
+
+
 @pytest.mark.parametrize("name", ["example1", "example2"])
 def test_1khz_examples_meet_the_accuracy_goal(name: str) -> None:
     """Steady-state error < 0.2 %, 2 % settling <= 2.5 s, chattering < 0.5 % of F_d, and for

@@ -34,7 +34,7 @@ from sliding_force.core.scenario import (
 from sliding_force.core.schema import CONTROLLER, PLANT
 from sliding_force.core.summary import summary
 from sliding_force.nodes.export import params_yaml
-from sliding_force.nodes.params import NODE_BY_NAME
+from sliding_force.nodes.params import NODE_BY_NAME, from_ros
 
 DEFAULT_SCENARIO = Path(__file__).resolve().parents[2] / "config" / "scenarios" / "example1.yaml"
 
@@ -97,7 +97,7 @@ def read_param_files(paths: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
                 raise ScenarioError(f"{path}: {node}: expected {PLANT} or {CONTROLLER} with "
                                     "ros__parameters")
             flat.update(_flatten(params))
-    scen = {k: _from_file(k, v) for k, v in flat.items() if k in schema.BY_NAME}
+    scen = {k: _from_file(paths, k, v) for k, v in flat.items() if k in schema.BY_NAME}
     node = {k: v for k, v in flat.items() if k in NODE_BY_NAME}
     unknown = sorted(set(flat) - set(scen) - set(node) - {"use_sim_time"})
     if unknown:
@@ -105,10 +105,17 @@ def read_param_files(paths: list[str]) -> tuple[dict[str, Any], dict[str, Any]]:
     return scen, node
 
 
-def _from_file(name: str, value: Any) -> Any:
-    if schema.BY_NAME[name].kind == "mat2" and isinstance(value, list) and len(value) == 4:
-        return [value[:2], value[2:]]
-    return value
+def _from_file(paths: list[str], name: str, value: Any) -> Any:
+    """A value as a node reads it (a flat list for a matrix or waypoints: nodes/params.py),
+    or as a scenario file writes it (nested lists), in the form the schema validates."""
+    spec = schema.BY_NAME[name]
+    if (spec.kind not in ("mat2", "waypoints") or not isinstance(value, list)
+            or any(isinstance(v, list) for v in value)):
+        return value
+    try:
+        return from_ros(spec, value)
+    except ValueError as exc:
+        raise ScenarioError(f"{', '.join(paths)}: {name}: {exc}") from None
 
 
 def load(args: argparse.Namespace) -> tuple[Scenario, dict[str, Any]]:

@@ -183,7 +183,7 @@ class ControllerNode(Node):
         why = (input_problem(q, 1e3, "joint position")
                or input_problem(dq, sf.max_joint_speed, "joint speed"))
         if why:
-            self._drop(why)
+            self._drop(why, sec * 1_000_000_000 + nsec)
             return
         self._fresh("joint_states")
         self._run(self.pairing.joint(sec * 1_000_000_000 + nsec, (q, dq)))
@@ -192,7 +192,7 @@ class ControllerNode(Node):
         sec, nsec, fx, fy = wire.wrench_force(raw)
         why = input_problem((fx, fy), self.scenario.safety.max_force, "force")
         if why:
-            self._drop(why)
+            self._drop(why, sec * 1_000_000_000 + nsec)
             return
         self._fresh("wrench")
         stamp = sec * 1_000_000_000 + nsec
@@ -322,10 +322,19 @@ class ControllerNode(Node):
         stamp = divmod(last, 1_000_000_000) if last is not None else (None, 0)
         self.pub_effort.publish(self._effort_msg.fill(tau, *stamp))
 
-    def _drop(self, why: str) -> None:
+    def _drop(self, why: str, stamp: int | None = None) -> None:
+        """Count and log a dropped input; with its ``stamp`` (ns), answer that sample with
+        the held effort, so a lockstep plant goes on at once instead of waiting out its
+        timeout (the law does not run on it; its next sample sees the gap)."""
         self.dropped += 1
         self.get_logger().warning(f"sample dropped: {why} ({self.dropped} so far)",
                                   throttle_duration_sec=1.0)
+        if stamp is None or self.idle or self.failsafe.safe:
+            return
+        if self._last_stamp is not None and stamp <= self._last_stamp:
+            return  # an old or repeated sample: already answered
+        self._last_stamp = stamp
+        self._send(self.failsafe.last_tau)
 
     def _on_watchdog(self) -> None:
         """Steady-clock tick: a stale input sends the safe effort (core.failsafe). Not once

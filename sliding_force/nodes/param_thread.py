@@ -53,6 +53,9 @@ class ParameterThread:
         self.service = ParameterService(self._for)
         self.executor = SingleThreadedExecutor(context=node.context)
         self.executor.add_node(self.helper)
+        # Executor.wake() does not end a spin_once (its wait resumes until the timeout): a
+        # guard condition of the helper's own is work, so triggering it does
+        self._waker = self.helper.create_guard_condition(lambda: None)
         self._stop = threading.Event()
         self.thread = threading.Thread(target=self._spin, name="parameter_services",
                                        daemon=True)
@@ -79,9 +82,10 @@ class ParameterThread:
         """Stop the thread; a thread still inside a service call is left to end with the
         process (a daemon), never waited for (Ctrl-C must not hang on it)."""
         self._stop.set()
-        self.executor.wake()
+        self._waker.trigger()
         self.thread.join(0.5)
         if self.thread.is_alive():
             return
+        self.executor.remove_node(self.helper)
         self.executor.shutdown(timeout_sec=0.2)
         self.helper.destroy_node()

@@ -2,6 +2,7 @@
 round from a new DDS participant (a new process's node): subscribe to joint_states with the
 default (reliable) QoS for a second, list the graph, list, get and set parameters of both
 nodes. Prints one JSON object: rounds done, messages received, parameter calls answered.
+It ends at SIGINT (after the round it is in) or after SECONDS.
 
 Usage: python test/tools/inspect_graph.py SECONDS [EVERY_S]
 """
@@ -9,6 +10,7 @@ Usage: python test/tools/inspect_graph.py SECONDS [EVERY_S]
 from __future__ import annotations
 
 import json
+import signal
 import sys
 import time
 
@@ -17,6 +19,7 @@ from rcl_interfaces.msg import Parameter as ParameterMsg
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import get_parameter_value
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.signals import SignalHandlerOptions
 from sensor_msgs.msg import JointState
 
 NODES = ("/plant_sim", "/sliding_force_controller")
@@ -31,7 +34,7 @@ def _call(executor, future, timeout: float = 5.0):
 
 def one_round(stats: dict) -> None:
     ctx = rclpy.Context()
-    rclpy.init(context=ctx)
+    rclpy.init(context=ctx, signal_handler_options=SignalHandlerOptions.NO)
     node = rclpy.create_node(f"_inspect_{time.monotonic_ns()}", context=ctx)
     executor = SingleThreadedExecutor(context=ctx)
     executor.add_node(node)
@@ -44,7 +47,8 @@ def one_round(stats: dict) -> None:
         stats["messages"] += len(got)
         stats["messages_min"] = min(stats.get("messages_min", len(got)), len(got))
         stats["topics"] = max(stats["topics"], len(node.get_topic_names_and_types()))
-        node.get_node_names_and_namespaces()
+        names = {f"{ns.rstrip('/')}/{n}" for n, ns in node.get_node_names_and_namespaces()}
+        stats["rounds_up"] += any(target in names for target in NODES)
         for target in NODES:
             client = AsyncParameterClient(node, target)
             if not client.wait_for_services(timeout_sec=1.0):  # not up (yet, or any more)
@@ -69,9 +73,11 @@ def one_round(stats: dict) -> None:
 def main() -> int:
     seconds = float(sys.argv[1])
     every = float(sys.argv[2]) if len(sys.argv) > 2 else 2.0
-    stats = {"rounds": 0, "messages": 0, "topics": 0, "gets": 0, "sets": 0}
+    stats = {"rounds": 0, "rounds_up": 0, "messages": 0, "topics": 0, "gets": 0, "sets": 0}
     end = time.monotonic() + seconds
-    while time.monotonic() < end:
+    stop = []
+    signal.signal(signal.SIGINT, lambda *_: stop.append(1))  # the test: the run is over
+    while time.monotonic() < end and not stop:
         t0 = time.monotonic()
         one_round(stats)
         time.sleep(max(0.0, every - (time.monotonic() - t0)))
