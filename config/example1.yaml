@@ -111,6 +111,12 @@
       accel_noise: 0.0
       delay_periods: 0
       damping: 0.0
+      input_ramp: false
+      model_change_variance: false
+      reference_model: false
+      reference_damping: 0.0
+      reference_stiffness_time: 0.0
+      reference_absorption: false
     estimator:
       enabled: true
       gamma: 400.0

@@ -60,14 +60,20 @@ from .kernel.layout import (
     C_N,
     C_OBS_B,
     C_OBS_EN,
+    C_OBS_INFLATE,
     C_OBS_N,
     C_OBS_R,
+    C_OBS_RAMP,
     C_OBS_SF,
     C_OBS_SV,
     C_PHI,
     C_PHI_RATE,
     C_PROJ,
     C_RAMP,
+    C_REF_ABS,
+    C_REF_B,
+    C_REF_EN,
+    C_REF_KT,
     C_RFREQ,
     C_RFREQ1,
     C_RHOLD,
@@ -385,6 +391,10 @@ def pack_sliding(C: np.ndarray, p: SlidingParams, T: float) -> None:
     o = p.observer
     C[C_OBS_EN], C[C_OBS_SF], C[C_OBS_SV] = o.enabled, o.force_drift, o.accel_noise
     C[C_OBS_N], C[C_OBS_B] = o.delay_periods, o.damping
+    C[C_REF_EN], C[C_REF_B], C[C_REF_ABS] = (o.reference_model, o.reference_damping,
+                                              o.reference_absorption)
+    C[C_OBS_RAMP], C[C_OBS_INFLATE] = o.input_ramp, o.model_change_variance
+    C[C_REF_KT] = o.reference_stiffness_time
     for i in range(2):
         ks = C[KS + 3 * i]
         C[C_OBS_R + i] = (o.force_noise ** 2 + 1e-8) / (ks * ks)

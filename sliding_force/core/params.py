@@ -184,7 +184,11 @@ class EstimatorParams:
 @dataclass(frozen=True)
 class ObserverParams:
     """The real-sensor front end (kernel/observer.py): force_noise N, force_drift N²/s,
-    accel_noise m²/s³, delay_periods (prediction horizon), damping N·s/m (injected)."""
+    accel_noise m²/s³, delay_periods (prediction horizon), damping N·s/m (injected);
+    input_ramp (x_r over the period as a ramp in the discretisation); reference_model
+    (inject on ẋ_e − ẋ_d), reference_damping N·s/m (the model's own),
+    reference_stiffness_time s (its K̂_e's lag), reference_absorption (eq. 18 relative to the
+    reference's robot motion)."""
 
     enabled: bool = False
     force_noise: float = 0.05
@@ -192,10 +196,17 @@ class ObserverParams:
     accel_noise: float = 0.0
     delay_periods: int = 0
     damping: float = 0.0
+    input_ramp: bool = False
+    model_change_variance: bool = False
+    reference_model: bool = False
+    reference_damping: float = 0.0
+    reference_stiffness_time: float = 0.0
+    reference_absorption: bool = False
 
     def __post_init__(self) -> None:
         if self.force_noise <= 0.0 or min(self.force_drift, self.accel_noise,
-                                          self.damping) < 0.0:
+                                          self.damping, self.reference_damping,
+                                          self.reference_stiffness_time) < 0.0:
             raise ValueError("observer: force_noise must be > 0; drift, noise, damping >= 0")
         if not 0 <= self.delay_periods < UH_ROWS:
             raise ValueError(f"observer.delay_periods must be in [0, {UH_ROWS - 1}]")

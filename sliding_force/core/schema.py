@@ -271,6 +271,24 @@ SPECS: tuple[ParamSpec, ...] = (
        nodes=(CONTROLLER,), min=0, max=9),
     _p("observer.damping", "float", 0.0, "N·s/m", "environment damping injected through the "
        "reference: F_d − B ẋ_e (0: a pure force regulator)", nodes=(CONTROLLER,), **NONNEG),
+    _p("observer.input_ramp", "bool", False, "", "the contact filter's discretisation takes x_r "
+       "over the period as a ramp through its mean (exact for a linear x_r), not as its mean "
+       "held: no velocity bias of T²k_s/(12 H_e) ẋ_r", nodes=(CONTROLLER,)),
+    _p("observer.model_change_variance", "bool", False, "", "when the contact filter's k̂ or ĉ "
+       "moves (re-discretisation), add (Δk̂ x̂_e + Δĉ v̂_e)² to f_e's variance: what the old model "
+       "may have integrated wrongly", nodes=(CONTROLLER,)),
+    _p("observer.reference_model", "bool", False, "", "inject the damping on the environment's "
+       "motion relative to the reference's own: F_d − B (ẋ_e − ẋ_d), x_d from H_e ẍ_d + "
+       "(Ĉ + reference_damping) ẋ_d + K̂ x_d = F_d + reference_damping K̂⁻¹ Ḟ_d at t + nT "
+       "(beyond the paper)", nodes=(CONTROLLER,)),
+    _p("observer.reference_damping", "float", 0.0, "N·s/m", "damping of the reference model's "
+       "free motion, towards the quasi-static rate K̂⁻¹ Ḟ_d", nodes=(CONTROLLER,), **NONNEG),
+    _p("observer.reference_stiffness_time", "float", 0.0, "s", "the reference model's K̂_e "
+       "follows the estimator's through a first-order lag of this time constant, so a brief "
+       "excursion of K̂_e does not drive it (0: K̂_e itself)", nodes=(CONTROLLER,), **NONNEG),
+    _p("observer.reference_absorption", "bool", False, "", "eq. 18 absorbs the robot's motion "
+       "relative to the reference's, ẋ_r − ẋ_d − K_s⁻¹ Ḟ_d (with reference_model; beyond the "
+       "paper)", nodes=(CONTROLLER,)),
     # estimator (section 3.2)
     _p("estimator.enabled", "bool", False, "", "run the stiffness estimator (eqs. 24–34)",
        nodes=(CONTROLLER,)),

@@ -67,6 +67,8 @@ from .layout import (
     C_PHI,
     C_PHI_RATE,
     C_PROJ,
+    C_REF_ABS,
+    C_REF_EN,
     C_SMAXDQ,
     C_SMAXF,
     C_SVF_W,
@@ -118,6 +120,7 @@ from .observer import (
     predict,
     project_stiffness,
     push_u,
+    reference_model,
     svf_filtered,
 )
 
@@ -181,6 +184,17 @@ def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, 
     """(u, s): the Cartesian force u (N) of eq. 9 and the sliding variable s (N/s), a pure
     function of the signals (the continuous mode passes the exact Ḟ_s); phi is the
     saturation's boundary layer per axis (N/s)."""
+    z = (0.0, 0.0)
+    return relative_sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat,
+                                D_k, phi, z, z)
+
+
+@jit
+def relative_sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, D_k,
+                         phi, v_d, a_d):
+    """:func:`sliding_law` with eq. 18 absorbing the robot's motion relative to a reference
+    motion v_d (m/s, its rate a_d m/s²): ẋ_r − v_d in place of ẋ_r, and H_r a_d + C_r v_d
+    taken out of the power it removes (docs/real_sensor.md, step 12); v_d = a_d = 0 is eq. 18."""
     lam0, lam1 = C[C_LAM], C[C_LAM + 1]
     Ksi = C[KSI:KSI + 4]
     # eq. 4
@@ -213,11 +227,13 @@ def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, 
     if mode != ABSORB_OFF:
         Hi = inv2(H_r[0], H_r[1], H_r[2], H_r[3])
         Hs = _mv(Hi, s0, s1)
-        w0, w1 = Hs[0] + dx_r[0], Hs[1] + dx_r[1]
-        Gx = _mv(C[C_G:C_G + 4], dx_r[0], dx_r[1])
-        b0 = uh0 - Qs[0] - F[0] - g_r[0] + Gx[0]
-        b1 = uh1 - Qs[1] - F[1] - g_r[1] + Gx[1]
-        phi = dx_r[0] * b0 + dx_r[1] * b1
+        r0, r1 = dx_r[0] - v_d[0], dx_r[1] - v_d[1]
+        w0, w1 = Hs[0] + r0, Hs[1] + r1
+        Gx = _mv(C[C_G:C_G + 4], r0, r1)
+        Ha_d, Cv_d = _mv(H_r, a_d[0], a_d[1]), _mv(C_r, v_d[0], v_d[1])
+        b0 = uh0 - Qs[0] - F[0] - g_r[0] - (Ha_d[0] + Cv_d[0]) + Gx[0]
+        b1 = uh1 - Qs[1] - F[1] - g_r[1] - (Ha_d[1] + Cv_d[1]) + Gx[1]
+        phi = r0 * b0 + r1 * b1
         w2 = w0 * w0 + w1 * w1
         den = w2 + C[C_EPS] if mode == ABSORB_SQUARED else math.sqrt(w2) + C[C_EPS]
         if den != 0.0:
@@ -404,6 +420,45 @@ def input_ok(C, q1: float, q2: float, dq1: float, dq2: float, F1: float, F2: flo
 
 # -- the real-sensor front end (kernel/observer.py, docs/real_sensor.md) ------------------
 @jit
+def reference_motion(C, S, Fd, dFd, ddFd, K_hat, Ki, m0: float, m1: float):
+    """The motion the reference implies (docs/real_sensor.md, steps 11–12): the reference
+    model's (ẋ_d, ẍ_d, x⃛_d) (observer.reference_model; m/s, m/s², m/s³) and the robot's
+    (ẋ_d + K_s⁻¹ Ḟ_d, ẍ_d + K_s⁻¹ F̈_d) that eq. 18 absorbs relative to
+    (observer.reference_absorption); zeros where off."""
+    z = (0.0, 0.0)
+    vd, ad, jd = z, z, z
+    if C[C_REF_EN] != 0:
+        vd, ad, jd = reference_model(C, S, Fd, dFd, ddFd, K_hat, Ki, m0, m1)
+    rv, ra = z, z
+    if C[C_REF_ABS] != 0:
+        Ksi = C[KSI:KSI + 4]
+        kv, ka = _mv(Ksi, dFd[0], dFd[1]), _mv(Ksi, ddFd[0], ddFd[1])
+        rv, ra = (vd[0] + kv[0], vd[1] + kv[1]), (ad[0] + ka[0], ad[1] + ka[1])
+    return vd, ad, jd, rv, ra
+
+
+@jit
+def injected_reference(C, S, F, dF, fe, ve, K_hat, m0: float, m1: float, Fd, dFd, ddFd,
+                       vd, ad, jd):
+    """Damping of the environment mode injected through the reference (step 6):
+    F_d* = F_d − B (ẋ_e − ẋ_d) with Ḟ_d*, F̈_d* from the contact model (ẍ_e = (F − f_e)/H_e,
+    x⃛_e its rate) and the reference model's (ẋ_d, ẍ_d, x⃛_d) (zero: F_d − B ẋ_e);
+    with estimator.damping the environment's own Ĉ counts towards B."""
+    B = C[C_OBS_B]
+    if not B > 0.0:
+        return Fd, dFd, ddFd
+    c0, c1 = damping_model(C, S, 0), damping_model(C, S, 1)
+    B0, B1 = max(0.0, B - c0), max(0.0, B - c1)
+    ve0, ve1 = ve
+    ae0, ae1 = (F[0] - fe[0]) / m0, (F[1] - fe[1]) / m1
+    je0 = (dF[0] - (K_hat[0] * ve0 + K_hat[1] * ve1) - c0 * ae0) / m0
+    je1 = (dF[1] - (K_hat[2] * ve0 + K_hat[3] * ve1) - c1 * ae1) / m1
+    return ((Fd[0] - B0 * (ve0 - vd[0]), Fd[1] - B1 * (ve1 - vd[1])),
+            (dFd[0] - B0 * (ae0 - ad[0]), dFd[1] - B1 * (ae1 - ad[1])),
+            (ddFd[0] - B0 * (je0 - jd[0]), ddFd[1] - B1 * (je1 - jd[1])))
+
+
+@jit
 def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd):
     """The sliding law (eqs. 4-18) fed by the contact observer and the delay predictor:
     (u, s, F_s, Ḟ_s, x_e, ẋ_e, F_d as tracked). The reference comes at the time the effort
@@ -423,8 +478,8 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
         cross0, cross1 = K[1] * S[b1 + 1], K[2] * S[b0 + 1]   # k̂_12 ẋ_e2, k̂_21 ẋ_e1
         xm0 = 0.5 * (pxr0 + x_r[0]) + T * (pvr0 - dx_r[0]) / 12.0  # mean x_r over the period
         xm1 = 0.5 * (pxr1 + x_r[1]) + T * (pvr1 - dx_r[1]) / 12.0
-        observer_step(C, S, 0, xm0, y0, K[0], cross0, m0)
-        observer_step(C, S, 1, xm1, y1, K[3], cross1, m1)
+        observer_step(C, S, 0, xm0, y0, K[0], cross0, m0, x_r[0] - pxr0)
+        observer_step(C, S, 1, xm1, y1, K[3], cross1, m1, x_r[1] - pxr1)
     S[S_PREV], S[S_PREV + 1], S[S_PREV + 2], S[S_PREV + 3] = x_r[0], x_r[1], dx_r[0], dx_r[1]
     b0, b1 = S_OBS + OBS_Z, S_OBS + OBS_SIZE + OBS_Z
     xe0, ve0, fe0 = S[b0], S[b0 + 1], S[b0 + 2]
@@ -454,23 +509,14 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
     d0, d1, dv0, dv1 = xr0 - xe0, xr1 - xe1, vr0 - ve0, vr1 - ve1
     F = (C[KS] * d0 + C[KS + 1] * d1, C[KS + 2] * d0 + C[KS + 3] * d1)
     dF = (C[KS] * dv0 + C[KS + 1] * dv1, C[KS + 2] * dv0 + C[KS + 3] * dv1)
-    # damping of the environment mode injected through the reference: F_d − B ẋ_e
-    # (with estimator.damping the environment's own Ĉ counts towards B)
-    B = C[C_OBS_B]
-    if B > 0.0:
-        c0, c1 = damping_model(C, S, 0), damping_model(C, S, 1)
-        B0, B1 = max(0.0, B - c0), max(0.0, B - c1)
-        ae0, ae1 = (F[0] - fe0) / m0, (F[1] - fe1) / m1
-        je0 = (dF[0] - (Kh[0] * ve0 + Kh[1] * ve1) - c0 * ae0) / m0
-        je1 = (dF[1] - (Kh[2] * ve0 + Kh[3] * ve1) - c1 * ae1) / m1
-        Fd = (Fd[0] - B0 * ve0, Fd[1] - B1 * ve1)
-        dFd = (dFd[0] - B0 * ae0, dFd[1] - B1 * ae1)
-        ddFd = (ddFd[0] - B0 * je0, ddFd[1] - B1 * je1)
+    Ki = inv2(Kh[0], Kh[1], Kh[2], Kh[3])
+    vd, ad, jd, rv, ra = reference_motion(C, S, Fd, dFd, ddFd, Kh, Ki, m0, m1)
+    Fd, dFd, ddFd = injected_reference(C, S, F, dF, (fe0, fe1), (ve0, ve1), Kh, m0, m1,
+                                       Fd, dFd, ddFd, vd, ad, jd)
     # eq. 5's environment term from the observer: K̂_e x_l = f_e − Ĉ_e ẋ_e
     Ce = C[C_CEHAT:C_CEHAT + 4]
     g0 = fe0 - (Ce[0] * ve0 + Ce[1] * ve1)
     g1 = fe1 - (Ce[2] * ve0 + Ce[3] * ve1)
-    Ki = inv2(Kh[0], Kh[1], Kh[2], Kh[3])
     xl = (Ki[0] * g0 + Ki[1] * g1, Ki[2] * g0 + Ki[3] * g1)
     phi = (C[C_PHI], C[C_PHI + 1])
     if C[C_PHI_RATE] > 0.0:
@@ -479,8 +525,8 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
         pb = uncertainty_bound(C, cx, kx, Dk)
         phi = (max(phi[0], C[KS] * pb[0] / C[C_PHI_RATE]),
                max(phi[1], C[KS + 3] * pb[1] / C[C_PHI_RATE]))
-    u, s = sliding_law(C, H_r, C_r, g_r, (vr0, vr1), F, dF, xl, (ve0, ve1), Fd, dFd, ddFd,
-                       Kh, Dk, phi)
+    u, s = relative_sliding_law(C, H_r, C_r, g_r, (vr0, vr1), F, dF, xl, (ve0, ve1), Fd, dFd,
+                                ddFd, Kh, Dk, phi, rv, ra)
     push_u(S, u[0], u[1])
     return u, s, F, dF, xl, (ve0, ve1), Fd
 

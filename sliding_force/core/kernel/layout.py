@@ -135,6 +135,12 @@ C_SVF_AD = _c(4)     # its ZOH matrices: Ad (2×2), Bd (2)
 C_SVF_BD = _c(2)
 C_PROJ, C_KMIN, C_KMAX = _c(), _c(), _c()  # projection of K̂_e's eigenvalues, N/m
 C_E_DAMP = _c()      # estimate a diagonal Ĉ_e beside K̂_e (observer's model and injection too)
+C_REF_EN = _c()      # damping relative to the reference's own trajectory (a reference model)
+C_REF_B = _c()       # the reference model's damping of its free motion, N·s/m
+C_REF_KT = _c()      # the time constant its K̂_e follows the estimator's with, s (0: K̂_e)
+C_REF_ABS = _c()     # eq. 18 absorbs the robot's motion relative to the reference's
+C_OBS_RAMP = _c()    # the observer takes x_r over the period as a ramp, not its mean alone
+C_OBS_INFLATE = _c()  # a change of the observer's k̂, ĉ inflates f_e's variance by its effect
 C_SIZE = _c.size
 
 # -- blocks of S repeated per signal or per axis -----------------------------------------------
@@ -151,8 +157,10 @@ OBS_P = _o(9)        # its covariance, 3×3
 OBS_KMODEL = _o()    # the k̂ the matrices below were made for, N/m
 OBS_AD = _o(9)       # discrete transition, 3×3
 OBS_BD = _o(3)       # input column (mean x_r)
+OBS_BR = _o(3)       # input column of x_r's change over the period (its ramp)
 OBS_QD = _o(9)       # process noise, 3×3
 OBS_WORK = _o(9)     # room for the covariance's time update (no allocation per period)
+OBS_XM = _o(4)       # k̂, ĉ, x̂_e at f_e's last inflation, its variance still to enter
 OBS_SIZE = _o.size
 
 _l = Slots()         # the least squares of (k, c) of one axis (law.damping_update)
@@ -185,6 +193,9 @@ S_UH_HEAD = _s()           # its head
 S_CHAT = _s(2)             # estimated diagonal Ĉ_e, N·s/m
 S_CMODEL = _s(2)           # the ĉ the observer's matrices were made for
 S_CLS = _s(2 * CLS_SIZE)   # least squares of (k, c), axis i at S_CLS + i·CLS_SIZE
+S_REF = _s(4)              # the reference model's f_d = K̂ x_d (N), ẋ_d (m/s) at t + nT
+S_REF_HAS = _s()           # ... started
+S_REF_K = _s(4)            # the K̂_e it uses (observer.reference_stiffness_time), N/m
 S_SIZE = _s.size
 
 # -- FS: the fault stage's state; a fifo row ---------------------------------------------------

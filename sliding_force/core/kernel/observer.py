@@ -21,30 +21,40 @@ import math
 
 import numpy as np
 
+from .arm import inv2
 from .jit import jit
 from .layout import (
     C_E_DAMP,
     C_KMAX,
     C_KMIN,
+    C_OBS_INFLATE,
     C_OBS_R,
+    C_OBS_RAMP,
     C_OBS_SF,
     C_OBS_SV,
+    C_REF_B,
+    C_REF_KT,
     C_SVF_AD,
     C_SVF_BD,
     C_SVF_W,
     KS,
     OBS_AD,
     OBS_BD,
+    OBS_BR,
     OBS_KMODEL,
     OBS_P,
     OBS_QD,
     OBS_SIZE,
     OBS_WORK,
+    OBS_XM,
     OBS_Z,
     PERIOD,
     S_CHAT,
     S_CMODEL,
     S_OBS,
+    S_REF,
+    S_REF_HAS,
+    S_REF_K,
     S_SVF_F,
     S_SVF_HAS,
     S_SVF_X,
@@ -52,6 +62,9 @@ from .layout import (
     S_UH_HEAD,
     UH_ROWS,
 )
+
+INFLATE_STEP = 0.01  # the relative change of k̂ that inflates f_e's variance
+INFLATE_TIME = 0.05  # s, over which that variance enters
 
 
 @jit
@@ -79,8 +92,31 @@ def expm_taylor(A, T: float):
 
 
 @jit
+def ramp_taylor(A, T: float):
+    """W = Σ_i Aⁱ Tⁱ⁺¹/(i + 2)! (20 terms, as expm_taylor): ∫₀ᵀ e^{A(T−s)} (s/T) ds, the
+    response to an input rising from 0 to 1 over T."""
+    n = A.shape[0]
+    W = np.eye(n) * (T / 2.0)
+    term = np.eye(n)
+    new = np.zeros((n, n))
+    for i in range(1, 20):
+        for r in range(n):
+            for c in range(n):
+                acc = 0.0
+                for m in range(n):
+                    acc += term[r, m] * A[m, c] * T
+                new[r, c] = acc / i
+        for r in range(n):
+            for c in range(n):
+                term[r, c] = new[r, c]
+                W[r, c] += term[r, c] * T / ((i + 1) * (i + 2))
+    return W
+
+
+@jit
 def _model(C, S, b: int, ks: float, m: float, k: float, cd: float = 0.0) -> None:
-    """Ad, Bd, Qd of axis block b for model stiffness k (N/m) and damping cd (N·s/m)."""
+    """Ad, Bd, Qd of axis block b for model stiffness k (N/m) and damping cd (N·s/m); with
+    observer.input_ramp also Br, the column of x_r's change over the period."""
     T = C[PERIOD]
     A = np.zeros((3, 3))
     A[0, 1] = 1.0
@@ -90,6 +126,12 @@ def _model(C, S, b: int, ks: float, m: float, k: float, cd: float = 0.0) -> None
         A[2, 0], A[2, 2] = -cd * ks / m, -cd / m
     Ad, Gd = expm_taylor(A, T)
     qc1, qc2 = C[C_OBS_SV], C[C_OBS_SF]
+    if C[C_OBS_RAMP] != 0:  # x_r(s) = x̄ + (s/T − 1/2) Δx: Br = (W − Gd/2) B
+        W = ramp_taylor(A, T)
+        for r in range(3):
+            S[b + OBS_BR + r] = (W[r, 1] - 0.5 * Gd[r, 1]) * ks / m
+            if cd != 0.0:
+                S[b + OBS_BR + r] += (W[r, 2] - 0.5 * Gd[r, 2]) * cd * ks / m
     for r in range(3):
         S[b + OBS_BD + r] = Gd[r, 1] * ks / m
         if cd != 0.0:
@@ -158,14 +200,42 @@ def observer_start(C, S, y0: float, y1: float, k0: float, k1: float, m0: float,
         k = k0 if i == 0 else k1
         S[b + OBS_Z], S[b + OBS_Z + 1], S[b + OBS_Z + 2] = y, 0.0, k * y
         S[b + OBS_KMODEL] = math.nan  # re-discretise at the first step
+        S[b + OBS_XM] = math.nan      # model_change_variance: no last k̂ yet
 
 
 @jit
-def observer_step(C, S, i: int, xm: float, y: float, k: float, cross: float, m: float
-                  ) -> None:
-    """One period of axis i: time update with the mean x_r over it (m), the estimator's
-    k̂_ii (N/m), ĉ_ii (N·s/m, estimator.damping) and the cross-axis drift k̂_ij ẋ_ej (N/s),
-    then the measurement y (m)."""
+def _inflate(S, b: int, k: float, c: float, T: float) -> None:
+    """observer.model_change_variance: once k̂ has moved by more than INFLATE_STEP of itself
+    since the last time, and x̂_e by more than INFLATE_STEP of itself meanwhile (f_e was
+    being integrated with the old k̂ over a changing deflection), ((k̂ − k̂_last) x̂_e)² is
+    what f_e may be off by (ĉ likewise with v̂_e); that variance enters f_e's over
+    INFLATE_TIME (a process noise, not a jump of the gain)."""
+    kl, cl, xl = S[b + OBS_XM], S[b + OBS_XM + 1], S[b + OBS_XM + 2]
+    x, v = S[b + OBS_Z], S[b + OBS_Z + 1]
+    if not math.isfinite(kl):
+        S[b + OBS_XM], S[b + OBS_XM + 1], S[b + OBS_XM + 2] = k, c, x
+        S[b + OBS_XM + 3] = 0.0
+        return
+    if abs(k - kl) > INFLATE_STEP * abs(kl):
+        if abs(x - xl) > INFLATE_STEP * abs(x):
+            df = (k - kl) * x
+            S[b + OBS_XM + 3] += df * df
+        S[b + OBS_XM], S[b + OBS_XM + 2] = k, x
+    if abs(c - cl) > INFLATE_STEP * max(abs(cl), 1.0):
+        df = (c - cl) * v
+        S[b + OBS_XM + 3] += df * df
+        S[b + OBS_XM + 1] = c
+    q = S[b + OBS_XM + 3] * (1.0 - math.exp(-T / INFLATE_TIME))
+    S[b + OBS_P + 8] += q
+    S[b + OBS_XM + 3] -= q
+
+
+@jit
+def observer_step(C, S, i: int, xm: float, y: float, k: float, cross: float, m: float,
+                  dx: float = 0.0) -> None:
+    """One period of axis i: time update with the mean x_r over it (m) (and, with
+    observer.input_ramp, its change dx over it, m), the estimator's k̂_ii (N/m), ĉ_ii (N·s/m,
+    estimator.damping) and the cross-axis drift k̂_ij ẋ_ej (N/s), then the measurement y (m)."""
     b = S_OBS + OBS_SIZE * i
     ks = C[KS + 3 * i]
     km = S[b + OBS_KMODEL]
@@ -174,12 +244,17 @@ def observer_step(C, S, i: int, xm: float, y: float, k: float, cross: float, m: 
             and abs(c - cm) <= 1e-3 * max(abs(cm), 1.0)):
         _model(C, S, b, ks, m, k, c)
         S[S_CMODEL + i] = c
+    if C[C_OBS_INFLATE] != 0:
+        _inflate(S, b, k, c, C[PERIOD])
     z0, z1, z2 = S[b + OBS_Z], S[b + OBS_Z + 1], S[b + OBS_Z + 2]
     ad, bd = b + OBS_AD, b + OBS_BD
     n0 = S[ad] * z0 + S[ad + 1] * z1 + S[ad + 2] * z2 + S[bd] * xm
     n1 = S[ad + 3] * z0 + S[ad + 4] * z1 + S[ad + 5] * z2 + S[bd + 1] * xm
     n2 = S[ad + 6] * z0 + S[ad + 7] * z1 + S[ad + 8] * z2 + S[bd + 2] * xm
     n2 += C[PERIOD] * cross
+    if C[C_OBS_RAMP] != 0:
+        br = b + OBS_BR
+        n0, n1, n2 = n0 + S[br] * dx, n1 + S[br + 1] * dx, n2 + S[br + 2] * dx
     _predict_cov(S, b)
     L = _update_cov(S, b, C[C_OBS_R + i])
     innov = y - n0
@@ -303,3 +378,98 @@ def predict(C, S, s, n: int, H_r, C_r, g_r, K, m0: float, m1: float):
              s[8] + h / 6 * (a[8] + 2 * b[8] + 2 * c[8] + e[8]),
              s[9] + h / 6 * (a[9] + 2 * b[9] + 2 * c[9] + e[9]))
     return s
+
+
+# -- the reference's own environment trajectory (docs/real_sensor.md, step 11) -------------
+@jit
+def _reference_accel(f, v, F, dF, Ki, c, b: float, m0: float, m1: float):
+    """ẍ_d (m/s²) of H_e ẍ_d = F_d − f_d − (Ĉ + b) ẋ_d + b K̂⁻¹ Ḟ_d at f_d = f (N), ẋ_d = v
+    (m/s): the environment driven by F_d, its free motion damped by b (N·s/m) towards the
+    quasi-static rate K̂⁻¹ Ḟ_d."""
+    q0, q1 = Ki[0] * dF[0] + Ki[1] * dF[1], Ki[2] * dF[0] + Ki[3] * dF[1]
+    return ((F[0] - f[0] - (c[0] + b) * v[0] + b * q0) / m0,
+            (F[1] - f[1] - (c[1] + b) * v[1] + b * q1) / m1)
+
+
+@jit
+def _reference_rates(f, v, F, dF, K, Ki, c, b: float, m0: float, m1: float):
+    """(ḟ_d (N/s), ẍ_d (m/s²)) of the reference model; f_d = K̂ x_d, the elastic force."""
+    return ((K[0] * v[0] + K[1] * v[1], K[2] * v[0] + K[3] * v[1]),
+            _reference_accel(f, v, F, dF, Ki, c, b, m0, m1))
+
+
+@jit
+def _advance_reference(S, h: float, Fd, dFd, ddFd, K, Ki, c, b: float, m0: float, m1: float
+                       ) -> None:
+    """The model's (f_d, ẋ_d) over the last period h (s): RK4, F_d expanded back from the
+    sample's reference, F_d(t − τ) = F_d − τ Ḟ_d + τ²/2 F̈_d."""
+    f, v = (S[S_REF], S[S_REF + 1]), (S[S_REF + 2], S[S_REF + 3])
+    k1f, k1v = _reference_rates(f, v, _taylor(Fd, dFd, ddFd, -h), _taylor1(dFd, ddFd, -h),
+                                K, Ki, c, b, m0, m1)
+    Fm, dFm = _taylor(Fd, dFd, ddFd, -0.5 * h), _taylor1(dFd, ddFd, -0.5 * h)
+    f2, v2 = _axpy(f, 0.5 * h, k1f), _axpy(v, 0.5 * h, k1v)
+    k2f, k2v = _reference_rates(f2, v2, Fm, dFm, K, Ki, c, b, m0, m1)
+    f3, v3 = _axpy(f, 0.5 * h, k2f), _axpy(v, 0.5 * h, k2v)
+    k3f, k3v = _reference_rates(f3, v3, Fm, dFm, K, Ki, c, b, m0, m1)
+    f4, v4 = _axpy(f, h, k3f), _axpy(v, h, k3v)
+    k4f, k4v = _reference_rates(f4, v4, Fd, dFd, K, Ki, c, b, m0, m1)
+    for j in range(2):
+        S[S_REF + j] = f[j] + h / 6.0 * (k1f[j] + 2.0 * k2f[j] + 2.0 * k3f[j] + k4f[j])
+        S[S_REF + 2 + j] = v[j] + h / 6.0 * (k1v[j] + 2.0 * k2v[j] + 2.0 * k3v[j] + k4v[j])
+
+
+@jit
+def _reference_stiffness(C, S, K, Ki):
+    """(K̂, K̂⁻¹) the reference model uses: the estimator's, or with
+    observer.reference_stiffness_time τ > 0 the estimator's through a first-order lag
+    (exact for a K̂_e held over the period), started at the estimator's."""
+    lag = C[C_REF_KT]
+    if S[S_REF_HAS] == 0.0 or not lag > 0.0:
+        for j in range(4):
+            S[S_REF_K + j] = K[j]
+        return K, Ki
+    alpha = 1.0 - math.exp(-C[PERIOD] / lag)
+    for j in range(4):
+        S[S_REF_K + j] += alpha * (K[j] - S[S_REF_K + j])
+    Kf = (S[S_REF_K], S[S_REF_K + 1], S[S_REF_K + 2], S[S_REF_K + 3])
+    return Kf, inv2(Kf[0], Kf[1], Kf[2], Kf[3])
+
+
+@jit
+def reference_model(C, S, Fd, dFd, ddFd, K, Ki, m0: float, m1: float):
+    """The reference model one period on, or started on the reference at rest relative to it
+    (f_d = F_d, ẋ_d = K̂⁻¹ Ḟ_d); returns (ẋ_d, ẍ_d, x⃛_d) at the reference's time, each a
+    2-tuple (m/s, m/s², m/s³). Its state is a force, not a deflection, so a constant F_d with
+    the model at rest leaves it at rest whatever K̂ and Ĉ do."""
+    c = (damping_model(C, S, 0), damping_model(C, S, 1))
+    b = C[C_REF_B]
+    K, Ki = _reference_stiffness(C, S, K, Ki)
+    if S[S_REF_HAS] == 0.0:
+        S[S_REF], S[S_REF + 1] = Fd[0], Fd[1]
+        S[S_REF + 2], S[S_REF + 3] = (Ki[0] * dFd[0] + Ki[1] * dFd[1],
+                                      Ki[2] * dFd[0] + Ki[3] * dFd[1])
+        S[S_REF_HAS] = 1.0
+    else:
+        _advance_reference(S, C[PERIOD], Fd, dFd, ddFd, K, Ki, c, b, m0, m1)
+    f, v = (S[S_REF], S[S_REF + 1]), (S[S_REF + 2], S[S_REF + 3])
+    a = _reference_accel(f, v, Fd, dFd, Ki, c, b, m0, m1)
+    # x⃛_d: the model's equation differentiated once (K̂, Ĉ held), ḟ_d = K̂ ẋ_d
+    df = (K[0] * v[0] + K[1] * v[1], K[2] * v[0] + K[3] * v[1])
+    j = _reference_accel(df, a, dFd, ddFd, Ki, c, b, m0, m1)
+    return v, a, j
+
+
+@jit
+def _axpy(x, a: float, y) -> tuple[float, float]:
+    return (x[0] + a * y[0], x[1] + a * y[1])
+
+
+@jit
+def _taylor(F, dF, ddF, tau: float) -> tuple[float, float]:
+    return (F[0] + tau * dF[0] + 0.5 * tau * tau * ddF[0],
+            F[1] + tau * dF[1] + 0.5 * tau * tau * ddF[1])
+
+
+@jit
+def _taylor1(dF, ddF, tau: float) -> tuple[float, float]:
+    return (dF[0] + tau * ddF[0], dF[1] + tau * ddF[1])
