@@ -111,6 +111,12 @@
       accel_noise: 0.0
       delay_periods: 3
       damping: 63.0
+      input_ramp: true
+      model_change_variance: true
+      reference_model: true
+      reference_damping: 3.0
+      reference_stiffness_time: 0.1
+      reference_absorption: true
     estimator:
       enabled: true
       gamma: 400.0

@@ -54,6 +54,12 @@ CHOICES: dict[str, tuple[Path, dict]] = {
                                  "controller.phi_rate": 0.0, "estimator.damping": False}),
     "no_damping_estimate": (RS1, {"estimator.damping": False,
                                   "environment.damping": [[30.0, 0.0], [0.0, 30.0]]}),
+    "tracking": (RS1, {"reference.kind": "sine", "reference.amplitude": [2.0, 2.0],
+                       "reference.frequency_hz": 2.0, "reference.ramp_time": 0.05}),
+    "tracking_unfiltered": (RS2, {"reference.kind": "trapezoid", "reference.ramp_time": 0.1,
+                                  "reference.hold_time": 0.05, "reference.release_time": 0.05,
+                                  "observer.reference_stiffness_time": 0.0,
+                                  "observer.reference_damping": 5.0}),
     "effort_limits": (EX1, {"safety.max_effort": [30.0, 30.0],
                             "safety.max_effort_rate": [0.05, 0.05]}),
 }

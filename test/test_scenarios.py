@@ -128,7 +128,9 @@ def test_the_dds_timing_is_the_real_sensor_design_with_two_periods_of_actuation_
 
 def test_damping_estimate_meets_the_map_goal_in_the_soft_damped_corner() -> None:
     """k_e = 100 N/m, C_e = 100 N·s/m (docs/robustness.md): without the least-squares Ĉ_e
-    the error is still 0.8 % at 10 s, with it under 0.2 % and ĉ within 5 % of C_e."""
+    the error misses the map goal of 0.2 % at 10 s (0.39 %; 0.74 % before the tracking
+    changes of docs/real_sensor.md steps 11–14), with it it is under 0.2 % and ĉ within 5 %
+    of C_e."""
     corner = {"environment.stiffness": 100.0, "environment.damping": 100.0}
     sc = load_scenario(SCENARIOS / "example1_real_sensor.yaml", corner)
     assert sc.controller.estimator.damping
@@ -140,7 +142,7 @@ def test_damping_estimate_meets_the_map_goal_in_the_soft_damped_corner() -> None
     assert a.S[layout.S_CHAT:layout.S_CHAT + 2] == pytest.approx([100.0, 100.0], rel=0.05)
     off = summary(simulate(load_scenario(SCENARIOS / "example1_real_sensor.yaml",
                                          {**corner, "estimator.damping": False})))
-    assert max(a["steady_state_error_pct"] for a in off["axes"]) > 0.5
+    assert max(a["steady_state_error_pct"] for a in off["axes"]) > 0.3
 
 
 def test_the_1khz_design_diverges_on_the_real_sensor() -> None:

@@ -45,6 +45,12 @@ observer:
   force_drift: 3.0e-5              # real sensor: environment-force random walk (N^2/s)
   delay_periods: 3                 # over DDS: predict across the loop's delay (sensor 1 + actuation 2)
   damping: 63.0                    # real sensor: damps the environment mode (N s/m)
+  input_ramp: true                 # real sensor: x_r over the period as a ramp in the filter's discretisation (no velocity bias)
+  model_change_variance: true      # real sensor: a 1 % move of K_hat_e or C_hat_e inflates f_e's variance by its effect
+  reference_model: true            # real sensor: damping on x_e' relative to the reference's own environment motion (tracking)
+  reference_damping: 3.0           # real sensor: damps the reference model's free motion (N s/m; C_e = 0 here)
+  reference_stiffness_time: 0.1    # real sensor: the reference model's K_hat_e lags the estimator's by 0.1 s (s)
+  reference_absorption: true       # real sensor: eq. 18 absorbs the robot's motion relative to the reference's
 estimator:
   enabled: true
   gamma: 400.0                     # 1 kHz: normalised rate (1/s)
@@ -69,8 +75,10 @@ simulation:
   actuation_delay_periods: 2       # over DDS: the effort of sample k acts from tick k+2
   duration: 10.0
 claims:
-  source: "real-sensor goals at 1 kHz (issue 11), two periods of actuation delay"
+  source: "real-sensor goals at 1 kHz (issue 11), two periods of actuation delay; effort and x_e' peak-to-peak (issue 23)"
   steady_state_error_pct: 0.03
   settling_time_s: 1.5
   chattering_pct: 0.4
   stiffness_error_pct: 1.0
+  effort_pp_Nm: 0.1                # joints, last second (seeds 1-10: at most 0.072)
+  environment_velocity_pp: 2.0e-4   # m/s, x_e' peak-to-peak (seeds 1-10: at most 1.5e-4)

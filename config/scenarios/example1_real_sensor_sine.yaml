@@ -1,0 +1,82 @@
+# example1_real_sensor.yaml (see there for every value) asked to follow a moving force: a 2 N,
+# 1 Hz sine on 10 N, faded in over the first second; claims over the last 5 s (issue 23).
+name: example1_real_sensor_sine
+description: example1_real_sensor following a 2 N, 1 Hz sine on 10 N.
+arm:
+  lengths: [1.0, 1.0]              # published
+  masses: [10.0, 10.0]             # published
+  mass_model: point                # chosen
+  gravity: [0.0, 0.0]              # chosen: horizontal plane
+  initial_joint_positions: [0.0, 1.5707963267948966]   # chosen
+sensor:
+  stiffness: [1.0e4, 1.0e4]        # published K_so
+  angle: 0.0                       # chosen (R = I)
+  noise_std: 0.05                  # real sensor: white noise (N), a small wrist F/T sensor
+  quantum: 0.01                    # real sensor: quantisation (N)
+  delay_periods: 1                 # real sensor: electronics and bus, one sample
+  seed: 1
+environment:
+  inertia: [[1.0, 0.0], [0.0, 1.0]]            # published H_e
+  damping: [[0.0, 0.0], [0.0, 0.0]]            # published: damping neglected
+  stiffness_model: linear
+  stiffness: [[1.0e3, 0.0], [0.0, 1.0e3]]      # published K_e
+controller:
+  K_e_hat: [[1.0e4, 0.0], [0.0, 1.0e4]]        # published
+  D_k: [[3.0, 0.0], [0.0, 3.0]]                # published
+  C_e_hat: [[0.0, 0.0], [0.0, 0.0]]
+  D_c: [[0.0, 0.0], [0.0, 0.0]]
+  H_e: [[1.0, 0.0], [0.0, 1.0]]
+  N: [50.0, 50.0]                  # published
+  Lambda: [5.0, 5.0]               # real sensor: example 2's published rate (was 1.5)
+  G: [[35.0, 0.0], [0.0, 35.0]]    # published
+  delta: 3000.0                    # real sensor: reaching gain K_s N T / delta = 1/6, as example 2 (300: 1.67, docs/real_sensor.md)
+  switching: saturation            # 1 kHz: boundary layer instead of sgn
+  phi: [1000.0, 1000.0]            # 1 kHz: boundary-layer width (N/s)
+  bound: elementwise               # eq. 16 (identical to the paper's for diagonal matrices)
+  absorption: squared              # eq. 18 with ||w||^2 (ERRATA 2)
+  epsilon: 1.0e-4                  # 1 kHz: regularises eq. 18 at w = 0
+  phi_rate: 100.0                  # real sensor: layer widens with the robust term (1/s)
+observer:
+  enabled: true                    # real sensor: contact Kalman filter, model-based signals
+  force_noise: 0.0501              # real sensor: sqrt(0.05^2 + 0.01^2/12) N
+  force_drift: 3.0e-5              # real sensor: environment-force random walk (N^2/s)
+  delay_periods: 2                 # real sensor: predict across the loop's delay (sensor 1 + actuation 1)
+  damping: 63.0                    # real sensor: damps the environment mode (N s/m)
+  input_ramp: true                 # real sensor: x_r over the period as a ramp in the filter's discretisation (no velocity bias)
+  model_change_variance: true      # real sensor: a 1 % move of K_hat_e or C_hat_e inflates f_e's variance by its effect
+  reference_model: true            # real sensor: damping on x_e' relative to the reference's own environment motion (tracking)
+  reference_damping: 3.0           # real sensor: damps the reference model's free motion (N s/m; C_e = 0 here)
+  reference_stiffness_time: 0.1    # real sensor: the reference model's K_hat_e lags the estimator's by 0.1 s (s)
+  reference_absorption: true       # real sensor: eq. 18 absorbs the robot's motion relative to the reference's
+estimator:
+  enabled: true
+  gamma: 400.0                     # 1 kHz: normalised rate (1/s)
+  normalised: true                 # 1 kHz: gradient / (mu + |x_e|^2)
+  mu: 1.0e-8                       # real sensor: normalisation floor (m^2)
+  structure: diagonal
+  start_time: 0.0
+  bound_update: true
+  filter_bandwidth: 30.0           # real sensor: filtered regressors (rad/s)
+  projection: true                 # real sensor: K_hat_e eigenvalues kept in [k_min, k_max]
+  k_min: 10.0
+  k_max: 1.0e6
+  damping: true                    # real sensor: least-squares C_e_hat beside K_hat_e (observer, injection)
+reference:
+  kind: sine                       # tracking task: a moving desired force
+  value: [10.0, 10.0]              # the mean (N)
+  amplitude: [2.0, 2.0]            # N
+  frequency_hz: 1.0
+  ramp_time: 1.0                   # faded in from 0 over the first second
+  start: 0.0
+simulation:
+  control_rate: 1000.0
+  integration_step: 5.0e-4
+  actuation_delay_periods: 1       # real arm: the effort of sample k acts from tick k+1 (a digital loop's period)
+  duration: 10.0
+claims:
+  source: "tracking goals (issue 23): RMS error <= 1 % of the amplitude at 1 Hz"
+  window_s: 5.0
+  tracking_rms_pct: 1.0
+  tracking_max_pct: 2.0
+  effort_pp_Nm: 3.0
+  effort_rate_max: 30.0
