@@ -33,22 +33,27 @@ OFF = {"observer.input_ramp": False, "observer.model_change_variance": False,
        "observer.reference_damping": 0.0, "observer.reference_stiffness_time": 0.0}
 SINE = {"reference.kind": "sine", "reference.value": [10.0, 10.0],
         "reference.amplitude": [2.0, 2.0], "reference.frequency_hz": 1.0}
-# sha256 (first 16 hex digits) of the rows of 2 s runs, computed with the code and scenario
-# files of 52f2d37, before these switches existed (regenerate only for an intended change
-# of the design without them)
+# sha256 (first 16 hex digits) of the columns below, column after column, of 2 s runs,
+# computed with the code and scenario files of 52f2d37, before these switches existed
+# (regenerate only for an intended change of the design without them)
+BEFORE_COLUMNS = ("t", "F_x", "F_y", "Fm_x", "Fm_y", "Fd_x", "Fd_y", "xe_x", "xe_y", "dxe_x",
+                  "dxe_y", "s_x", "s_y", "tau_1", "tau_2", "q_1", "q_2", "dq_1", "dq_2",
+                  "Khat_11", "Khat_12", "Khat_21", "Khat_22", "Dk_11", "Dk_12", "Dk_21",
+                  "Dk_22", "e_x", "e_y", "K_11", "K_12", "K_21", "K_22")
 BEFORE = {
-    ("example1_real_sensor", "ramp"): "098acea89184d83a",
-    ("example1_real_sensor", "sine"): "7a21f976dcee19c8",
-    ("example2_real_sensor", "ramp"): "9c0265030ce9f213",
-    ("example2_real_sensor", "sine"): "6f74f5032495e792",
-    ("example1_real_sensor_dds", "ramp"): "71eeebcef89caa9c",
-    ("example1_real_sensor_dds", "sine"): "d6cc004f9d94c12d",
+    ("example1_real_sensor", "ramp"): "5b79fb98d4945308",
+    ("example1_real_sensor", "sine"): "440e43231a8ccb51",
+    ("example2_real_sensor", "ramp"): "5c4f0c4daeb0590b",
+    ("example2_real_sensor", "sine"): "d68f3f8fe0a9847e",
+    ("example1_real_sensor_dds", "ramp"): "7a7c50fc156051ff",
+    ("example1_real_sensor_dds", "sine"): "8adbcd10a38b28f8",
 }
 
 
 def _rows_digest(stem: str, over: dict) -> str:
     r = simulate(load_scenario(SCENARIOS / f"{stem}.yaml", over), 2.0)
-    return hashlib.sha256(r.data.tobytes()).hexdigest()[:16]
+    columns = np.stack([r.col(c) for c in BEFORE_COLUMNS])
+    return hashlib.sha256(columns.tobytes()).hexdigest()[:16]
 
 
 @pytest.mark.parametrize("stem, ref", sorted(BEFORE))

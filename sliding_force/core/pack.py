@@ -27,6 +27,19 @@ from .kernel.layout import (
     C_AK,
     C_ALPHA,
     C_AM,
+    C_AP_DEBOUNCE,
+    C_AP_EN,
+    C_AP_FADE,
+    C_AP_HANDOVER,
+    C_AP_KP,
+    C_AP_KV,
+    C_AP_RETRACT,
+    C_AP_RTIME,
+    C_AP_SEARCH,
+    C_AP_SPEED,
+    C_AP_THRESH,
+    C_AP_TOLD,
+    C_AP_TOUCH,
     C_BOUND,
     C_CEHAT,
     C_DC,
@@ -100,6 +113,7 @@ from .kernel.layout import (
     CLS_PRIOR_TIME,
     CLS_SIZE,
     CLS_THETA,
+    CONTACTS,
     CONTROLLER_TYPES,
     FIFO_COLS,
     GX,
@@ -149,28 +163,38 @@ from .kernel.layout import (
     P_STEP_FACTOR,
     P_STEP_K,
     P_STIC,
+    P_SURFACE,
     P_TMAX,
+    P_UNILATERAL,
     P_VISC,
     P_VSMOOTH,
     P_VSTRIBECK,
     PERIOD,
+    PH_APPROACH,
+    PH_FORCE,
     Q0,
     REFERENCE_KINDS,
     S_CHAT,
     S_CLS,
     S_DK,
     S_KHAT,
+    S_PHASE,
     S_SIZE,
     SATURATING,
     SHARED,
     SLIDING,
     STRUCTURES,
     SWITCHINGS,
+    UNILATERAL,
     X0,
+    X_CONTACT,
+    X_Q,
+    X_SIZE,
 )
 from .kernel.observer import expm_taylor
 from .params import (
     AdmittanceParams,
+    ApproachParams,
     ArmParams,
     DriveParams,
     EstimatorParams,
@@ -274,6 +298,8 @@ def pack_environment(P: np.ndarray, env: Environment) -> None:
     _put(P, P_HE, tuple(env.inertia))
     _put(P, P_HEI, _inv(env.inertia))
     _put(P, P_CE, tuple(env.damping))
+    P[P_UNILATERAL] = CONTACTS.index(env.contact) == UNILATERAL
+    _put(P, P_SURFACE, tuple(env.surface))
     st = env.stiffness
     if st.constant:
         P[P_SMODEL] = LINEAR
@@ -336,6 +362,18 @@ def pack_plant(sc: Scenario, faults: FaultParams | None = None) -> np.ndarray:
     pack_limits(P, sc.limits)
     pack_faults(P, sc.faults if faults is None else faults, sc.control_rate)
     return P
+
+
+def plant_state(P: np.ndarray, q0: tuple[float, float]) -> np.ndarray:
+    """x at start (layout.X_*): at rest at the contact pose q0 (rad), the environment
+    undeformed, the drives at zero torque, touching a unilateral surface at or behind the
+    tool's start."""
+    x = np.zeros(X_SIZE)
+    x[X_Q], x[X_Q + 1] = q0
+    if P[P_UNILATERAL]:
+        for i in range(2):
+            x[X_CONTACT + i] = 1.0 if P[P_SURFACE + i] <= 0.0 else 0.0
+    return x
 
 
 def fifo_capacity(P: np.ndarray) -> int:
@@ -429,6 +467,16 @@ def pack_law(C: np.ndarray, kind: str, p: Any) -> None:
     C[C_ALPHA] = 1.0
 
 
+def pack_approach(C: np.ndarray, a: ApproachParams) -> None:
+    """The task around the law (kernel/task.py): approach, contact detection, release."""
+    C[C_AP_EN], C[C_AP_SPEED] = a.enabled, a.speed
+    _put(C, C_AP_TOLD, tuple(a.surface))
+    C[C_AP_SEARCH], C[C_AP_THRESH], C[C_AP_TOUCH] = a.search, a.threshold, a.touch_level
+    C[C_AP_DEBOUNCE], C[C_AP_HANDOVER], C[C_AP_FADE] = a.debounce, a.handover_time, a.fade_time
+    C[C_AP_KP], C[C_AP_KV] = a.kp, a.kv
+    C[C_AP_RETRACT], C[C_AP_RTIME] = a.retract, a.retract_time
+
+
 def pack_safety(C: np.ndarray, sf: SafetyParams) -> None:
     """Effort saturation (N·m) and rate limit (N·m/ms); the input guard's bounds."""
     _put(C, C_MAXE, tuple(sf.max_effort))
@@ -497,6 +545,7 @@ def pack_controller(sc: Scenario, law: Any = None, safety: SafetyParams | None =
     pack_law(C, kind, sc.law_params if law is None else law)
     pack_safety(C, sc.safety if safety is None else safety)
     pack_reference(C, sc.reference if reference is None else reference)
+    pack_approach(C, sc.approach)
     return C
 
 
@@ -504,6 +553,7 @@ def controller_state(C: np.ndarray) -> np.ndarray:
     """S at start: for the sliding law K̂_e(0), D_k(0), Ĉ_e(0)'s diagonal and the damping
     least squares' prior from C; everything else zero."""
     S = np.zeros(S_SIZE)
+    S[S_PHASE] = PH_APPROACH if C[C_AP_EN] else PH_FORCE
     if C[C_TYPE] == SLIDING:
         S[S_KHAT:S_KHAT + 4] = C[C_KEHAT0:C_KEHAT0 + 4]
         S[S_DK:S_DK + 4] = C[C_DK0:C_DK0 + 4]

@@ -35,6 +35,13 @@ REFERENCE_KINDS = ("constant", "step", "ramp", "sine", "chirp", "trapezoid", "pi
 MAX_WAYPOINTS = 16  # of a piecewise reference
 STIFFNESS_MODELS = ("linear", "saturating")
 LINEAR, SATURATING = codes(STIFFNESS_MODELS)
+CONTACTS = ("bilateral", "unilateral")
+BILATERAL, UNILATERAL = codes(CONTACTS)
+# the task's phases (kernel/task.py): force (no supervisor, the law from the start), or an
+# approach from free space, contact (the force law), the retract after it, a missed surface
+PHASES = ("force", "approach", "contact", "retract", "missed")
+PH_FORCE, PH_APPROACH, PH_CONTACT, PH_RETRACT, PH_MISSED = codes(PHASES)
+TOUCH_ROWS = 64     # samples of (tool position, force) kept to locate the surface at contact
 
 # -- the block P and C start with --------------------------------------------------------------
 _sh = Slots()
@@ -70,6 +77,8 @@ P_NB_K0, P_NB_K1, P_NB_STD, P_NB_SEED = _p(), _p(), _p(), _p()
 P_DL_K0, P_DL_K1, P_DL_N = _p(), _p(), _p()
 P_NAN_K0, P_NAN_COUNT, P_NAN_SPACING = _p(), _p(), _p()
 P_STEP_K, P_STEP_FACTOR = _p(), _p()
+P_UNILATERAL = _p()  # contact: 0 bilateral (a spring glued to the tool), 1 unilateral
+P_SURFACE = _p(2)    # where the environment begins, per axis, from the tool's start (m)
 P_ADELAY = _p()      # declared actuation delay, periods
 # the joints' drives (kernel/plant.py): friction, torque saturation and lag per joint
 P_FRICTION = _p()    # any friction at all (0: the frictionless joints of eq. 1)
@@ -141,6 +150,19 @@ C_REF_KT = _c()      # the time constant its K̂_e follows the estimator's with,
 C_REF_ABS = _c()     # eq. 18 absorbs the robot's motion relative to the reference's
 C_OBS_RAMP = _c()    # the observer takes x_r over the period as a ramp, not its mean alone
 C_OBS_INFLATE = _c()  # a change of the observer's k̂, ĉ inflates f_e's variance by its effect
+# the approach and release around the law (kernel/task.py)
+C_AP_EN = _c()       # approach from free space (0: the law from the start, as in contact)
+C_AP_SPEED = _c()    # approach speed along reference.value's direction, m/s
+C_AP_TOLD = _c(2)    # where the controller is told the surface is, per axis, m
+C_AP_SEARCH = _c()   # how far past the told surface it looks before giving up, m
+C_AP_THRESH = _c()   # contact when the measured force along the approach exceeds this, N
+C_AP_TOUCH = _c()    # the force level (N) above which samples locate the surface
+C_AP_DEBOUNCE = _c()  # ... for this many samples in a row
+C_AP_HANDOVER = _c()  # the reference crosses from the contact force to the task's, s
+C_AP_FADE = _c()     # the effort crosses from the approach's to the law's, s
+C_AP_KP, C_AP_KV = _c(), _c()  # the motion servo's gains, 1/s², 1/s
+C_AP_RETRACT = _c()  # distance the tool backs off after the release, m
+C_AP_RTIME = _c()    # ... in this time (a smoothstep), s
 C_SIZE = _c.size
 
 # -- blocks of S repeated per signal or per axis -----------------------------------------------
@@ -196,6 +218,20 @@ S_CLS = _s(2 * CLS_SIZE)   # least squares of (k, c), axis i at S_CLS + i·CLS_S
 S_REF = _s(4)              # the reference model's f_d = K̂ x_d (N), ẋ_d (m/s) at t + nT
 S_REF_HAS = _s()           # ... started
 S_REF_K = _s(4)            # the K̂_e it uses (observer.reference_stiffness_time), N/m
+# the task supervisor (kernel/task.py)
+S_PHASE = _s()             # PHASES
+S_PH_T0 = _s()             # when the phase began, s
+S_PH_X0 = _s(2)            # x_r then, m
+S_PH_COUNT = _s()          # samples in a row of the condition being debounced
+S_PH_U = _s(2)             # the servo's last Cartesian force, N (the cross-fade's start)
+S_CONTACT_T = _s()         # when contact was detected, s
+S_CONTACT_X = _s(2)        # where the surface was located, m (the law's origin of x_r)
+S_CONTACT_F = _s(2)        # the measured force then, N
+S_PRESSED = _s()           # the task asked for more than the threshold since contact
+S_LOSSES = _s()            # contact lost during force control (re-approached)
+S_RELEASE = _s()           # a release was asked for (the ~/release service)
+S_TOUCH_HEAD = _s()        # ring of the last TOUCH_ROWS (tool position, force) per axis
+S_TOUCH = _s(4 * TOUCH_ROWS)
 S_SIZE = _s.size
 
 # -- FS: the fault stage's state; a fifo row ---------------------------------------------------
@@ -217,6 +253,7 @@ _x = Slots()
 X_Q, X_DQ = _x(2), _x(2)     # rad, rad/s
 X_XE, X_DXE = _x(2), _x(2)   # environment deformation (m) and its rate (m/s)
 X_TORQUE = _x(2)             # the torque the drives apply (their lag's state), N·m
+X_CONTACT = _x(2)            # unilateral contact: the tool touches the surface (1) or not (0)
 X_SIZE = _x.size
 
 # -- a recorded row: one per control period ----------------------------------------------------
@@ -236,5 +273,7 @@ R_KHAT = _r.column("Khat", IJ)  # K̂_e, N/m
 R_DK = _r.column("Dk", IJ)     # D_k
 R_E = _r.column("e", XY)       # estimator error, N
 R_K = _r.column("K", IJ)       # true K_e(x_e), N/m
+R_CONTACT = _r.column("contact", XY)  # the tool touches a unilateral surface (1) or not (0)
+R_TASK = _r.column("task", ("phase", "losses"))  # the task's phase (PHASES), contacts lost
 COLUMNS: tuple[str, ...] = tuple(_r.names)
 N_COLUMNS = _r.size
