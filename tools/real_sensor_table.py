@@ -82,6 +82,8 @@ TRACK_ROWS = ROWS[1:2] + ROWS[-7:] + [
      {"controller.K_e_hat": {1: [[1000.0, 0.0], [0.0, 1000.0]]}}),
     ("+ a noise-free sensor", "example{ex}_real_sensor",
      {"sensor.noise_std": 0.0, "sensor.quantum": 0.0}),
+    ("+ a 0.02 N sensor (the observer told so)", "example{ex}_real_sensor",
+     {"sensor.noise_std": 0.02, "observer.force_noise": 0.0205}),
 ]
 SINE = {"reference.kind": "sine", "reference.value": [10.0, 10.0],
         "reference.amplitude": [2.0, 2.0]}
