@@ -116,7 +116,7 @@
       input_ramp: true
       model_change_variance: true
       reference_model: true
-      reference_damping: 0.0
+      reference_damping: 3.0
       reference_stiffness_time: 0.1
       reference_absorption: true
     estimator:

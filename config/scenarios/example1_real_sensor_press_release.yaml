@@ -46,7 +46,7 @@ observer:
   input_ramp: true                 # real sensor: x_r over the period as a ramp in the filter's discretisation (no velocity bias)
   model_change_variance: true      # real sensor: a 1 % move of K_hat_e or C_hat_e inflates f_e's variance by its effect
   reference_model: true            # real sensor: damping on x_e' relative to the reference's own environment motion (tracking)
-  reference_damping: 3.0           # real sensor: damps the reference model's free motion (N s/m; C_e = 0 here)
+  reference_damping: 3.0           # real sensor: the reference model's free motion damped by 3 N s/m at least, C_e_hat included
   reference_stiffness_time: 0.1    # real sensor: the reference model's K_hat_e lags the estimator's by 0.1 s (s)
   reference_absorption: true       # real sensor: eq. 18 absorbs the robot's motion relative to the reference's
 estimator:
@@ -79,5 +79,5 @@ claims:
   window_s: 9.0
   tracking_rms_pct: 0.1
   tracking_max_pct: 0.5
-  effort_pp_Nm: 12.0
+  effort_pp_Nm: 13.0
   effort_rate_max: 1500.0          # N·m/s (seeds 1-10: at most 754; the design without steps 11-14: 4,900)

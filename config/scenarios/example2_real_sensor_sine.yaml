@@ -48,7 +48,7 @@ observer:
   input_ramp: true                 # real sensor: x_r over the period as a ramp in the filter's discretisation (no velocity bias)
   model_change_variance: true      # real sensor: a 1 % move of K_hat_e or C_hat_e inflates f_e's variance by its effect
   reference_model: true            # real sensor: damping on x_e' relative to the reference's own environment motion (tracking)
-  reference_damping: 0.0           # real sensor: none, the estimated C_e damps the reference model (N s/m)
+  reference_damping: 3.0           # real sensor: the reference model's free motion damped by 3 N s/m at least, C_e_hat included
   reference_stiffness_time: 0.1    # real sensor: the reference model's K_hat_e lags the estimator's by 0.1 s (s)
   reference_absorption: true       # real sensor: eq. 18 absorbs the robot's motion relative to the reference's
 estimator:

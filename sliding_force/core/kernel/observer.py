@@ -382,25 +382,24 @@ def predict(C, S, s, n: int, H_r, C_r, g_r, K, m0: float, m1: float):
 
 # -- the reference's own environment trajectory (docs/real_sensor.md, step 11) -------------
 @jit
-def _reference_accel(f, v, F, dF, Ki, c, b: float, m0: float, m1: float):
-    """ẍ_d (m/s²) of H_e ẍ_d = F_d − f_d − (Ĉ + b) ẋ_d + b K̂⁻¹ Ḟ_d at f_d = f (N), ẋ_d = v
-    (m/s): the environment driven by F_d, its free motion damped by b (N·s/m) towards the
-    quasi-static rate K̂⁻¹ Ḟ_d."""
+def _reference_accel(f, v, F, dF, Ki, c, b, m0: float, m1: float):
+    """ẍ_d (m/s²) of H_e ẍ_d = F_d − f_d − Ĉ ẋ_d − b (ẋ_d − K̂⁻¹ Ḟ_d) at f_d = f (N), ẋ_d = v
+    (m/s): the environment driven by F_d, its free motion damped by b (N·s/m per axis)
+    towards the quasi-static rate K̂⁻¹ Ḟ_d."""
     q0, q1 = Ki[0] * dF[0] + Ki[1] * dF[1], Ki[2] * dF[0] + Ki[3] * dF[1]
-    return ((F[0] - f[0] - (c[0] + b) * v[0] + b * q0) / m0,
-            (F[1] - f[1] - (c[1] + b) * v[1] + b * q1) / m1)
+    return ((F[0] - f[0] - (c[0] + b[0]) * v[0] + b[0] * q0) / m0,
+            (F[1] - f[1] - (c[1] + b[1]) * v[1] + b[1] * q1) / m1)
 
 
 @jit
-def _reference_rates(f, v, F, dF, K, Ki, c, b: float, m0: float, m1: float):
+def _reference_rates(f, v, F, dF, K, Ki, c, b, m0: float, m1: float):
     """(ḟ_d (N/s), ẍ_d (m/s²)) of the reference model; f_d = K̂ x_d, the elastic force."""
     return ((K[0] * v[0] + K[1] * v[1], K[2] * v[0] + K[3] * v[1]),
             _reference_accel(f, v, F, dF, Ki, c, b, m0, m1))
 
 
 @jit
-def _advance_reference(S, h: float, Fd, dFd, ddFd, K, Ki, c, b: float, m0: float, m1: float
-                       ) -> None:
+def _advance_reference(S, h: float, Fd, dFd, ddFd, K, Ki, c, b, m0: float, m1: float) -> None:
     """The model's (f_d, ẋ_d) over the last period h (s): RK4, F_d expanded back from the
     sample's reference, F_d(t − τ) = F_d − τ Ḟ_d + τ²/2 F̈_d."""
     f, v = (S[S_REF], S[S_REF + 1]), (S[S_REF + 2], S[S_REF + 3])
@@ -442,7 +441,8 @@ def reference_model(C, S, Fd, dFd, ddFd, K, Ki, m0: float, m1: float):
     2-tuple (m/s, m/s², m/s³). Its state is a force, not a deflection, so a constant F_d with
     the model at rest leaves it at rest whatever K̂ and Ĉ do."""
     c = (damping_model(C, S, 0), damping_model(C, S, 1))
-    b = C[C_REF_B]
+    # reference_damping less the environment's own estimated Ĉ (as B in step 6)
+    b = (max(0.0, C[C_REF_B] - c[0]), max(0.0, C[C_REF_B] - c[1]))
     K, Ki = _reference_stiffness(C, S, K, Ki)
     if S[S_REF_HAS] == 0.0:
         S[S_REF], S[S_REF + 1] = Fd[0], Fd[1]
