@@ -289,7 +289,8 @@ SPECS: tuple[ParamSpec, ...] = (
        "(Ĉ + reference_damping) ẋ_d + K̂ x_d = F_d + reference_damping K̂⁻¹ Ḟ_d at t + nT "
        "(beyond the paper)", nodes=(CONTROLLER,)),
     _p("observer.reference_damping", "float", 0.0, "N·s/m", "damping of the reference model's "
-       "free motion, towards the quasi-static rate K̂⁻¹ Ḟ_d", nodes=(CONTROLLER,), **NONNEG),
+       "free motion (towards the quasi-static rate K̂⁻¹ Ḟ_d), the estimated Ĉ_e counted "
+       "towards it: b − ĉ per axis", nodes=(CONTROLLER,), **NONNEG),
     _p("observer.reference_stiffness_time", "float", 0.0, "s", "the reference model's K̂_e "
        "follows the estimator's through a first-order lag of this time constant, so a brief "
        "excursion of K̂_e does not drive it (0: K̂_e itself)", nodes=(CONTROLLER,), **NONNEG),
