@@ -52,10 +52,14 @@ def test_realtime_run_is_paced_by_the_wall_clock_and_counts_its_deadlines(tmp_pa
             "--mode", "realtime", "--json")
     assert r.returncode == 3, r.stderr  # 2 s are too short for example 1's claims
     assert "loop closed (realtime)" in r.stderr
+    # example 1 declares no actuation delay: the plant says once what a late effort means
+    assert r.stderr.count("declares no actuation delay") == 1, r.stderr
     got = json.loads(r.stdout)
     ros = got["ros"]
     assert (ros["mode"], ros["layout"], ros["deadline_periods"]) == ("realtime", "processes", 1)
     assert not got["diverged"], got["divergence_reason"]
+    # the environment's oscillation is measured in realtime too (it read None without --record)
+    assert all(a["velocity_pp_mps"] is not None for a in got["environment_oscillation"]), got
     assert ros["realtime_factor"] <= 1.01, ros  # lockstep runs ~5x faster on an idle box
     misses = ros["deadline_misses"]
     assert isinstance(misses, int) and 0 <= misses <= 2000, misses

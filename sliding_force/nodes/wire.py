@@ -7,9 +7,9 @@ fixed for a run (frame, joint names, array layout), only the stamp and a few dou
 change, so :class:`CdrTemplate` keeps the serialized bytes of one message and rewrites
 those fields; rclpy publishes ``bytes`` as they are
 (``publish_raw``), and the subscriptions of the nodes take ``raw=True`` and read the doubles
-at their offsets when the message has the expected shape (:class:`JointStateReader`,
-:func:`wrench_force`, :func:`effort`; the CDR reading itself is bag/cdr.py's, which
-`run`'s monitor uses too), otherwise they decode it in full (another encoding, other names).
+at their offsets when the message has the expected shape (bag/cdr's :class:`JointStateReader`,
+:func:`wrench_force`, :func:`effort`; every CDR reader is bag/cdr.py's, which `run`'s
+monitor and the bags use too), otherwise they decode it in full (another encoding, other names).
 test_wire.py checks every template and reader against ``serialize_message`` /
 ``deserialize_message``.
 """
@@ -22,11 +22,11 @@ from typing import Any
 
 from geometry_msgs.msg import WrenchStamped
 from rclpy.serialization import deserialize_message
-from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, MultiArrayLayout
 
 from sliding_force.bag import cdr
 from sliding_force.bag.cdr import serialize
+from sliding_force.messages import ANSWERS, NO_SAMPLE, answered, stamp_text
 
 # sentinels: values no real message holds, found in the serialized bytes to get offsets
 _SEC, _NSEC = 0x5A17_C0DE, 0x3C0F_FEE5
@@ -108,50 +108,21 @@ def wrench_force(data: bytes) -> tuple[int, int, float, float]:
     return got
 
 
-# The effort names the sample it answers: forward_command_controller reads only ``data``,
-# so the one layout dimension (the joints) carries in its label the header stamp of the
-# joint_states / wrench sample the effort was computed from (fixed width, so the bytes of
-# the effort keep their offsets). An effort without it (any other controller) is matched by
-# arrival order (nodes.stats.Deadlines).
-ANSWERS = "joints; answers "
-_PREFIX = ANSWERS.encode()
-_SEC_DIGITS = 10  # int32 seconds
-_STAMP_TEXT = "{:0" + str(_SEC_DIGITS) + "d}.{:09d}"
-_STAMP_WIDTH = len(_STAMP_TEXT.format(0, 0))
-_NO_SAMPLE = "none".ljust(_STAMP_WIDTH)  # the safe effort before any sample ran
-
-
-def _stamp_text(sec: int | None, nanosec: int = 0) -> bytes:
-    """The stamp part of the effort's label: the sample (sec, nanosec) it answers, or none."""
-    return (_NO_SAMPLE if sec is None else _STAMP_TEXT.format(sec, nanosec)).encode()
-
-
+# The effort names the sample it answers (the label's format: messages.ANSWERS).
 class EffortTemplate:
     """The controller's effort (Float64MultiArray, one value per joint, N·m) as bytes,
     naming the sample it answers (:data:`ANSWERS`)."""
 
     def __init__(self, n: int) -> None:
-        dim = MultiArrayDimension(label=ANSWERS + _NO_SAMPLE, size=n, stride=n)
+        dim = MultiArrayDimension(label=ANSWERS + NO_SAMPLE, size=n, stride=n)
         self._t = CdrTemplate(Float64MultiArray(layout=MultiArrayLayout(dim=[dim]),
                                                 data=[0.0] * n),
-                              [f"data[{i}]" for i in range(n)], text=_NO_SAMPLE)
+                              [f"data[{i}]" for i in range(n)], text=NO_SAMPLE)
 
     def fill(self, tau: Sequence[float], sec: int | None, nanosec: int = 0) -> bytes:
         """The bytes of effort ``tau`` answering the sample stamped (sec, nanosec) (None:
         no sample)."""
-        return self._t.fill(tau, text=_stamp_text(sec, nanosec))
-
-
-def _answered(label: str | bytes) -> tuple[int, int] | None:
-    if isinstance(label, str):
-        label = label.encode()
-    head = len(_PREFIX)
-    if len(label) != head + _STAMP_WIDTH or not label.startswith(_PREFIX):
-        return None
-    try:  # seconds, the separator, nanoseconds
-        return int(label[head:head + _SEC_DIGITS]), int(label[head + _SEC_DIGITS + 1:])
-    except ValueError:  # "none", or not ours
-        return None
+        return self._t.fill(tau, text=stamp_text(sec, nanosec))
 
 
 def effort(data: bytes) -> tuple[tuple[float, ...], tuple[int, int] | None]:
@@ -160,67 +131,6 @@ def effort(data: bytes) -> tuple[tuple[float, ...], tuple[int, int] | None]:
     if data[:2] != cdr.LE:
         msg = deserialize_message(data, Float64MultiArray)
         dims = msg.layout.dim
-        return tuple(msg.data), _answered(dims[0].label) if dims else None
-    (dims,) = cdr.U32.unpack_from(data, 4)
-    stamp = None
-    if dims:
-        (n,) = cdr.U32.unpack_from(data, 8)
-        stamp = _answered(data[12:12 + n - 1])  # the label without its NUL
-    return cdr.float64_array(data), stamp
-
-
-class JointStateReader:
-    """Position and velocity of the joints ``names`` (in that order) from a raw JointState:
-    read at their offsets when the message names exactly these joints in this order (or
-    none), else decoded in full and looked up by name. The name sequence is compared
-    without its alignment padding: CDR leaves those bytes unspecified (rclpy's serializer
-    leaves them uninitialised, so a template's padding is whatever the heap held)."""
-
-    def __init__(self, names: Sequence[str]) -> None:
-        self.names = list(names)
-        n = len(self.names)
-        # (offset from the sequence's 4-aligned start, bytes) of each run between paddings
-        self._runs: list[tuple[int, bytes]] = []
-        run = bytearray(cdr.U32.pack(n))
-        at = 0
-        for name in self.names:
-            b = name.encode() + b"\x00"
-            run += cdr.U32.pack(len(b)) + b
-            self._runs.append((at, bytes(run)))
-            at += len(run) + (-len(run) % 4)
-            run = bytearray()
-        self._names_len = at  # up to the 4-aligned offset after the names (n > 0)
-        self._none = cdr.U32.pack(0)
-        self._n = n
-        self.full_decodes = 0  # messages read by name (another shape, or big-endian)
-
-    def _named(self, data: bytes, pos: int) -> bool:
-        return all(data.startswith(run, pos + at) for at, run in self._runs)
-
-    def read(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
-        """(sec, nanosec, positions, velocities); raises ValueError (or IndexError) when the
-        message lacks one of the joints."""
-        if data[:2] != cdr.LE:
-            return self._by_name(data)
-        sec, nsec, pos = cdr.header_stamp(data)
-        pos = cdr.align(pos, 4)
-        if self._n and self._named(data, pos):
-            pos += self._names_len
-        elif data.startswith(self._none, pos):
-            pos += 4
-        else:
-            return self._by_name(data)
-        q, pos = cdr.doubles(data, pos, self._n)
-        dq, _ = cdr.doubles(data, pos, self._n)
-        if len(q) < self._n or len(dq) < self._n:
-            raise IndexError("joint_states: fewer values than joints")
-        return sec, nsec, q, dq
-
-    def _by_name(self, data: bytes) -> tuple[int, int, tuple[float, ...], tuple[float, ...]]:
-        self.full_decodes += 1
-        msg = deserialize_message(data, JointState)
-        idx = (range(self._n) if not msg.name or list(msg.name) == self.names
-               else [list(msg.name).index(n) for n in self.names])
-        s = msg.header.stamp
-        return (s.sec, s.nanosec, tuple(msg.position[i] for i in idx),
-                tuple(msg.velocity[i] for i in idx))
+        return tuple(msg.data), answered(dims[0].label) if dims else None
+    label = cdr.array_label(data)
+    return cdr.float64_array(data), None if label is None else answered(label)
