@@ -152,7 +152,8 @@ def test_restart_only_parameters_are_refused_live_and_described(controller_node)
     node = controller_node
     names = [s.name for s in node.specs if s.restart_only]
     assert set(names) == {"controller.K_e_hat", "controller.D_k",
-                          "controller.force_rate_cutoff_hz"}
+                          "controller.force_rate_cutoff_hz",
+                          "observer.disturbance_bandwidth"}
     for spec in (s for s in node.specs if s.restart_only):
         before = node.get_parameter(spec.name).value
         new = [2 * v + 1 for v in to_ros(spec, spec.default)] if spec.kind == "mat2" else 5.0

@@ -68,8 +68,8 @@ class SlidingForceController(SampledController):
         C = self.C
         return klaw.sliding_law(C, cart.H_r, cart.C_r, cart.g_r, dx_r, F, dF, x_e, dx_e,
                                 ref.F_d, ref.dF_d, ref.ddF_d, K_hat, D_k,
-                                (C[layout.C_PHI], C[layout.C_PHI + 1]))
+                                (C[layout.C_PHI], C[layout.C_PHI + 1]), klaw.model_hei(C))
 
     def _uncertainty_bound(self, cx: Vec2, kx: Vec2, D_k: Mat2) -> Vec2:
         """p of eq. 16 (m/s²)."""
-        return klaw.uncertainty_bound(self.C, cx, kx, D_k)
+        return klaw.uncertainty_bound(self.C, cx, kx, D_k, klaw.model_hei(self.C))

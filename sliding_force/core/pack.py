@@ -32,10 +32,15 @@ from .kernel.layout import (
     C_DC,
     C_DELTA,
     C_DK0,
+    C_DOB_W,
+    C_E_AMIN,
     C_E_BOUND,
     C_E_DAMP,
     C_E_EN,
     C_E_GAMMA,
+    C_E_HHI,
+    C_E_HLO,
+    C_E_INERTIA,
     C_E_MU,
     C_E_NORM,
     C_E_START,
@@ -98,6 +103,9 @@ from .kernel.layout import (
     FIFO_COLS,
     GX,
     GY,
+    HLS_P,
+    HLS_SIZE,
+    HLS_THETA,
     KS,
     KSI,
     L1,
@@ -153,6 +161,8 @@ from .kernel.layout import (
     S_CHAT,
     S_CLS,
     S_DK,
+    S_HHAT,
+    S_HLS,
     S_KHAT,
     S_SIZE,
     SATURATING,
@@ -349,14 +359,32 @@ def pack_estimator(C: np.ndarray, e: EstimatorParams, T: float) -> None:
     C[C_E_EN], C[C_E_GAMMA], C[C_E_NORM], C[C_E_MU] = e.enabled, e.gamma, e.normalised, e.mu
     C[C_PROJ], C[C_KMIN], C[C_KMAX] = e.projection, e.k_min, e.k_max
     C[C_E_DAMP] = e.damping
+    C[C_E_INERTIA] = e.inertia
+    C[C_E_HLO], C[C_E_HHI] = e.inertia_range
     w = e.filter_bandwidth
     C[C_SVF_W] = w
     if w > 0.0:
         Ad, Gd = expm_taylor(np.array([[0.0, 1.0], [-w * w, -2.0 * w]]), T)
         C[C_SVF_AD:C_SVF_AD + 4] = Ad.ravel()
         C[C_SVF_BD], C[C_SVF_BD + 1] = Gd[0, 1] * w * w, Gd[1, 1] * w * w
+        if e.inertia:  # 3σ of ẍ_f from the deflection's noise (C_OBS_R, packed before)
+            C[C_E_AMIN] = 3.0 * math.sqrt(C[C_OBS_R]) * svf_acceleration_gain(C)
     C[C_E_STRUCT] = STRUCTURES.index(e.structure)
     C[C_E_START], C[C_E_BOUND], C[C_E_XMIN] = e.start_time, e.bound_update, e.min_deflection
+
+
+def svf_acceleration_gain(C: np.ndarray, samples: int = 5000) -> float:
+    """‖h‖₂ of the state-variable filter's mean ẍ over a period, (ẋ_k − ẋ_(k−1))/T, for a
+    white input sample (estimator.inertia's regressor): its noise is σ_y times this, 1/s²."""
+    ad, bd = C[C_SVF_AD:C_SVF_AD + 4], C[C_SVF_BD:C_SVF_BD + 2]
+    a = v = 0.0
+    total = 0.0
+    for k in range(samples):
+        y = 1.0 if k == 0 else 0.0
+        last = v
+        a, v = ad[0] * a + ad[1] * v + bd[0] * y, ad[2] * a + ad[3] * v + bd[1] * y
+        total += ((v - last) / C[PERIOD]) ** 2
+    return math.sqrt(total)
 
 
 def pack_sliding(C: np.ndarray, p: SlidingParams, T: float) -> None:
@@ -385,6 +413,7 @@ def pack_sliding(C: np.ndarray, p: SlidingParams, T: float) -> None:
     o = p.observer
     C[C_OBS_EN], C[C_OBS_SF], C[C_OBS_SV] = o.enabled, o.force_drift, o.accel_noise
     C[C_OBS_N], C[C_OBS_B] = o.delay_periods, o.damping
+    C[C_DOB_W] = o.disturbance_bandwidth
     for i in range(2):
         ks = C[KS + 3 * i]
         C[C_OBS_R + i] = (o.force_noise ** 2 + 1e-8) / (ks * ks)
@@ -491,8 +520,8 @@ def pack_controller(sc: Scenario, law: Any = None, safety: SafetyParams | None =
 
 
 def controller_state(C: np.ndarray) -> np.ndarray:
-    """S at start: for the sliding law K̂_e(0), D_k(0), Ĉ_e(0)'s diagonal and the damping
-    least squares' prior from C; everything else zero."""
+    """S at start: for the sliding law K̂_e(0), D_k(0), Ĉ_e(0)'s and H_e's diagonals and the
+    least squares' priors from C; everything else zero."""
     S = np.zeros(S_SIZE)
     if C[C_TYPE] == SLIDING:
         S[S_KHAT:S_KHAT + 4] = C[C_KEHAT0:C_KEHAT0 + 4]
@@ -503,4 +532,10 @@ def controller_state(C: np.ndarray) -> np.ndarray:
             S[j + CLS_THETA], S[j + CLS_THETA + 1] = C[C_KEHAT0 + 3 * i], C[C_CEHAT + 3 * i]
             S[j + CLS_P], S[j + CLS_P + 1], S[j + CLS_P + 2] = (k0 * k0, 0.0,
                                                                  (k0 * CLS_PRIOR_TIME) ** 2)
+            # (k, c, m) of estimator.inertia: the same prior, and H_e,ii ± H_e,ii for m
+            m0, h = C[C_HE + 3 * i], S_HLS + HLS_SIZE * i
+            S[S_HHAT + i] = m0
+            S[h + HLS_THETA:h + HLS_THETA + 3] = (C[C_KEHAT0 + 3 * i], C[C_CEHAT + 3 * i], m0)
+            S[h + HLS_P:h + HLS_P + 6] = (k0 * k0, 0.0, 0.0, (k0 * CLS_PRIOR_TIME) ** 2, 0.0,
+                                          m0 * m0)
     return S

@@ -149,7 +149,8 @@ def sensor_stiffness(params: SensorParams) -> Mat2:
 class EstimatorParams:
     """gamma: 1/(m²·s) (plain gradient) or 1/s (normalised); mu: m²; start_time: s;
     filter_bandwidth: rad/s (0: no filter); k_min, k_max: N/m (projection); damping: the
-    least-squares Ĉ_e beside K̂_e (real-sensor front end only)."""
+    least-squares Ĉ_e beside K̂_e (real-sensor front end only); inertia: Ĥ_e's diagonal in
+    the same least squares, kept within inertia_range (factors on controller.H_e)."""
 
     enabled: bool = False
     gamma: float = 100.0
@@ -164,6 +165,8 @@ class EstimatorParams:
     k_min: float = 10.0
     k_max: float = 1.0e6
     damping: bool = False
+    inertia: bool = False
+    inertia_range: Vec2 = (0.25, 4.0)
 
     def __post_init__(self) -> None:
         if self.gamma < 0.0:
@@ -179,12 +182,19 @@ class EstimatorParams:
         if self.damping and self.filter_bandwidth <= 0.0:
             raise ValueError("estimator.damping needs estimator.filter_bandwidth > 0 (its "
                              "regressor is the filtered deflection rate)")
+        if self.inertia and not self.damping:
+            raise ValueError("estimator.inertia needs estimator.damping (one least squares "
+                             "of (k, c, m))")
+        if not 0.0 < self.inertia_range[0] <= 1.0 <= self.inertia_range[1]:
+            raise ValueError("estimator.inertia_range must be (lo, hi) with 0 < lo <= 1 <= hi")
 
 
 @dataclass(frozen=True)
 class ObserverParams:
     """The real-sensor front end (kernel/observer.py): force_noise N, force_drift N²/s,
-    accel_noise m²/s³, delay_periods (prediction horizon), damping N·s/m (injected)."""
+    accel_noise m²/s³, delay_periods (prediction horizon), damping N·s/m (injected),
+    disturbance_bandwidth rad/s (the joints' disturbance observer, kernel/disturbance.py;
+    0: off)."""
 
     enabled: bool = False
     force_noise: float = 0.05
@@ -192,6 +202,7 @@ class ObserverParams:
     accel_noise: float = 0.0
     delay_periods: int = 0
     damping: float = 0.0
+    disturbance_bandwidth: float = 0.0
 
     def __post_init__(self) -> None:
         if self.force_noise <= 0.0 or min(self.force_drift, self.accel_noise,
@@ -199,6 +210,11 @@ class ObserverParams:
             raise ValueError("observer: force_noise must be > 0; drift, noise, damping >= 0")
         if not 0 <= self.delay_periods < UH_ROWS:
             raise ValueError(f"observer.delay_periods must be in [0, {UH_ROWS - 1}]")
+        if self.disturbance_bandwidth < 0.0:
+            raise ValueError("observer.disturbance_bandwidth must be >= 0")
+        if self.disturbance_bandwidth > 0.0 and self.delay_periods > UH_ROWS - 2:
+            raise ValueError("observer.disturbance_bandwidth needs delay_periods <= "
+                             f"{UH_ROWS - 2} (the efforts it keeps)")
 
 
 @dataclass(frozen=True)

@@ -271,6 +271,11 @@ SPECS: tuple[ParamSpec, ...] = (
        nodes=(CONTROLLER,), min=0, max=9),
     _p("observer.damping", "float", 0.0, "N·s/m", "environment damping injected through the "
        "reference: F_d − B ẋ_e (0: a pure force regulator)", nodes=(CONTROLLER,), **NONNEG),
+    _p("observer.disturbance_bandwidth", "float", 0.0, "rad/s", "> 0: a momentum observer "
+       "of the joints' disturbance (friction, arm-model error, drive lag) from the encoders, "
+       "the commanded effort, the arm model and the observed contact force, low-passed at "
+       "this bandwidth and taken out of the effort: τ = Jᵀu − δ̂ (0: off; beyond the paper, "
+       "docs/real_sensor.md)", nodes=(CONTROLLER,), restart_only=True, **NONNEG),
     # estimator (section 3.2)
     _p("estimator.enabled", "bool", False, "", "run the stiffness estimator (eqs. 24–34)",
        nodes=(CONTROLLER,)),
@@ -303,6 +308,12 @@ SPECS: tuple[ParamSpec, ...] = (
        "observer's contact model (ḟ_e = K̂ ẋ_e + Ĉ ẍ_e), the predictor and the injected "
        "damping (B − Ĉ); needs filter_bandwidth > 0 (beyond the paper, docs/paper_notes.md)",
        nodes=(CONTROLLER,)),
+    _p("estimator.inertia", "bool", False, "", "also identify a diagonal Ĥ_e (the same least "
+       "squares with (k, c, m): F = m ẍ + k x + c ẋ, from controller.H_e) and use it for "
+       "H_e in eqs. 5, 16 and 24, the observer's contact model and the predictor; needs "
+       "damping (beyond the paper, docs/paper_notes.md)", nodes=(CONTROLLER,)),
+    _p("estimator.inertia_range", "vec2", (0.25, 4.0), "", "Ĥ_e is kept within these factors "
+       "of controller.H_e (lo <= 1 <= hi)", nodes=(CONTROLLER,), **POS),
     # baselines (core/baselines.py): explicit PI force control (Volpe & Khosla 1993)
     _p("pi.K_p", "vec2", (3.0, 3.0), "", "K_p, proportional force gain (N per N)",
        nodes=(CONTROLLER,), **NONNEG),

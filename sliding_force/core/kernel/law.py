@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 
 from .arm import cartesian, displacement, inv2, mm2
+from .disturbance import disturbance_update, record_effort
 from .jit import jit
 from .layout import (
     ABSORB_OFF,
@@ -29,7 +30,6 @@ from .layout import (
     BOUND_ELEMENTWISE,
     C_ABSORB,
     C_AD,
-    C_AHEI,
     C_AK,
     C_ALPHA,
     C_AM,
@@ -37,10 +37,15 @@ from .layout import (
     C_CEHAT,
     C_DC,
     C_DELTA,
+    C_DOB_W,
+    C_E_AMIN,
     C_E_BOUND,
     C_E_DAMP,
     C_E_EN,
     C_E_GAMMA,
+    C_E_HHI,
+    C_E_HLO,
+    C_E_INERTIA,
     C_E_MU,
     C_E_NORM,
     C_E_START,
@@ -80,6 +85,9 @@ from .layout import (
     DIFF_LAST,
     DIFF_RATE,
     DIFF_T,
+    HLS_P,
+    HLS_SIZE,
+    HLS_THETA,
     KS,
     KSI,
     OBS_SIZE,
@@ -96,6 +104,8 @@ from .layout import (
     S_DXE,
     S_ERR,
     S_FD,
+    S_HHAT,
+    S_HLS,
     S_INT,
     S_KHAT,
     S_LAST_TAU,
@@ -103,6 +113,7 @@ from .layout import (
     S_OBS_HAS,
     S_PREV,
     S_S,
+    S_SVF_X,
     S_TAU,
     S_U,
     S_VC,
@@ -159,16 +170,22 @@ def _sgn(v: float) -> float:
     return 0.0 if v == 0.0 else math.copysign(1.0, v)
 
 
+@jit
+def model_hei(C) -> tuple[float, float, float, float]:
+    """controller.H_e⁻¹ (1/kg), as the law takes it."""
+    return (C[C_HEI], C[C_HEI + 1], C[C_HEI + 2], C[C_HEI + 3])
+
+
 # -- sliding law (eqs. 4-18) ---------------------------------------------------------------
 @jit
-def uncertainty_bound(C, cx, kx, D_k) -> tuple[float, float]:
-    """p of eq. 16 (m/s²) for Ĉ_e ẋ_e = cx and K̂_e x_e = kx (N)."""
+def uncertainty_bound(C, cx, kx, D_k, Hei) -> tuple[float, float]:
+    """p of eq. 16 (m/s²) for Ĉ_e ẋ_e = cx and K̂_e x_e = kx (N) and the law's H_e⁻¹ Hei."""
     if C[C_BOUND] == BOUND_ELEMENTWISE:  # elementwise: a true bound (ERRATA 3)
         dc = _mv(C[C_DC:C_DC + 4], abs(cx[0]), abs(cx[1]))
         dk = _mv(D_k, abs(kx[0]), abs(kx[1]))
-        return _mv(C[C_AHEI:C_AHEI + 4], dc[0] + dk[0], dc[1] + dk[1])
+        return _mv((abs(Hei[0]), abs(Hei[1]), abs(Hei[2]), abs(Hei[3])), dc[0] + dk[0],
+                   dc[1] + dk[1])
     # |a_1| + |a_2| as printed (eq. 16)
-    Hei = C[C_HEI:C_HEI + 4]
     dcx = _mv(C[C_DC:C_DC + 4], cx[0], cx[1])
     dkx = _mv(D_k, kx[0], kx[1])
     a1 = _mv(Hei, dcx[0], dcx[1])
@@ -177,10 +194,12 @@ def uncertainty_bound(C, cx, kx, D_k) -> tuple[float, float]:
 
 
 @jit
-def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, D_k, phi):
+def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, D_k, phi,
+                Hei):
     """(u, s): the Cartesian force u (N) of eq. 9 and the sliding variable s (N/s), a pure
     function of the signals (the continuous mode passes the exact Ḟ_s); phi is the
-    saturation's boundary layer per axis (N/s)."""
+    saturation's boundary layer per axis (N/s), Hei the H_e⁻¹ of eqs. 5 and 16 (1/kg:
+    controller.H_e's, or the estimate of estimator.inertia)."""
     lam0, lam1 = C[C_LAM], C[C_LAM + 1]
     Ksi = C[KSI:KSI + 4]
     # eq. 4
@@ -192,7 +211,7 @@ def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, 
     acc = _mv(Ksi, ddFd[0] - lam0 * edF0, ddFd[1] - lam1 * edF1)
     cx = _mv(C[C_CEHAT:C_CEHAT + 4], dx_e[0], dx_e[1])
     kx = _mv(K_hat, x_e[0], x_e[1])
-    env = _mv(C[C_HEI:C_HEI + 4], F[0] - cx[0] - kx[0], F[1] - cx[1] - kx[1])
+    env = _mv(Hei, F[0] - cx[0] - kx[0], F[1] - cx[1] - kx[1])
     Ha = _mv(H_r, acc[0] + env[0], acc[1] + env[1])
     uh0 = F[0] + Crdx[0] + g_r[0] + Ha[0]
     uh1 = F[1] + Crdx[1] + g_r[1] + Ha[1]
@@ -200,7 +219,7 @@ def sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd, K_hat, 
     ns = math.hypot(s0, s1)
     delta = C[C_DELTA]
     sig0, sig1 = s0 / (ns + delta), s1 / (ns + delta)
-    pb = uncertainty_bound(C, cx, kx, D_k)
+    pb = uncertainty_bound(C, cx, kx, D_k, Hei)
     if C[C_SWITCH] == SWITCH_SIGN:
         m0, m1 = pb[0] * _sgn(s0), pb[1] * _sgn(s1)
     else:
@@ -331,6 +350,49 @@ def damping_update(C, S, t: float, x_e, dx_e, y) -> None:
         S[S_CHAT + i] = max(0.0, S[j + 1])
 
 
+@jit
+def inertia_update(C, S, t: float, x_e, dx_e, ddx_e, F) -> None:
+    """Ĉ_e's and Ĥ_e's diagonals (estimator.inertia, beyond the paper): per axis a recursive
+    least squares of eq. 1's environment row on the filtered signals, F_i = m ẍ_i + k x_i +
+    c ẋ_i (N), from θ(0) = (k̂_ii(0), ĉ_ii(0), H_e,ii) with P(0) = diag(k̂_ii(0)²,
+    (k̂_ii(0) t_c)², H_e,ii²) (layout.CLS_PRIOR_TIME), the force noise as its variance, held
+    while |x_ei| < min_deflection; ẍ_i is a regressor only where it stands above the sensor
+    noise's share of it (layout.C_E_AMIN: that share is correlated with the filtered force
+    and would bias m̂ over a long rest), elsewhere m's inertial force is taken as known
+    and only (k, c) learn; ĉ = max(0, c) and m̂ = m within
+    estimator.inertia_range × H_e,ii are used (K̂_e stays the paper's gradient of eq. 26)."""
+    if C[C_E_EN] == 0 or t < C[C_E_START]:
+        return
+    for i in range(2):
+        j = S_HLS + HLS_SIZE * i + HLS_THETA
+        pj = S_HLS + HLS_SIZE * i + HLS_P
+        R = C[C_OBS_R + i] * C[KS + 3 * i] * C[KS + 3 * i]  # the force's variance, N²
+        x, v, a = x_e[i], dx_e[i], ddx_e[i]
+        if abs(x) < C[C_E_XMIN]:
+            continue
+        y = F[i]
+        if abs(a) < C[C_E_AMIN]:  # within the noise: m's inertial force taken as known
+            y -= S[j + 2] * a
+            a = 0.0
+        pkk, pkc, pkm = S[pj], S[pj + 1], S[pj + 2]
+        pcc, pcm, pmm = S[pj + 3], S[pj + 4], S[pj + 5]
+        g0 = pkk * x + pkc * v + pkm * a                   # P φ, φ = (x, ẋ, ẍ)
+        g1 = pkc * x + pcc * v + pcm * a
+        g2 = pkm * x + pcm * v + pmm * a
+        den = R + x * g0 + v * g1 + a * g2
+        r = y - (S[j] * x + S[j + 1] * v + S[j + 2] * a)
+        S[j] += g0 * r / den
+        S[j + 1] += g1 * r / den
+        S[j + 2] += g2 * r / den
+        S[pj], S[pj + 1], S[pj + 2] = (pkk - g0 * g0 / den, pkc - g0 * g1 / den,
+                                       pkm - g0 * g2 / den)
+        S[pj + 3], S[pj + 4], S[pj + 5] = (pcc - g1 * g1 / den, pcm - g1 * g2 / den,
+                                           pmm - g2 * g2 / den)
+        S[S_CHAT + i] = max(0.0, S[j + 1])
+        m = C[C_HE + 3 * i]
+        S[S_HHAT + i] = min(C[C_E_HHI] * m, max(C[C_E_HLO] * m, S[j + 2]))
+
+
 # -- baselines (core/baselines.py) ---------------------------------------------------------
 @jit
 def _pi_clamp(C, i: int, v: float) -> float:
@@ -404,12 +466,21 @@ def input_ok(C, q1: float, q2: float, dq1: float, dq2: float, F1: float, F2: flo
 
 # -- the real-sensor front end (kernel/observer.py, docs/real_sensor.md) ------------------
 @jit
+def tool_inertia(C, S) -> tuple[float, float]:
+    """The diagonal tool inertia the front end works with, kg: controller.H_e's, or the
+    estimate Ĥ_e of estimator.inertia (as it stood after the last sample)."""
+    if C[C_E_INERTIA] != 0:
+        return S[S_HHAT], S[S_HHAT + 1]
+    return C[C_HE], C[C_HE + 3]
+
+
+@jit
 def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd):
     """The sliding law (eqs. 4-18) fed by the contact observer and the delay predictor:
     (u, s, F_s, Ḟ_s, x_e, ẋ_e, F_d as tracked). The reference comes at the time the effort
     acts (the sample's time + observer.delay_periods periods)."""
     T = C[PERIOD]
-    m0, m1 = C[C_HE], C[C_HE + 3]
+    m0, m1 = tool_inertia(C, S)
     Ksi = C[KSI:KSI + 4]
     y0 = x_r[0] - (Ksi[0] * Fm0 + Ksi[1] * Fm1)       # eq. 6's deflection
     y1 = x_r[1] - (Ksi[2] * Fm0 + Ksi[3] * Fm1)
@@ -431,8 +502,16 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
     xe1, ve1, fe1 = S[b1], S[b1 + 1], S[b1 + 2]
     # estimator (eqs. 24-34) on filtered regressors, or on the observer's signals
     if C[C_SVF_W] > 0.0:
+        vp0, vp1 = S[S_SVF_X + 1], S[S_SVF_X + 3]
         xf, axf, Ff, vf = svf_filtered(C, S, y0, y1, Fm0, Fm1)
-        if C[C_E_DAMP] != 0:  # e = H_e ẍ + K̂ x + Ĉ ẋ − F: the damping force taken out
+        if C[C_E_INERTIA] != 0:  # e = Ĥ ẍ + K̂ x + Ĉ ẋ − F: Ĉ ẋ and (Ĥ − H_e) ẍ taken out
+            # the least squares takes the filter's mean ẍ over the period, (ẋ_k − ẋ_(k−1))/T:
+            # its ẍ at the sample's end reads the held input's step, −ω²ẋT/2, as damping
+            am = ((vf[0] - vp0) / T, (vf[1] - vp1) / T)
+            inertia_update(C, S, t, xf, vf, am, Ff)
+            Ff = (Ff[0] - S[S_CHAT] * vf[0] - (S[S_HHAT] - C[C_HE]) * axf[0],
+                  Ff[1] - S[S_CHAT + 1] * vf[1] - (S[S_HHAT + 1] - C[C_HE + 3]) * axf[1])
+        elif C[C_E_DAMP] != 0:  # e = H_e ẍ + K̂ x + Ĉ ẋ − F: the damping force taken out
             damping_update(C, S, t, xf, vf, (Ff[0] - m0 * axf[0], Ff[1] - m1 * axf[1]))
             Ff = (Ff[0] - S[S_CHAT] * vf[0], Ff[1] - S[S_CHAT + 1] * vf[1])
         estimator_update(C, S, t, xf, axf, Ff)
@@ -473,14 +552,15 @@ def observed_sliding(C, S, t, H_r, C_r, g_r, x_r, dx_r, Fm0, Fm1, Fd, dFd, ddFd)
     Ki = inv2(Kh[0], Kh[1], Kh[2], Kh[3])
     xl = (Ki[0] * g0 + Ki[1] * g1, Ki[2] * g0 + Ki[3] * g1)
     phi = (C[C_PHI], C[C_PHI + 1])
+    Hei = model_hei(C) if C[C_E_INERTIA] == 0 else (1.0 / m0, 0.0, 0.0, 1.0 / m1)
     if C[C_PHI_RATE] > 0.0:
         cx = _mv(Ce, ve0, ve1)
         kx = _mv(Kh, xl[0], xl[1])
-        pb = uncertainty_bound(C, cx, kx, Dk)
+        pb = uncertainty_bound(C, cx, kx, Dk, Hei)
         phi = (max(phi[0], C[KS] * pb[0] / C[C_PHI_RATE]),
                max(phi[1], C[KS + 3] * pb[1] / C[C_PHI_RATE]))
     u, s = sliding_law(C, H_r, C_r, g_r, (vr0, vr1), F, dF, xl, (ve0, ve1), Fd, dFd, ddFd,
-                       Kh, Dk, phi)
+                       Kh, Dk, phi, Hei)
     push_u(S, u[0], u[1])
     return u, s, F, dF, xl, (ve0, ve1), Fd
 
@@ -519,12 +599,22 @@ def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float
         D = S[S_DK:S_DK + 4]
         u, s = sliding_law(C, H_r, C_r, g_r, dx_r, F, dF, x_e, dx_e, Fd, dFd, ddFd,
                            (K[0], K[1], K[2], K[3]), (D[0], D[1], D[2], D[3]),
-                           (C[C_PHI], C[C_PHI + 1]))
+                           (C[C_PHI], C[C_PHI + 1]), model_hei(C))
     elif kind == PI:
         u = pi_law(C, S, g_r, dx_r, F, Fd)
     else:
         u = admittance_law(C, S, H_r, C_r, g_r, x_r, dx_r, F, Fd)
-    tau = limit_effort(C, S, J[0] * u[0] + J[2] * u[1], J[1] * u[0] + J[3] * u[1])
+    tau1, tau2 = J[0] * u[0] + J[2] * u[1], J[1] * u[0] + J[3] * u[1]
+    dob = kind == SLIDING and C[C_OBS_EN] != 0 and C[C_DOB_W] > 0.0
+    if dob:  # the joints' disturbance, from the encoders and the observed contact force
+        b0, b1 = S_OBS + OBS_Z, S_OBS + OBS_SIZE + OBS_Z
+        d0, d1 = x_r[0] - S[b0], x_r[1] - S[b1]
+        Fo = (C[KS] * d0 + C[KS + 1] * d1, C[KS + 2] * d0 + C[KS + 3] * d1)
+        dh = disturbance_update(C, S, t, q1, q2, dq1, dq2, J, Fo, int(C[C_OBS_N]))
+        tau1, tau2 = tau1 - dh[0], tau2 - dh[1]
+    tau = limit_effort(C, S, tau1, tau2)
+    if dob:
+        record_effort(S, tau[0], tau[1])
     S[S_TAU], S[S_TAU + 1] = tau
     S[S_U], S[S_U + 1] = u
     S[S_S], S[S_S + 1] = s

@@ -135,6 +135,11 @@ C_SVF_AD = _c(4)     # its ZOH matrices: Ad (2×2), Bd (2)
 C_SVF_BD = _c(2)
 C_PROJ, C_KMIN, C_KMAX = _c(), _c(), _c()  # projection of K̂_e's eigenvalues, N/m
 C_E_DAMP = _c()      # estimate a diagonal Ĉ_e beside K̂_e (observer's model and injection too)
+# model error (issue 24): the tool inertia estimate and the arm-side disturbance observer
+C_E_INERTIA = _c()   # estimate a diagonal Ĥ_e beside K̂_e and Ĉ_e (estimator.inertia)
+C_E_HLO, C_E_HHI = _c(), _c()  # Ĥ_e kept within these factors of controller.H_e
+C_E_AMIN = _c()      # |ẍ_f| below which the sample carries no information on m (3σ of noise), m/s²
+C_DOB_W = _c()       # the joint-disturbance observer's bandwidth, rad/s (0: off)
 C_SIZE = _c.size
 
 # -- blocks of S repeated per signal or per axis -----------------------------------------------
@@ -161,6 +166,11 @@ CLS_P = _l(3)        # its covariance: pkk, pkc, pcc
 CLS_SIZE = _l.size
 CLS_PRIOR_TIME = 0.1  # s: the prior spread of ĉ is k̂(0)·t_c (that of k is k̂(0) itself)
 
+_h = Slots()         # the least squares of (k, c, m) of one axis (law.inertia_update)
+HLS_THETA = _h(3)    # θ = (k, c, m)
+HLS_P = _h(6)        # its covariance: pkk, pkc, pkm, pcc, pcm, pmm
+HLS_SIZE = _h.size
+
 UH_ROWS = 10         # Cartesian forces kept for the predictor (a ring)
 
 # -- S: the controller's state -----------------------------------------------------------------
@@ -185,6 +195,15 @@ S_UH_HEAD = _s()           # its head
 S_CHAT = _s(2)             # estimated diagonal Ĉ_e, N·s/m
 S_CMODEL = _s(2)           # the ĉ the observer's matrices were made for
 S_CLS = _s(2 * CLS_SIZE)   # least squares of (k, c), axis i at S_CLS + i·CLS_SIZE
+S_HHAT = _s(2)             # estimated diagonal Ĥ_e, kg (estimator.inertia)
+S_HMODEL = _s(2)           # the m the observer's matrices were made for, kg
+S_HLS = _s(2 * HLS_SIZE)   # least squares of (k, c, m), axis i at S_HLS + i·HLS_SIZE
+S_DOB = _s(2)              # δ̂: the joints' disturbance estimate, N·m (observer.dob_bandwidth)
+S_DOB_P = _s(2)            # the last sample's momentum H*q̇, N·m·s
+S_DOB_K = _s(2)            # ... and its known momentum rate −JᵀF̂ − g + C*ᵀq̇, N·m
+S_DOB_T = _s()             # ... its time, s
+S_DOB_HAS = _s()           # ... exists
+S_TH = _s(2 * UH_ROWS)     # the joint efforts commanded with each u of S_UH (same head), N·m
 S_SIZE = _s.size
 
 # -- FS: the fault stage's state; a fifo row ---------------------------------------------------

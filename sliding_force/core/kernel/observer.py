@@ -44,6 +44,7 @@ from .layout import (
     PERIOD,
     S_CHAT,
     S_CMODEL,
+    S_HMODEL,
     S_OBS,
     S_SVF_F,
     S_SVF_HAS,
@@ -164,16 +165,20 @@ def observer_start(C, S, y0: float, y1: float, k0: float, k1: float, m0: float,
 def observer_step(C, S, i: int, xm: float, y: float, k: float, cross: float, m: float
                   ) -> None:
     """One period of axis i: time update with the mean x_r over it (m), the estimator's
-    k̂_ii (N/m), ĉ_ii (N·s/m, estimator.damping) and the cross-axis drift k̂_ij ẋ_ej (N/s),
-    then the measurement y (m)."""
+    k̂_ii (N/m), ĉ_ii (N·s/m, estimator.damping), the tool inertia m (kg; Ĥ_e,ii with
+    estimator.inertia) and the cross-axis drift k̂_ij ẋ_ej (N/s), then the measurement y (m);
+    the matrices are made again when k̂, ĉ or m moved by more than 0.1 %."""
     b = S_OBS + OBS_SIZE * i
     ks = C[KS + 3 * i]
     km = S[b + OBS_KMODEL]
     c, cm = damping_model(C, S, i), S[S_CMODEL + i]
+    mm = S[S_HMODEL + i]
     if not (abs(k - km) <= 1e-3 * max(abs(km), 1.0)
-            and abs(c - cm) <= 1e-3 * max(abs(cm), 1.0)):
+            and abs(c - cm) <= 1e-3 * max(abs(cm), 1.0)
+            and abs(m - mm) <= 1e-3 * m):
         _model(C, S, b, ks, m, k, c)
         S[S_CMODEL + i] = c
+        S[S_HMODEL + i] = m
     z0, z1, z2 = S[b + OBS_Z], S[b + OBS_Z + 1], S[b + OBS_Z + 2]
     ad, bd = b + OBS_AD, b + OBS_BD
     n0 = S[ad] * z0 + S[ad + 1] * z1 + S[ad + 2] * z2 + S[bd] * xm
