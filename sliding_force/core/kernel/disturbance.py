@@ -26,12 +26,17 @@ from .arm import coriolis_matrix, gravity_torque, mass_matrix
 from .jit import jit
 from .layout import (
     C_DOB_W,
+    C_OBS_N,
+    KS,
+    OBS_SIZE,
+    OBS_Z,
     PERIOD,
     S_DOB,
     S_DOB_HAS,
     S_DOB_K,
     S_DOB_P,
     S_DOB_T,
+    S_OBS,
     S_TH,
     S_UH_HEAD,
     UH_ROWS,
@@ -84,3 +89,14 @@ def disturbance_update(C, S, t: float, q1: float, q2: float, dq1: float, dq2: fl
     S[S_DOB_P], S[S_DOB_P + 1], S[S_DOB_K], S[S_DOB_K + 1] = p[0], p[1], k[0], k[1]
     S[S_DOB_T], S[S_DOB_HAS] = t, 1.0
     return S[S_DOB], S[S_DOB + 1]
+
+
+@jit
+def joint_disturbance(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float, J,
+                      x_r) -> tuple[float, float]:
+    """δ̂ (N·m) for the sample at t with the contact observer's force at it, K_s (x_r − x̂_e)
+    (x_r in m, the law's), and the loop delay observer.delay_periods."""
+    b0, b1 = S_OBS + OBS_Z, S_OBS + OBS_SIZE + OBS_Z
+    d0, d1 = x_r[0] - S[b0], x_r[1] - S[b1]
+    F = (C[KS] * d0 + C[KS + 1] * d1, C[KS + 2] * d0 + C[KS + 3] * d1)
+    return disturbance_update(C, S, t, q1, q2, dq1, dq2, J, F, int(C[C_OBS_N]))
