@@ -113,6 +113,7 @@
       accel_noise: 0.0
       delay_periods: 3
       damping: 63.0
+      disturbance_bandwidth: 0.0
     estimator:
       enabled: true
       gamma: 400.0
@@ -127,6 +128,8 @@
       k_min: 10.0
       k_max: 1000000.0
       damping: true
+      inertia: false
+      inertia_range: [0.25, 4.0]
     pi:
       K_p: [3.0, 3.0]
       K_i: [10.0, 10.0]

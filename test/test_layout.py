@@ -62,7 +62,7 @@ def test_the_row_is_the_columns_list() -> None:
 
 def test_blocks_repeated_per_axis_are_strided_by_their_own_size() -> None:
     assert layout.S_OBS_HAS - layout.S_OBS == 2 * layout.OBS_SIZE
-    assert layout.S_HHAT - layout.S_CLS == 2 * layout.CLS_SIZE
+    assert layout.S_PHASE - layout.S_CLS == 2 * layout.CLS_SIZE
     assert layout.S_DOB - layout.S_HLS == 2 * layout.HLS_SIZE
     assert layout.S_SIZE - layout.S_TH == 2 * layout.UH_ROWS
     assert layout.S_DIFF_V - layout.S_DIFF_F == layout.DIFF_SIZE

@@ -4,9 +4,10 @@ switch of issue 24's robust design, left off, changes nothing (test/fixtures/gol
     .venv/bin/python test/tools/golden_rows.py [--write]
 
 Each case is a shipped scenario (or a baseline on one) simulated for 1 s; the digest is the
-SHA-256 of its rows' float64 bytes. The file was written from the commit before the switches
-(52f2d37); a change that is meant to move a shipped design writes it again (``--write``)
-and says so in its commit.
+SHA-256 of its rows' float64 bytes. The file was written from main without the switches
+(29b5af3, whose rows are 52f2d37's with the contact columns added); a change that is meant
+to move a shipped design, or adds a column, writes it again (``--write``) and says so in its
+commit.
 """
 
 from __future__ import annotations
