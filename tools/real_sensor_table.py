@@ -48,6 +48,14 @@ ROWS: list[tuple[str, str, dict[str, Any]]] = [
      {"observer.force_drift": 1.0e-4}),
     ("− μ = 1e-8 (1e-6)", "example{ex}_real_sensor", {"estimator.mu": 1.0e-6}),
     ("− projection", "example{ex}_real_sensor", {"estimator.projection": False}),
+    # issue 24 (model error): what each switch of example1_real_sensor_robust.yaml costs with
+    # model = truth (what it buys under model error: tools/model_error_table.py)
+    ("+ tool inertia estimate (estimator.inertia)", "example{ex}_real_sensor",
+     {"estimator.inertia": True}),
+    ("+ joints' disturbance observer (observer.disturbance_bandwidth 30 rad/s)",
+     "example{ex}_real_sensor", {"observer.disturbance_bandwidth": 30.0}),
+    ("+ both (example1_real_sensor_robust.yaml's design)", "example{ex}_real_sensor",
+     {"estimator.inertia": True, "observer.disturbance_bandwidth": 30.0}),
 ]
 
 
