@@ -114,6 +114,7 @@
       delay_periods: 0
       damping: 0.0
       disturbance_bandwidth: 0.0
+      disturbance_deadband: 0.0
     estimator:
       enabled: true
       gamma: 400.0

@@ -114,6 +114,7 @@
       delay_periods: 2
       damping: 63.0
       disturbance_bandwidth: 30.0
+      disturbance_deadband: 0.01
     estimator:
       enabled: true
       gamma: 400.0

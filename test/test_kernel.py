@@ -57,6 +57,7 @@ CHOICES: dict[str, tuple[Path, dict]] = {
     "inertia_estimate": (RS1, {"estimator.inertia": True,
                                "environment.inertia": [[2.0, 0.0], [0.0, 2.0]]}),
     "disturbance_observer": (RS1, {"observer.disturbance_bandwidth": 30.0,
+                                   "observer.disturbance_deadband": 0.01,
                                    "drive.coulomb": [1.0, 1.0], "drive.lag_ms": [2.0, 2.0]}),
     "effort_limits": (EX1, {"safety.max_effort": [30.0, 30.0],
                             "safety.max_effort_rate": [0.05, 0.05]}),

@@ -99,6 +99,16 @@ def test_without_a_disturbance_the_observer_sees_none() -> None:
     assert max(abs(v) for v in _run(sc, 3.0)[layout.S_DOB:layout.S_DOB + 2]) < 1e-3
 
 
+def test_inside_its_deadband_the_disturbance_observer_changes_no_effort() -> None:
+    """Model = truth, noise-free: δ̂ stays inside a 0.01 N·m deadband, so the efforts, and
+    every row, are the design's without the observer."""
+    over = {**CLEAN, "estimator.inertia": True}
+    base = simulate(load_scenario(RS1, over), 3.0).data
+    dob = simulate(load_scenario(RS1, {**over, "observer.disturbance_bandwidth": 30.0,
+                                       "observer.disturbance_deadband": 0.01}), 3.0).data
+    assert np.array_equal(base, dob)
+
+
 ERRORS = {  # the corners of the errors example1_real_sensor_robust.yaml states
     "nominal": {},
     "heavy tool, light arm, payload, friction, lag": {

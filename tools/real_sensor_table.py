@@ -52,10 +52,13 @@ ROWS: list[tuple[str, str, dict[str, Any]]] = [
     # model = truth (what it buys under model error: tools/model_error_table.py)
     ("+ tool inertia estimate (estimator.inertia)", "example{ex}_real_sensor",
      {"estimator.inertia": True}),
-    ("+ joints' disturbance observer (observer.disturbance_bandwidth 30 rad/s)",
+    ("+ joints' disturbance observer (observer.disturbance_bandwidth 30 rad/s, no deadband)",
      "example{ex}_real_sensor", {"observer.disturbance_bandwidth": 30.0}),
+    ("+ joints' disturbance observer with a 0.01 N·m deadband", "example{ex}_real_sensor",
+     {"observer.disturbance_bandwidth": 30.0, "observer.disturbance_deadband": 0.01}),
     ("+ both (example1_real_sensor_robust.yaml's design)", "example{ex}_real_sensor",
-     {"estimator.inertia": True, "observer.disturbance_bandwidth": 30.0}),
+     {"estimator.inertia": True, "observer.disturbance_bandwidth": 30.0,
+      "observer.disturbance_deadband": 0.01}),
 ]
 
 

@@ -6,10 +6,11 @@
 #   - the link masses: +-20 %, and a payload of 0 ... 2 kg at the tool the model lacks;
 #   - joint friction: Coulomb up to 1 N m and viscous up to 0.5 N m s/rad per joint, unmodelled;
 #   - a first-order torque lag of the drives up to 2 ms (5 ms measured too), unmodelled.
-# The two changes over example1_real_sensor.yaml are marked "model error". What the margin
-# costs with model = truth (this file as it is): steady-state error 0.021 % instead of
-# 0.010 % (the disturbance observer feeds the sensor's low-frequency noise into the effort),
-# settling 1.10 s instead of 1.05 s; the claims below still hold.
+# The changes over example1_real_sensor.yaml are marked "model error". What the margin
+# costs with model = truth (this file as it is; seeds 1-3): steady-state error 0.0122 %
+# instead of 0.0103 %, p-p 0.109 % instead of 0.101 %, settling 1.05 s as before, x_e' p-p
+# 0.130 instead of 0.119 mm/s (docs/real_sensor.md, "Model error"). Not meant for a much
+# noisier sensor: at 0.5 N the inertia estimate lets the stiffest environments diverge.
 name: example1_real_sensor_robust
 description: Example 1's real-sensor design with an on-line tool inertia and a joint disturbance observer, for a stated model error.
 arm:
@@ -53,6 +54,7 @@ observer:
   delay_periods: 2                 # real sensor: predict across the loop's delay (sensor 1 + actuation 1)
   damping: 63.0                    # real sensor: damps the environment mode (N s/m)
   disturbance_bandwidth: 30.0      # model error: joints' disturbance observer (rad/s): friction, arm model, lag
+  disturbance_deadband: 0.01       # model error: ... compensated beyond +-0.01 N m (about its noise at rest)
 estimator:
   enabled: true
   gamma: 400.0                     # 1 kHz: normalised rate (1/s)

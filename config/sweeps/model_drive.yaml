@@ -9,7 +9,7 @@ fixed: {drive.viscous: [0.5, 0.5]}
 controllers:
   sliding: {controller.type: sliding}
   sliding_robust: {controller.type: sliding, estimator.inertia: true,
-                   observer.disturbance_bandwidth: 30.0}
+                   observer.disturbance_bandwidth: 30.0, observer.disturbance_deadband: 0.01}
   pi: {controller.type: pi}
   admittance: {controller.type: admittance}
 grid:

@@ -45,6 +45,7 @@ from .kernel.layout import (
     C_DC,
     C_DELTA,
     C_DK0,
+    C_DOB_DEAD,
     C_DOB_W,
     C_E_AMIN,
     C_E_BOUND,
@@ -451,7 +452,7 @@ def pack_sliding(C: np.ndarray, p: SlidingParams, T: float) -> None:
     o = p.observer
     C[C_OBS_EN], C[C_OBS_SF], C[C_OBS_SV] = o.enabled, o.force_drift, o.accel_noise
     C[C_OBS_N], C[C_OBS_B] = o.delay_periods, o.damping
-    C[C_DOB_W] = o.disturbance_bandwidth
+    C[C_DOB_W], C[C_DOB_DEAD] = o.disturbance_bandwidth, o.disturbance_deadband
     for i in range(2):
         ks = C[KS + 3 * i]
         C[C_OBS_R + i] = (o.force_noise ** 2 + 1e-8) / (ks * ks)

@@ -203,6 +203,7 @@ class ObserverParams:
     delay_periods: int = 0
     damping: float = 0.0
     disturbance_bandwidth: float = 0.0
+    disturbance_deadband: float = 0.0
 
     def __post_init__(self) -> None:
         if self.force_noise <= 0.0 or min(self.force_drift, self.accel_noise,
@@ -210,8 +211,8 @@ class ObserverParams:
             raise ValueError("observer: force_noise must be > 0; drift, noise, damping >= 0")
         if not 0 <= self.delay_periods < UH_ROWS:
             raise ValueError(f"observer.delay_periods must be in [0, {UH_ROWS - 1}]")
-        if self.disturbance_bandwidth < 0.0:
-            raise ValueError("observer.disturbance_bandwidth must be >= 0")
+        if min(self.disturbance_bandwidth, self.disturbance_deadband) < 0.0:
+            raise ValueError("observer.disturbance_bandwidth and _deadband must be >= 0")
         if self.disturbance_bandwidth > 0.0 and self.delay_periods > UH_ROWS - 2:
             raise ValueError("observer.disturbance_bandwidth needs delay_periods <= "
                              f"{UH_ROWS - 2} (the efforts it keeps)")

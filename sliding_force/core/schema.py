@@ -283,6 +283,9 @@ SPECS: tuple[ParamSpec, ...] = (
        "the commanded effort, the arm model and the observed contact force, low-passed at "
        "this bandwidth and taken out of the effort: τ = Jᵀu − δ̂ (0: off; beyond the paper, "
        "docs/real_sensor.md)", nodes=(CONTROLLER,), restart_only=True, **NONNEG),
+    _p("observer.disturbance_deadband", "float", 0.0, "N·m", "the disturbance estimate is "
+       "compensated only beyond ±this per joint (the rest taken as the force sensor's noise, "
+       "which it carries at rest)", nodes=(CONTROLLER,), **NONNEG),
     # estimator (section 3.2)
     _p("estimator.enabled", "bool", False, "", "run the stiffness estimator (eqs. 24–34)",
        nodes=(CONTROLLER,)),

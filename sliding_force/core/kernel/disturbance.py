@@ -13,9 +13,12 @@ the Christoffel form, kernel/arm.py), so over each period
 
 is δ's mean over it from the clean encoders, the known effort and the arm model (no q̈),
 and δ̂ follows r through a first-order low-pass of bandwidth ω (observer.disturbance_bandwidth):
-a momentum observer. The law then commands τ = Jᵀ u − δ̂. F̂_s is the contact observer's
-K_s (x_r − x̂_e) at the sample; τ_a is the effort commanded for that period (the loop's
-declared delay, observer.delay_periods, places it).
+a momentum observer. The law then commands τ = Jᵀ u − δ̂, with δ̂ shrunk by
+observer.disturbance_deadband (at rest δ̂ is the force's noise, low-passed). F̂_s is the
+sample's measured wrench, whose noise the low-pass takes: the contact observer's
+K_s (x_r − x̂_e) lags it while K̂_e adapts, which showed as a false disturbance of up to
+0.26 N·m in the ramp. τ_a is the effort commanded for that period (the loop's declared
+delay, observer.delay_periods, places it).
 """
 
 from __future__ import annotations
@@ -25,18 +28,15 @@ import math
 from .arm import coriolis_matrix, gravity_torque, mass_matrix
 from .jit import jit
 from .layout import (
+    C_DOB_DEAD,
     C_DOB_W,
     C_OBS_N,
-    KS,
-    OBS_SIZE,
-    OBS_Z,
     PERIOD,
     S_DOB,
     S_DOB_HAS,
     S_DOB_K,
     S_DOB_P,
     S_DOB_T,
-    S_OBS,
     S_TH,
     S_UH_HEAD,
     UH_ROWS,
@@ -92,11 +92,19 @@ def disturbance_update(C, S, t: float, q1: float, q2: float, dq1: float, dq2: fl
 
 
 @jit
+def _shrunk(v: float, dead: float) -> float:
+    """v less a deadband of ±dead (0 inside it)."""
+    if dead <= 0.0:
+        return v
+    return math.copysign(max(0.0, abs(v) - dead), v)
+
+
+@jit
 def joint_disturbance(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float, J,
-                      x_r) -> tuple[float, float]:
-    """δ̂ (N·m) for the sample at t with the contact observer's force at it, K_s (x_r − x̂_e)
-    (x_r in m, the law's), and the loop delay observer.delay_periods."""
-    b0, b1 = S_OBS + OBS_Z, S_OBS + OBS_SIZE + OBS_Z
-    d0, d1 = x_r[0] - S[b0], x_r[1] - S[b1]
-    F = (C[KS] * d0 + C[KS + 1] * d1, C[KS + 2] * d0 + C[KS + 3] * d1)
-    return disturbance_update(C, S, t, q1, q2, dq1, dq2, J, F, int(C[C_OBS_N]))
+                      F1: float, F2: float) -> tuple[float, float]:
+    """δ̂ (N·m) to take out of the effort for the sample at t with the measured wrench
+    (F1, F2) (N), over the loop delay observer.delay_periods; |δ̂| within
+    observer.disturbance_deadband of 0 is not compensated."""
+    dh = disturbance_update(C, S, t, q1, q2, dq1, dq2, J, (F1, F2), int(C[C_OBS_N]))
+    dead = C[C_DOB_DEAD]
+    return _shrunk(dh[0], dead), _shrunk(dh[1], dead)

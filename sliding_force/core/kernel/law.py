@@ -617,7 +617,7 @@ def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float
     H_r, C_r, g_r, J, _ = cartesian(C, q1, q2, dq1, dq2)
     x_r = displacement(C, q1, q2)
     dx_r = (J[0] * dq1 + J[1] * dq2, J[2] * dq1 + J[3] * dq2)
-    ran, xl = True, x_r  # the force law ran, with this x_r
+    ran = True  # the force law ran
     if C[C_AP_EN] == 0.0:
         u, s, F, dF, x_e, dx_e, Fd = force_law(C, S, t, H_r, C_r, g_r, x_r, dx_r, F1, F2,
                                                Fd, dFd, ddFd)
@@ -625,7 +625,6 @@ def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float
         law, u = supervise(C, S, t, H_r, C_r, g_r, x_r, dx_r, F1, F2, Fd)
         if law:  # from the surface it located, the reference handed over
             xs = (x_r[0] - S[S_CONTACT_X], x_r[1] - S[S_CONTACT_X + 1])
-            xl = xs
             Fh, dFh, ddFh = handed_over(C, S, t, Fd, dFd, ddFd)
             u, s, F, dF, x_e, dx_e, Fd = force_law(C, S, t, H_r, C_r, g_r, xs, dx_r, F1, F2,
                                                    Fh, dFh, ddFh)
@@ -642,7 +641,7 @@ def controller_step(C, S, t: float, q1: float, q2: float, dq1: float, dq2: float
     tau1, tau2 = J[0] * u[0] + J[2] * u[1], J[1] * u[0] + J[3] * u[1]
     dob = C[C_TYPE] == SLIDING and C[C_OBS_EN] != 0 and C[C_DOB_W] > 0.0
     if dob and ran:  # the joints' disturbance (kernel/disturbance.py) taken out
-        dh = joint_disturbance(C, S, t, q1, q2, dq1, dq2, J, xl)
+        dh = joint_disturbance(C, S, t, q1, q2, dq1, dq2, J, F1, F2)
         tau1, tau2 = tau1 - dh[0], tau2 - dh[1]
     tau = limit_effort(C, S, tau1, tau2)
     if dob:

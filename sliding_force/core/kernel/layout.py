@@ -162,6 +162,7 @@ C_E_INERTIA = _c()   # estimate a diagonal Ĥ_e beside K̂_e and Ĉ_e (estimator
 C_E_HLO, C_E_HHI = _c(), _c()  # Ĥ_e kept within these factors of controller.H_e
 C_E_AMIN = _c()      # |ẍ_f| below which the sample carries no information on m (3σ of noise), m/s²
 C_DOB_W = _c()       # the joint-disturbance observer's bandwidth, rad/s (0: off)
+C_DOB_DEAD = _c()    # ... its deadband: |δ̂| below this is not compensated, N·m
 C_SIZE = _c.size
 
 # -- blocks of S repeated per signal or per axis -----------------------------------------------
