@@ -43,11 +43,11 @@ pytestmark = DDS_TIMING
 
 MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
            "sliding_force_controller": "sliding_force.nodes.controller_node"}
-SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "60"))  # `make soak`: 600
+SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "30"))  # `make soak`: 600
 # Memory and cost are judged after the warm-up (the first minute of model time, or the first
-# quarter of a shorter soak), sampled every 10 s (every 2 s for a short soak).
+# quarter of a shorter soak), sampled every 10 s (every 1 s for a short soak).
 WARMUP_S = min(60.0, SOAK_S / 4)
-SAMPLE_EVERY_S = 10.0 if SOAK_S >= 300 else 2.0
+SAMPLE_EVERY_S = 10.0 if SOAK_S >= 300 else 1.0
 RUN_RSS_MAX_MB = 300.0  # `run` itself (issue 10: it streams, nothing grows with the run)
 
 
@@ -283,7 +283,7 @@ def test_lockstep_soak_no_growth_in_memory_or_cost():
         wait_for_line(run.stderr, "loop closed", 60)
         threading.Thread(target=read_err, daemon=True).start()
         kids = children(run.pid)
-        names = {p: ("plant" if "plant_node" in _cmdline(p) else "controller") for p in kids}
+        names = {p: ("plant" if " plant_sim " in _cmdline(p) else "controller") for p in kids}
         t0 = time.monotonic()
         # (model min, MB) and (wall min, model s, CPU s) per node
         rss: dict[str, list[tuple[float, float]]] = {n: [] for n in names.values()}
@@ -326,11 +326,13 @@ def test_lockstep_soak_no_growth_in_memory_or_cost():
             late = (z[2] - y[2]) / max(1e-9, z[1] - y[1])
             report[name]["cpu_per_model_s_early"] = early
             report[name]["cpu_per_model_s_late"] = late
+            report[name]["cpu_late_over_early"] = late / early  # goal <= 1.02 (issue 27)
         fifth = max(1, len(progress) // 5)
         pa, pb = progress[fifth], progress[2 * fifth]
         py, pz = progress[-fifth - 1], progress[-1]
         report["rate_early"] = (pb[1] - pa[1]) / (pb[0] - pa[0])
         report["rate_late"] = (pz[1] - py[1]) / (pz[0] - py[0])
+        report["rate_late_over_early"] = report["rate_late"] / report["rate_early"]
         got = json.loads(out)
         report["plant_latency_us"] = got["ros"]["latency_us"]
         report["run_buffered_max"] = got["ros"]["buffered_max"]

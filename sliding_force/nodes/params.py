@@ -25,6 +25,7 @@ from rclpy.exceptions import InvalidParameterTypeException, ParameterException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from sliding_force.core import scenario as sc_mod
 from sliding_force.core import schema
 from sliding_force.core.schema import NODE_SPECS, ParamSpec
 
@@ -46,6 +47,14 @@ TYPE_NAME = {"float": "double", "int": "integer", "bool": "bool", "str": "string
 def node_specs(node: str) -> list[ParamSpec]:
     """Every parameter ``node`` declares: the scenario's, then the node-level ones."""
     return schema.specs_for(node) + [s for s in NODE_SPECS if node in s.nodes]
+
+
+def scenario_of(values: dict[str, Any], node: str) -> sc_mod.Scenario:
+    """The scenario that ``node``'s parameter values (by dotted name) describe: the scenario
+    keys among them validated and built, named after the node (raises ScenarioError, a
+    ValueError, naming the parameter)."""
+    flat = {k: v for k, v in values.items() if k in sc_mod.BY_NAME}
+    return sc_mod.build_scenario(sc_mod.validate_values(flat, node), node, node)
 
 
 def to_ros(spec: ParamSpec, value: Any) -> Any:
@@ -149,19 +158,23 @@ Builder = Callable[[dict[str, Any], set[str]], Callable[[], None]]
 
 
 def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
-                    build: Builder) -> Callable[[list[Parameter]], SetParametersResult]:
+                    build: Builder, defer: Callable[[Callable[[], None]], None] | None = None
+                    ) -> Callable[[list[Parameter]], SetParametersResult]:
     """An ``add_on_set_parameters_callback`` callback.
 
-    Each new value is validated with its spec and overlaid on a copy of ``values``;
+    Each new value is validated with its spec and overlaid on the values accepted so far;
     ``build(new_values, changed_names)`` must construct every affected model object (raising
     ValueError/ScenarioError with the reason) and return a function that installs them. The
     install runs, and ``values`` is updated, only if everything succeeded: a rejected set
-    changes nothing.
+    changes nothing. With ``defer`` (the parameter services answer on their own thread,
+    nodes/param_thread.py) the install and the update are handed to it, to run on the loop's
+    thread at its next sample; a later set builds on the accepted ones meanwhile.
     """
     by_name = {s.name: s for s in specs}
+    staged = dict(values)  # values with every accepted set, installed or not yet
 
     def callback(params: list[Parameter]) -> SetParametersResult:
-        new = dict(values)
+        new = dict(staged)
         changed: set[str] = set()
         for p in params:
             spec = by_name.get(p.name)
@@ -174,7 +187,7 @@ def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
                 new[p.name] = spec.validate(from_ros(spec, p.value))
             except (ValueError, TypeError) as exc:
                 return SetParametersResult(successful=False, reason=f"{p.name}: {exc}")
-            if new[p.name] != values[p.name]:
+            if new[p.name] != staged[p.name]:
                 changed.add(p.name)
         if not changed:
             return SetParametersResult(successful=True)
@@ -182,20 +195,70 @@ def on_set_callback(node: Node, specs: list[ParamSpec], values: dict[str, Any],
             install = build(new, changed)
         except ValueError as exc:
             return SetParametersResult(successful=False, reason=str(exc))
-        install()
-        values.update(new)
-        node.get_logger().info("parameters changed: " + ", ".join(sorted(changed)))
+        staged.update(new)
+        changes = {name: new[name] for name in changed}
+
+        def apply() -> None:
+            install()
+            values.update(changes)
+            node.get_logger().info("parameters changed: " + ", ".join(sorted(changed)))
+
+        if defer is None:
+            apply()
+        else:
+            defer(apply)
         return SetParametersResult(successful=True)
 
     return callback
 
 
+def _number(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def coerce(spec: ParamSpec, p: Parameter) -> Parameter:
+    """``p`` in ``spec``'s declared type where the tools lose it: ``ros2 param load`` (rclpy's
+    ``parameter_dict_from_yaml_file``) re-parses ``str(value)``, so a double whose repr has no
+    point (``1e-05``) comes as a string, an empty list as a bool array; ``ros2 param set``
+    sends ``250`` as an integer. Anything else is left for the type check to refuse."""
+    t, v = p.type_, p.value
+    if spec.kind == "float":
+        if t == Parameter.Type.INTEGER:
+            return Parameter(p.name, Parameter.Type.DOUBLE, float(v))
+        if t == Parameter.Type.STRING and _number(v) is not None:
+            return Parameter(p.name, Parameter.Type.DOUBLE, _number(v))
+    elif spec.kind in ("vec2", "mat2"):
+        if t == Parameter.Type.INTEGER_ARRAY or (t == Parameter.Type.BOOL_ARRAY and not v):
+            return Parameter(p.name, Parameter.Type.DOUBLE_ARRAY, [float(x) for x in v])
+    elif spec.kind == "intlist" and t == Parameter.Type.BOOL_ARRAY and not v:
+        return Parameter(p.name, Parameter.Type.INTEGER_ARRAY, [])
+    return p
+
+
+def pre_set_callback(specs: list[ParamSpec]) -> Callable[[list[Parameter]], list[Parameter]]:
+    """An ``add_pre_set_parameters_callback`` callback (it runs before rclpy's type check):
+    :func:`coerce` for every declared parameter, so a dump loads back (docs/nodes.md)."""
+    by_name = {s.name: s for s in specs}
+
+    def callback(params: list[Parameter]) -> list[Parameter]:
+        return [coerce(by_name[p.name], p) if p.name in by_name else p for p in params]
+
+    return callback
+
+
 def start_validation(node: Node, specs: list[ParamSpec], values: dict[str, Any],
-                     rebuild: Callable) -> tuple[str, str]:
-    """What both nodes do once their parameters are declared: validate live sets through
-    ``rebuild``, and in lockstep run on /clock. Returns (mode, executor kind)."""
-    node.add_on_set_parameters_callback(on_set_callback(node, specs, values, rebuild))
+                     rebuild: Callable, defer: Callable[[Callable[[], None]], None] | None = None
+                     ) -> tuple[str, str]:
+    """What both nodes do once their parameters are declared: coerce what the tools send
+    (:func:`coerce`), validate live sets through ``rebuild`` (installed through ``defer``,
+    see :func:`on_set_callback`), and in lockstep run on /clock. Returns (mode, executor
+    kind)."""
+    node.add_pre_set_parameters_callback(pre_set_callback(specs))
     mode = values["mode"]
     if mode == "lockstep" and not node.get_parameter("use_sim_time").value:
         node.set_parameters([Parameter("use_sim_time", value=True)])
+    node.add_on_set_parameters_callback(on_set_callback(node, specs, values, rebuild, defer))
     return mode, values["executor"]
