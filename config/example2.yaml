@@ -124,6 +124,8 @@
       reference_damping: 0.0
       reference_stiffness_time: 0.0
       reference_absorption: false
+      disturbance_bandwidth: 0.0
+      disturbance_deadband: 0.0
     estimator:
       enabled: true
       gamma: 400.0
@@ -138,6 +140,8 @@
       k_min: 10.0
       k_max: 1000000.0
       damping: false
+      inertia: false
+      inertia_range: [0.25, 4.0]
     pi:
       K_p: [3.0, 3.0]
       K_i: [10.0, 10.0]

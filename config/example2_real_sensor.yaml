@@ -123,6 +123,8 @@
       reference_damping: 3.0
       reference_stiffness_time: 0.1
       reference_absorption: true
+      disturbance_bandwidth: 0.0
+      disturbance_deadband: 0.0
     estimator:
       enabled: true
       gamma: 400.0
@@ -137,6 +139,8 @@
       k_min: 10.0
       k_max: 1000000.0
       damping: true
+      inertia: false
+      inertia_range: [0.25, 4.0]
     pi:
       K_p: [3.0, 3.0]
       K_i: [10.0, 10.0]

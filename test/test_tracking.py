@@ -15,7 +15,7 @@ from scipy.linalg import expm
 from helpers import SCENARIOS
 from sliding_force.analysis.report import check_claims
 from sliding_force.core.kernel import layout
-from sliding_force.core.kernel.law import injected_reference, relative_sliding_law
+from sliding_force.core.kernel.law import injected_reference, model_hei, relative_sliding_law
 from sliding_force.core.kernel.observer import (
     _model,
     observer_start,
@@ -124,7 +124,8 @@ def test_reference_relative_absorption_vanishes_on_the_references_robot_motion()
     v_d, a_d = (0.0125, -0.004), (0.3, 0.1)
     F, dF = (10.0, 9.0), (12.0, 4.0)  # on the reference: s = 0
     x_e, K, D, phi = (0.01, 0.009), (1e3, 0.0, 0.0, 1e3), (3.0, 0.0, 0.0, 3.0), (1e3, 1e3)
-    args = (C, H_r, C_r, g_r, v_d, F, dF, x_e, v_d, F, dF, (0.0, 0.0), K, D, phi)
+    args = (C, H_r, C_r, g_r, v_d, F, dF, x_e, v_d, F, dF, (0.0, 0.0), K, D, phi,
+            model_hei(C))
     u_rel, s = relative_sliding_law(*args, v_d, a_d)
     assert s == (0.0, 0.0)
     Coff = C.copy()

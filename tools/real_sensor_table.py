@@ -74,6 +74,17 @@ ROWS: list[tuple[str, str, dict[str, Any]]] = [
      {"observer.input_ramp": False}),
     ("− model-change variance (step 14)", "example{ex}_real_sensor",
      {"observer.model_change_variance": False}),
+    # issue 24 (model error): what each switch of example1_real_sensor_robust.yaml costs with
+    # model = truth (what it buys under model error: tools/model_error_table.py)
+    ("+ tool inertia estimate (estimator.inertia)", "example{ex}_real_sensor",
+     {"estimator.inertia": True}),
+    ("+ joints' disturbance observer (observer.disturbance_bandwidth 30 rad/s, no deadband)",
+     "example{ex}_real_sensor", {"observer.disturbance_bandwidth": 30.0}),
+    ("+ joints' disturbance observer with a 0.01 N·m deadband", "example{ex}_real_sensor",
+     {"observer.disturbance_bandwidth": 30.0, "observer.disturbance_deadband": 0.01}),
+    ("+ both (example1_real_sensor_robust.yaml's design)", "example{ex}_real_sensor",
+     {"estimator.inertia": True, "observer.disturbance_bandwidth": 30.0,
+      "observer.disturbance_deadband": 0.01}),
 ]
 # tracking rows beyond the changes: what limits the press's hold
 TRACK_ROWS = ROWS[1:2] + ROWS[-7:] + [

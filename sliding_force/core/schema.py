@@ -297,6 +297,14 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("observer.reference_absorption", "bool", False, "", "eq. 18 absorbs the robot's motion "
        "relative to the reference's, ẋ_r − ẋ_d − K_s⁻¹ Ḟ_d (with reference_model; beyond the "
        "paper)", nodes=(CONTROLLER,)),
+    _p("observer.disturbance_bandwidth", "float", 0.0, "rad/s", "> 0: a momentum observer "
+       "of the joints' disturbance (friction, arm-model error, drive lag) from the encoders, "
+       "the commanded effort, the arm model and the observed contact force, low-passed at "
+       "this bandwidth and taken out of the effort: τ = Jᵀu − δ̂ (0: off; beyond the paper, "
+       "docs/real_sensor.md)", nodes=(CONTROLLER,), restart_only=True, **NONNEG),
+    _p("observer.disturbance_deadband", "float", 0.0, "N·m", "the disturbance estimate is "
+       "compensated only beyond ±this per joint (the rest taken as the force sensor's noise, "
+       "which it carries at rest)", nodes=(CONTROLLER,), **NONNEG),
     # estimator (section 3.2)
     _p("estimator.enabled", "bool", False, "", "run the stiffness estimator (eqs. 24–34)",
        nodes=(CONTROLLER,)),
@@ -329,6 +337,12 @@ SPECS: tuple[ParamSpec, ...] = (
        "observer's contact model (ḟ_e = K̂ ẋ_e + Ĉ ẍ_e), the predictor and the injected "
        "damping (B − Ĉ); needs filter_bandwidth > 0 (beyond the paper, docs/paper_notes.md)",
        nodes=(CONTROLLER,)),
+    _p("estimator.inertia", "bool", False, "", "also identify a diagonal Ĥ_e (the same least "
+       "squares with (k, c, m): F = m ẍ + k x + c ẋ, from controller.H_e) and use it for "
+       "H_e in eqs. 5, 16 and 24, the observer's contact model and the predictor; needs "
+       "damping (beyond the paper, docs/paper_notes.md)", nodes=(CONTROLLER,)),
+    _p("estimator.inertia_range", "vec2", (0.25, 4.0), "", "Ĥ_e is kept within these factors "
+       "of controller.H_e (lo <= 1 <= hi)", nodes=(CONTROLLER,), **POS),
     # baselines (core/baselines.py): explicit PI force control (Volpe & Khosla 1993)
     _p("pi.K_p", "vec2", (3.0, 3.0), "", "K_p, proportional force gain (N per N)",
        nodes=(CONTROLLER,), **NONNEG),

@@ -163,6 +163,12 @@ C_AP_FADE = _c()     # the effort crosses from the approach's to the law's, s
 C_AP_KP, C_AP_KV = _c(), _c()  # the motion servo's gains, 1/s², 1/s
 C_AP_RETRACT = _c()  # distance the tool backs off after the release, m
 C_AP_RTIME = _c()    # ... in this time (a smoothstep), s
+# model error (issue 24): the tool inertia estimate and the arm-side disturbance observer
+C_E_INERTIA = _c()   # estimate a diagonal Ĥ_e beside K̂_e and Ĉ_e (estimator.inertia)
+C_E_HLO, C_E_HHI = _c(), _c()  # Ĥ_e kept within these factors of controller.H_e
+C_E_AMIN = _c()      # |ẍ_f| below which the sample carries no information on m (3σ of noise), m/s²
+C_DOB_W = _c()       # the joint-disturbance observer's bandwidth, rad/s (0: off)
+C_DOB_DEAD = _c()    # ... its deadband: |δ̂| below this is not compensated, N·m
 C_SIZE = _c.size
 
 # -- blocks of S repeated per signal or per axis -----------------------------------------------
@@ -190,6 +196,11 @@ CLS_THETA = _l(2)    # θ = (k, c)
 CLS_P = _l(3)        # its covariance: pkk, pkc, pcc
 CLS_SIZE = _l.size
 CLS_PRIOR_TIME = 0.1  # s: the prior spread of ĉ is k̂(0)·t_c (that of k is k̂(0) itself)
+
+_h = Slots()         # the least squares of (k, c, m) of one axis (law.inertia_update)
+HLS_THETA = _h(3)    # θ = (k, c, m)
+HLS_P = _h(6)        # its covariance: pkk, pkc, pkm, pcc, pcm, pmm
+HLS_SIZE = _h.size
 
 UH_ROWS = 10         # Cartesian forces kept for the predictor (a ring)
 
@@ -232,6 +243,15 @@ S_LOSSES = _s()            # contact lost during force control (re-approached)
 S_RELEASE = _s()           # a release was asked for (the ~/release service)
 S_TOUCH_HEAD = _s()        # ring of the last TOUCH_ROWS (tool position, force) per axis
 S_TOUCH = _s(4 * TOUCH_ROWS)
+S_HHAT = _s(2)             # estimated diagonal Ĥ_e, kg (estimator.inertia)
+S_HMODEL = _s(2)           # the m the observer's matrices were made for, kg
+S_HLS = _s(2 * HLS_SIZE)   # least squares of (k, c, m), axis i at S_HLS + i·HLS_SIZE
+S_DOB = _s(2)              # δ̂: the joints' disturbance estimate, N·m (observer.dob_bandwidth)
+S_DOB_P = _s(2)            # the last sample's momentum H*q̇, N·m·s
+S_DOB_K = _s(2)            # ... and its known momentum rate −JᵀF̂ − g + C*ᵀq̇, N·m
+S_DOB_T = _s()             # ... its time, s
+S_DOB_HAS = _s()           # ... exists
+S_TH = _s(2 * UH_ROWS)     # the joint efforts commanded with each u of S_UH (same head), N·m
 S_SIZE = _s.size
 
 # -- FS: the fault stage's state; a fifo row ---------------------------------------------------
