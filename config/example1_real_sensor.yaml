@@ -155,17 +155,28 @@
     approach:
       enabled: false
       speed: 0.02
+      contact_speed: 0.005
+      slow_distance: 0.004
+      accel_time: 0.3
       surface: [0.0, 0.0]
       search: 0.005
       threshold: 1.0
       touch_level: 0.2
       debounce: 3
+      touch_on_arm: true
       handover_time: 0.5
       fade_time: 0.02
       kp: 400.0
       kv: 40.0
       retract: 0.005
       retract_time: 1.0
+      start_moving: true
+      handover_rate: true
+      seed_stiffness: true
+      refine_time: 0.2
+      release_level: 0.3
+      estimate_after: 0.3
+      hold_estimate: 0.5
     simulation:
       control_rate: 1000.0
       actuation_delay_periods: 1

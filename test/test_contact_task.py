@@ -17,10 +17,16 @@ EX1 = SCENARIOS / "example1.yaml"
 APPROACH = {"environment.contact": "unilateral", "environment.surface": [0.005, 0.005],
             "approach.enabled": True, "approach.surface": [0.003, 0.003],
             "approach.speed": 0.02}
+# the first design of the task (commit 0f97a84): every later switch off
+FIRST = {"approach.start_moving": False, "approach.handover_rate": False,
+         "approach.seed_stiffness": False, "approach.refine_time": 0.0,
+         "approach.release_level": 0.0, "approach.hold_estimate": 0.0,
+         "approach.estimate_after": 0.0, "approach.contact_speed": 0.0,
+         "approach.accel_time": 0.1, "approach.touch_on_arm": False}
 
 
-def run(over: dict, duration: float):
-    sc = load_scenario(EX1, {**APPROACH, **over})
+def run(over: dict, duration: float, path=EX1):
+    sc = load_scenario(path, {**APPROACH, **FIRST, **over})
     a = LoopArrays.of(sc)
     n = int(round(duration * sc.control_rate))
     rows = np.empty((n + 1, len(COLUMNS)))
@@ -84,7 +90,7 @@ def test_contact_stream_known_answers() -> None:
         s = ContactStream(n)
         for i in range(0, len(t), piece):
             sl = slice(i, i + piece)
-            s.add(t[sl], F[sl], contact[sl], phase[sl], tau[sl])
+            s.add(t[sl], F[sl], np.full_like(F[sl], 10.0), contact[sl], phase[sl], tau[sl])
         r = s.result(10 * np.sqrt(2), 0.4)
         assert r["first_contact_s"] == pytest.approx(0.1)
         assert r["bounces"] == 1

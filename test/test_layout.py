@@ -62,7 +62,8 @@ def test_the_row_is_the_columns_list() -> None:
 
 def test_blocks_repeated_per_axis_are_strided_by_their_own_size() -> None:
     assert layout.S_OBS_HAS - layout.S_OBS == 2 * layout.OBS_SIZE
-    assert layout.S_SIZE - layout.S_CLS == 2 * layout.CLS_SIZE
+    assert layout.S_PHASE - layout.S_CLS == 2 * layout.CLS_SIZE
+    assert layout.S_FIT_V - layout.S_FIT == 2 * layout.FIT_SIZE
     assert layout.S_DIFF_V - layout.S_DIFF_F == layout.DIFF_SIZE
     assert layout.FIFO_F - layout.FIFO_JOINT == 6
 

@@ -186,15 +186,18 @@ class SetpointStream:
 
 
 IMPACT_WINDOW = 0.5   # s after the first contact over which the impact's effort is judged
+RELEASE_SHARE = 0.5   # the release: the desired force below this part of its largest so far
 
 
 class ContactStream:
     """The impact of a unilateral contact, from the plant's contact flags (either axis),
-    the true force along the pressing direction n, the task's phase and the effort:
-    first contact (s), the peak force after it (N), the contact losses after it while the
-    task presses (bounces: not the release), the largest |τ| (N·m) and |τ̇| (N·m/s) over the
-    IMPACT_WINDOW after it, and how far the force along n went below zero once the release
-    began (% of the scale)."""
+    the true force along the pressing direction n, the desired force along n, the task's
+    phase and the effort: first contact (s), the peak force after it (N), the contact
+    losses after it while the task presses (bounces: not in the release), the largest |τ|
+    (N·m) and |τ̇| (N·m/s) over the IMPACT_WINDOW after it, and how far the force along n
+    went below zero in the release (% of the scale). The release is the retract phase and
+    every sample whose desired force along n is below RELEASE_SHARE of the largest one so
+    far (a press's reference coming down, which the law tracks before it retracts)."""
 
     def __init__(self, n: tuple[float, float]) -> None:
         self.n = n
@@ -205,15 +208,21 @@ class ContactStream:
         self.effort = 0.0
         self.rate = 0.0
         self.release_min: float | None = None
+        self.fd_max = -math.inf
         self.prev: tuple[float, float, float] | None = None  # t, τ1, τ2 of the last sample
 
-    def add(self, t: np.ndarray, F: np.ndarray, contact: np.ndarray, phase: np.ndarray,
-            tau: np.ndarray) -> None:
-        """Samples: t (s), F and contact (n, 2), phase (n,), tau (n, 2)."""
+    def add(self, t: np.ndarray, F: np.ndarray, Fd: np.ndarray, contact: np.ndarray,
+            phase: np.ndarray, tau: np.ndarray) -> None:
+        """Samples: t (s), F, Fd and contact (n, 2), phase (n,), tau (n, 2); a NaN Fd (a
+        sample the controller did not answer) does not move the release."""
         if not len(t):
             return
         touch = np.nan_to_num(contact).max(axis=1) > 0.5
         Fn = F[:, 0] * self.n[0] + F[:, 1] * self.n[1]
+        Fdn = Fd[:, 0] * self.n[0] + Fd[:, 1] * self.n[1]
+        peak_fd = np.fmax.accumulate(np.concatenate(([self.fd_max], Fdn)))[1:]
+        self.fd_max = float(peak_fd[-1])
+        rel = (phase == PH_RETRACT) | (Fdn < RELEASE_SHARE * peak_fd)
         if self.first is None:
             on = np.flatnonzero(touch)
             if len(on):
@@ -222,7 +231,7 @@ class ContactStream:
             after = t >= self.first
             if after.any():
                 self.peak = max(self.peak, float(np.nanmax(Fn[after])))
-            pressing = after & (phase != PH_RETRACT)
+            pressing = after & ~rel
             was = np.concatenate(([self.touching], touch[:-1]))
             self.bounces += int(np.count_nonzero(was & ~touch & pressing))
             win = after & (t <= self.first + IMPACT_WINDOW)
@@ -237,10 +246,11 @@ class ContactStream:
                 both = win[1:] & win[:-1]
                 if both.any():
                     self.rate = max(self.rate, float(np.nanmax(rates[both])))
-        rel = phase == PH_RETRACT
-        if rel.any():
-            low = float(np.nanmin(Fn[rel]))
-            self.release_min = low if self.release_min is None else min(self.release_min, low)
+            rel = rel & after
+            if rel.any():
+                low = float(np.nanmin(Fn[rel]))
+                self.release_min = (low if self.release_min is None
+                                    else min(self.release_min, low))
         self.touching = bool(touch[-1])
         self.prev = (float(t[-1]), float(tau[-1, 0]), float(tau[-1, 1]))
 

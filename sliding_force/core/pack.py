@@ -27,15 +27,26 @@ from .kernel.layout import (
     C_AK,
     C_ALPHA,
     C_AM,
+    C_AP_ACCEL,
+    C_AP_ARMFIT,
+    C_AP_CSPEED,
     C_AP_DEBOUNCE,
     C_AP_EN,
+    C_AP_EST_AFTER,
     C_AP_FADE,
     C_AP_HANDOVER,
+    C_AP_HOLD,
     C_AP_KP,
     C_AP_KV,
+    C_AP_MOVING,
+    C_AP_RATE,
+    C_AP_REFINE,
+    C_AP_RELEASE,
     C_AP_RETRACT,
     C_AP_RTIME,
     C_AP_SEARCH,
+    C_AP_SEED,
+    C_AP_SLOW,
     C_AP_SPEED,
     C_AP_THRESH,
     C_AP_TOLD,
@@ -465,6 +476,11 @@ def pack_approach(C: np.ndarray, a: ApproachParams) -> None:
     C[C_AP_DEBOUNCE], C[C_AP_HANDOVER], C[C_AP_FADE] = a.debounce, a.handover_time, a.fade_time
     C[C_AP_KP], C[C_AP_KV] = a.kp, a.kv
     C[C_AP_RETRACT], C[C_AP_RTIME] = a.retract, a.retract_time
+    C[C_AP_MOVING], C[C_AP_RATE] = a.start_moving, a.handover_rate
+    C[C_AP_SEED], C[C_AP_REFINE] = a.seed_stiffness, a.refine_time
+    C[C_AP_RELEASE], C[C_AP_HOLD] = a.release_level, a.hold_estimate
+    C[C_AP_ACCEL], C[C_AP_CSPEED], C[C_AP_SLOW] = a.accel_time, a.contact_speed, a.slow_distance
+    C[C_AP_ARMFIT], C[C_AP_EST_AFTER] = a.touch_on_arm, a.estimate_after
 
 
 def pack_safety(C: np.ndarray, sf: SafetyParams) -> None:

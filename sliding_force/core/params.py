@@ -407,10 +407,14 @@ class ApproachParams:
 
     enabled: bool = False
     speed: float = 0.02
+    contact_speed: float = 0.005
+    slow_distance: float = 0.004
+    accel_time: float = 0.3
     surface: Vec2 = (0.0, 0.0)
     search: float = 0.005
     threshold: float = 1.0
     touch_level: float = 0.2
+    touch_on_arm: bool = True
     debounce: int = 3
     handover_time: float = 0.5
     fade_time: float = 0.02
@@ -418,14 +422,30 @@ class ApproachParams:
     kv: float = 40.0
     retract: float = 0.005
     retract_time: float = 1.0
+    start_moving: bool = True
+    handover_rate: bool = True
+    seed_stiffness: bool = True
+    refine_time: float = 0.2
+    release_level: float = 0.3
+    hold_estimate: float = 0.5
+    estimate_after: float = 0.3
 
     def __post_init__(self) -> None:
-        if min(self.speed, self.threshold, self.kp, self.kv, self.retract_time) <= 0.0:
-            raise ValueError("approach: speed, threshold, kp, kv, retract_time must be > 0")
+        if min(self.speed, self.threshold, self.kp, self.kv, self.retract_time,
+               self.accel_time) <= 0.0:
+            raise ValueError("approach: speed, threshold, kp, kv, retract_time and accel_time "
+                             "must be > 0")
+        if min(self.contact_speed, self.slow_distance) < 0.0:
+            raise ValueError("approach: contact_speed and slow_distance must be >= 0")
         if min(self.search, self.touch_level, self.handover_time, self.fade_time,
-               self.retract) < 0.0 or self.debounce < 1:
-            raise ValueError("approach: search, touch_level, handover_time, fade_time and "
-                             "retract must be >= 0, debounce >= 1")
+               self.retract, self.refine_time, self.release_level,
+               self.estimate_after) < 0.0 or self.debounce < 1:
+            raise ValueError("approach: search, touch_level, handover_time, fade_time, "
+                             "retract, refine_time, release_level and estimate_after "
+                             "must be >= 0, "
+                             "debounce >= 1")
+        if not 0.0 <= self.hold_estimate <= 1.0:
+            raise ValueError("approach.hold_estimate must be in [0, 1]")
         if self.touch_level >= self.threshold:
             raise ValueError("approach.touch_level must be below approach.threshold")
 

@@ -365,6 +365,15 @@ SPECS: tuple[ParamSpec, ...] = (
        read_only=True),
     _p("approach.speed", "float", 0.02, "m/s", "approach speed along reference.value's "
        "direction", nodes=(CONTROLLER,), read_only=True, **POS),
+    _p("approach.contact_speed", "float", 0.005, "m/s", "the approach's final speed, from "
+       "approach.slow_distance before the told surface (0: approach.speed all the way)",
+       nodes=(CONTROLLER,), read_only=True, **NONNEG),
+    _p("approach.slow_distance", "float", 0.004, "m", "how far before the told surface (along "
+       "the approach) it moves at the contact speed: at least the surface's uncertainty",
+       nodes=(CONTROLLER,), read_only=True, **NONNEG),
+    _p("approach.accel_time", "float", 0.3, "s", "each change of the approach's speed is a "
+       "smoothstep over this time (long against the tool's period on the sensor, so that it "
+       "does not ring)", nodes=(CONTROLLER,), read_only=True, **POS),
     _p("approach.surface", "vec2", (0.0, 0.0), "m", "where the controller is told the "
        "surface is, per axis from the tool's start", nodes=(CONTROLLER,), read_only=True),
     _p("approach.search", "float", 0.005, "m", "how far past the told surface the approach "
@@ -377,6 +386,10 @@ SPECS: tuple[ParamSpec, ...] = (
        "(a line F = k x + b through them)", nodes=(CONTROLLER,), read_only=True, **NONNEG),
     _p("approach.debounce", "int", 3, "samples", "the contact (and its loss) must hold this "
        "many samples in a row", nodes=(CONTROLLER,), read_only=True, min=1, max=1000),
+    _p("approach.touch_on_arm", "bool", True, "", "the touch's line is fitted against the "
+       "arm's position (the encoders: no sensor noise in it), its slope the series stiffness "
+       "of sensor and surface (false: against the tool's position x_r − K_s⁻¹F)",
+       nodes=(CONTROLLER,), read_only=True),
     _p("approach.handover_time", "float", 0.5, "s", "the law's reference crosses from the "
        "force at contact to the task's in this time", nodes=(CONTROLLER,), read_only=True,
        **NONNEG),
@@ -391,6 +404,32 @@ SPECS: tuple[ParamSpec, ...] = (
     _p("approach.retract_time", "float", 1.0, "s", "... in this time (a smoothstep, so the "
        "tool's acceleration the sensor sees stays small)", nodes=(CONTROLLER,),
        read_only=True, **POS),
+    _p("approach.start_moving", "bool", True, "", "at contact the observer and the "
+       "estimator's filters start from the tool's motion and the touch's force (false: at "
+       "rest, f_e = k̂ y)", nodes=(CONTROLLER,), read_only=True),
+    _p("approach.handover_rate", "bool", True, "", "the hand-over's reference starts at the "
+       "force's rate at contact and brakes it (false: from the contact force at rest)",
+       nodes=(CONTROLLER,), read_only=True),
+    _p("approach.seed_stiffness", "bool", True, "", "the sliding law's K̂_e diagonal (and the "
+       "damping least squares' k) start from the touch's slope at the first contact (false: "
+       "K_e_hat as given)", nodes=(CONTROLLER,), read_only=True),
+    _p("approach.refine_time", "float", 0.2, "s", "in contact the surface is refined from "
+       "a least-squares line of the force against the arm's position (quasi-static: no "
+       "tool inertia in it) and the law's origin moved to it in this time, from the end of "
+       "the hand-over (0: the touch's location kept)", nodes=(CONTROLLER,), read_only=True,
+       **NONNEG),
+    _p("approach.release_level", "float", 0.3, "N", "a release (the task asking less than the "
+       "threshold) leaves the law in charge until the measured force along the approach is "
+       "below this for debounce samples, then retracts (0: retract at once)",
+       nodes=(CONTROLLER,), read_only=True, **NONNEG),
+    _p("approach.estimate_after", "float", 0.3, "s", "the sliding law's K̂_e and Ĉ_e "
+       "adaptation is held for this long after each contact (the impact's transient: the "
+       "sensor sees the tool's inertia more than the surface; 0: adapts at once)",
+       nodes=(CONTROLLER,), read_only=True, **NONNEG),
+    _p("approach.hold_estimate", "float", 0.5, "", "once pressed, the sliding law's K̂_e and "
+       "Ĉ_e adaptation is held while the task asks for less than this part of "
+       "|reference.value| (the release, where the deflection is small and noisy; 0: never)",
+       nodes=(CONTROLLER,), read_only=True, min=0.0, max=1.0),
     # simulation
     _p("simulation.control_rate", "float", 1000.0, "Hz", "controller sample rate",
        read_only=True, min=1.0, max=1.0e6),

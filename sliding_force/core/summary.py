@@ -101,7 +101,8 @@ class SummaryStream:
                 self.profile_setpoints[i].add(t, F, np.full(len(t), self.final[i]))
             self.tracking[i].add(t, F - fd)
         if self.contact is not None:
-            self.contact.add(t, rows[:, R_F:R_F + 2], rows[:, R_CONTACT:R_CONTACT + 2],
+            self.contact.add(t, rows[:, R_F:R_F + 2], rows[:, R_FD:R_FD + 2],
+                             rows[:, R_CONTACT:R_CONTACT + 2],
                              rows[:, R_TASK], rows[:, R_TAU:R_TAU + 2])
         # the final estimates: the newest row that has them (an unanswered sample has none)
         has = np.flatnonzero(np.isfinite(rows[:, R_KHAT]))

@@ -98,6 +98,7 @@ from .layout import (
     S_DK,
     S_DXE,
     S_ERR,
+    S_EST_HOLD,
     S_FD,
     S_INT,
     S_KHAT,
@@ -298,7 +299,7 @@ def estimator_update(C, S, t: float, x_e, ddx_e, F) -> None:
     dK, dD, e, Delta, active = estimator_rates(C, t, x_e, ddx_e, F, (K[0], K[1], K[2], K[3]),
                                                (D[0], D[1], D[2], D[3]))
     S[S_ERR], S[S_ERR + 1] = e[0], e[1]
-    if not active:
+    if not active or S[S_EST_HOLD] != 0.0:  # held: the task's release (kernel/task.py)
         return
     T = C[PERIOD]
     for j in range(4):
@@ -316,7 +317,7 @@ def damping_update(C, S, t: float, x_e, dx_e, y) -> None:
     θ(0) = (k̂_ii(0), ĉ_ii(0)) with P(0) = k̂_ii(0)² diag(1, t_c²) (layout.CLS_PRIOR_TIME),
     the force noise as its variance, held while |x_ei| < min_deflection; only ĉ = max(0, c)
     is used (K̂_e stays the paper's gradient of eq. 26)."""
-    if C[C_E_EN] == 0 or t < C[C_E_START]:
+    if C[C_E_EN] == 0 or t < C[C_E_START] or S[S_EST_HOLD] != 0.0:
         return
     for i in range(2):
         j = S_CLS + CLS_SIZE * i + CLS_THETA

@@ -157,6 +157,17 @@ C_AP_FADE = _c()     # the effort crosses from the approach's to the law's, s
 C_AP_KP, C_AP_KV = _c(), _c()  # the motion servo's gains, 1/s², 1/s
 C_AP_RETRACT = _c()  # distance the tool backs off after the release, m
 C_AP_RTIME = _c()    # ... in this time (a smoothstep), s
+C_AP_MOVING = _c()   # the observer and estimator's filters start moving at contact (0: at rest)
+C_AP_RATE = _c()     # the hand-over starts at the contact's force rate, braked (0: at rest)
+C_AP_SEED = _c()     # K̂_e's diagonal starts from the touch's slope (0: kept)
+C_AP_REFINE = _c()   # the surface refined in contact, moved in over this time, s (0: off)
+C_AP_RELEASE = _c()  # the retract waits for the force along n below this, N (0: at once)
+C_AP_HOLD = _c()     # K̂_e, Ĉ_e held once the task asks less than this part of its force (0: off)
+C_AP_ACCEL = _c()    # the approach's speed changes by a smoothstep over this time, s
+C_AP_CSPEED = _c()   # the approach's final speed, m/s (0: approach.speed all the way)
+C_AP_SLOW = _c()     # ... from this far before the told surface, m
+C_AP_ARMFIT = _c()   # the touch's line against the arm's x_r (0: the tool's x_r − K_s⁻¹F)
+C_AP_EST_AFTER = _c()  # K̂_e, Ĉ_e held for this long after a contact, s (0: off)
 C_SIZE = _c.size
 
 # -- blocks of S repeated per signal or per axis -----------------------------------------------
@@ -182,6 +193,11 @@ CLS_THETA = _l(2)    # θ = (k, c)
 CLS_P = _l(3)        # its covariance: pkk, pkc, pcc
 CLS_SIZE = _l.size
 CLS_PRIOR_TIME = 0.1  # s: the prior spread of ĉ is k̂(0)·t_c (that of k is k̂(0) itself)
+
+_g = Slots()         # least-squares sums of a line of the force against x_r (task.refine)
+FIT_N, FIT_X, FIT_F, FIT_XX, FIT_XF, FIT_A, FIT_XA = _g.each(("n", "x", "F", "xx", "xF",
+                                                           "a", "xa"))
+FIT_SIZE = _g.size
 
 UH_ROWS = 10         # Cartesian forces kept for the predictor (a ring)
 
@@ -221,6 +237,14 @@ S_LOSSES = _s()            # contact lost during force control (re-approached)
 S_RELEASE = _s()           # a release was asked for (the ~/release service)
 S_TOUCH_HEAD = _s()        # ring of the last TOUCH_ROWS (tool position, force) per axis
 S_TOUCH = _s(4 * TOUCH_ROWS)
+S_CONTACT_DF = _s(2)       # the force's rate at contact (the touch's slope in time), N/s
+S_CONTACT_K = _s(2)        # the touch's stiffness (its line's slope; 0: none), N/m
+S_BRAKE = _s(2)            # the hand-over's braking time per axis, s
+S_TOUCH_XS = _s(2)         # the surface as the touch located it, m
+S_FIT = _s(2 * FIT_SIZE)   # the contact's line F(x_r), axis i at S_FIT + i·FIT_SIZE
+S_FIT_V = _s(2)            # ẋ_r of the last sample the line took, m/s
+S_REFINED = _s()           # the refined surface is in (the damping estimate restarted then)
+S_EST_HOLD = _s()          # the estimator's adaptation is held (the release: kernel/task.py)
 S_SIZE = _s.size
 
 # -- FS: the fault stage's state; a fifo row ---------------------------------------------------
