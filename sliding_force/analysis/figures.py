@@ -8,6 +8,8 @@ Row 3: environment velocity per axis (Figs. 5–6, 12–13).
 Row 4: the diagonal of D_k (Figs. 7–8) and of K̂_e against the true stiffness.
 Row 5: K̂_e's error ‖K̂_e − K_e‖/‖K_e‖ (%, log scale) and the joint efforts.
 Row 6: the sliding variable s per axis.
+With an approach (docs/contact.md) every panel shades the task's phases and marks the
+plant's first contact.
 Every figure carries ``sliding_force`` in its metadata (outputs.is_ours recognises it).
 """
 
@@ -22,6 +24,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter  # noqa: E402
+
+from sliding_force.core.kernel.layout import PH_FORCE, PHASES  # noqa: E402
 
 CREATOR = f"sliding_force (matplotlib {matplotlib.__version__})"
 
@@ -83,6 +87,39 @@ def _stiffness_error(a: plt.Axes, t: np.ndarray, series: Mapping[str, np.ndarray
     a.yaxis.set_minor_formatter(NullFormatter())
 
 
+PHASE_COLOURS = {"approach": "0.85", "retract": "#fdd0a2", "missed": "#fcbba1"}
+
+
+def _phases(axes: np.ndarray, series: Mapping[str, np.ndarray]) -> None:
+    """The task's phases (kernel/task.py) as shaded spans on every panel (contact, the
+    force law, unshaded), and the plant's first contact as a dotted line; nothing for a
+    run without an approach (every sample in phase ``force``)."""
+    if "task_phase" not in series:
+        return
+    t, ph = series["t"], np.nan_to_num(series["task_phase"], nan=PH_FORCE)
+    if not (ph != PH_FORCE).any():
+        return
+    cuts = [0, *(np.flatnonzero(np.diff(ph)) + 1), len(t)]
+    seen: set[str] = set()
+    for a0, a1 in zip(cuts[:-1], cuts[1:], strict=True):
+        name = PHASES[int(ph[a0])]
+        colour = PHASE_COLOURS.get(name)
+        if colour is None:
+            continue
+        end = t[a1] if a1 < len(t) else t[-1]
+        for k, a in enumerate(axes.flat):
+            a.axvspan(t[a0], end, color=colour, alpha=0.5, lw=0,
+                      label=name if k == 0 and name not in seen else None)
+        seen.add(name)
+    if "contact_x" in series:
+        touch = np.flatnonzero(np.nan_to_num(np.maximum(series["contact_x"],
+                                                        series["contact_y"])) > 0.5)
+        if len(touch):
+            for k, a in enumerate(axes.flat):
+                a.axvline(t[touch[0]], color="k", ls=":", lw=0.8,
+                          label="first contact" if k == 0 else None)
+
+
 def paper_figure(series: Mapping[str, np.ndarray], title: str, path: str | Path,
                  scale: tuple[float, float] | None = None) -> Path:
     """Write the figure for time series keyed like simulation.COLUMNS; return the path.
@@ -137,6 +174,8 @@ def paper_figure(series: Mapping[str, np.ndarray], title: str, path: str | Path,
     a.set_ylabel("effort (N·m)")
     a.set_title("Joint efforts")
     a.legend(loc="upper right")
+    _phases(axes, series)
+    axes[0, 0].legend(loc="lower right", fontsize=8)
     for a in axes.flat:
         a.grid(True, alpha=0.3)
     fig.suptitle(title)

@@ -9,8 +9,9 @@ max over the window, % of ‖K_e‖), ``tracking_rms_pct`` and ``tracking_max_pc
 ContactStream): ``contact_overshoot_pct`` (the peak force after the first contact over
 |F_d|, %), ``contact_bounces`` (≤), ``contact_settling_s`` (first contact to the 2 % band,
 ≤), ``impact_effort_max_Nm``, ``impact_effort_rate_max`` (N·m/s, over the impact's first
-0.5 s), ``release_undershoot_pct`` (how far the force went below zero after the release,
-% of |F_d|). A stated claim the run has no value for (a
+0.5 s), ``release_undershoot_pct`` (how far the force went below zero in the release,
+% of |F_d|), ``contact_at_end`` (≤; 1 if the tool still touches the surface at the end, 0
+if it left: a release claims 0). A stated claim the run has no value for (a
 set-point metric of a moving reference, a metric of an axis that never settled) is not
 met: a run is a success only if every claim it states was checked and held.
 """
@@ -20,7 +21,8 @@ from __future__ import annotations
 from typing import Any
 
 NOTES = ("source", "window_s", "D_k_final")  # core/scenario.py CLAIM_NOTES
-AT_MOST = ("settling_time_s", "contact_bounces", "contact_settling_s")  # ≤, the others <
+AT_MOST = ("settling_time_s", "contact_bounces", "contact_settling_s",
+           "contact_at_end")  # ≤, the others <
 
 
 def _fmt(v: float | None, digits: int = 4) -> str:
@@ -51,6 +53,8 @@ def claim_values(summary: dict[str, Any]) -> dict[str, float | None]:
         "impact_effort_max_Nm": c.get("effort_max_Nm"),
         "impact_effort_rate_max": c.get("effort_rate_max_Nm_per_s"),
         "release_undershoot_pct": c.get("release_undershoot_pct"),
+        "contact_at_end": (None if c.get("touching_at_end") is None
+                           else float(c["touching_at_end"])),
         "steady_state_error_pct": _worst(ax("steady_state_error_pct")),
         "settling_time_s": _worst(ax("settling_time_s")),
         "chattering_pct": _worst([pct_of_desired(a) for a in axes]),
@@ -152,6 +156,8 @@ def format_table(summary: dict[str, Any], claims: dict[str, Any] | None = None) 
         if c.get("release_undershoot_pct") is not None:
             row("release: force below 0 (% of F_d)", c["release_undershoot_pct"], None,
                 "release_undershoot_pct")
+        row("touching the surface at the end (1/0)", float(c["touching_at_end"]), None,
+            "contact_at_end", "<=")
     K, D = summary.get("stiffness_estimate"), summary.get("uncertainty_bound")
     if summary.get("estimator_enabled") and K is not None:
         row("final K̂_e diagonal (N/m)", K[0][0], K[1][1], digits=7)

@@ -41,7 +41,7 @@ CLAIM_KEYS = (
     "stiffness_error_pct", "D_k_final", "tracking_rms_pct", "tracking_max_pct", "effort_pp_Nm",
     "effort_rate_max", "environment_velocity_pp", "contact_overshoot_pct", "contact_bounces",
     "contact_settling_s", "impact_effort_max_Nm", "impact_effort_rate_max",
-    "release_undershoot_pct",
+    "release_undershoot_pct", "contact_at_end",
 )
 # informational: printed, never judged (window_s sets the window of the judged ones)
 CLAIM_NOTES = ("source", "window_s", "D_k_final")
