@@ -19,7 +19,8 @@ PACKAGE_FILES = ("setup.py", "setup.cfg", "package.xml", "resource", "sliding_fo
 
 
 @pytest.mark.parametrize("name", ["example1", "example2", "example1_real_sensor",
-                                  "example2_real_sensor", "example1_real_sensor_dds"])
+                                  "example2_real_sensor", "example1_real_sensor_dds",
+                                  "approach_real_sensor", "press_release_real_sensor"])
 def test_node_parameter_files_match_the_generator(name):
     committed = (ROOT / "config" / f"{name}.yaml").read_text()
     generated = export_scenario(ROOT / "config" / "scenarios" / f"{name}.yaml")
