@@ -1,8 +1,14 @@
-"""The stiffness × damping tables of docs/robustness.md ("Realistic sensor") from a sweep's
-results.csv: steady-state error over the last second, % of F_d, worse axis, per controller;
-the median over any further grid dimension (sensor seeds); "div" where a point diverged.
+"""The tables of docs/robustness.md from a sweep's results.csv, per controller, the median
+over any further grid dimension (sensor seeds); "div" where a point diverged in any.
+
+- stiffness × damping ("Realistic sensor"): steady-state error over the last second, % of
+  F_d, worse axis;
+- ``--contact`` stiffness × surface position ("Contact"): peak force after the first contact
+  over |F_d| (%) / bounces / first contact to the 2 % band (s, "–": not within the run) /
+  steady-state error (%); "miss" where no contact was made.
 
     .venv/bin/python tools/sweep_table.py out/sweep_real_sensor/results.csv [--label "0.05 N"]
+    .venv/bin/python tools/sweep_table.py out/sweep_contact_20/results.csv --contact
 """
 
 from __future__ import annotations
@@ -46,11 +52,62 @@ def ratios(cells: dict[tuple[str, float, float], str], a: str, b: str) -> list[s
     return bad
 
 
+def _f(v: str) -> float:
+    return math.nan if v in ("", "None") else float(v)
+
+
+def contact_cells(path: Path) -> dict[tuple[str, float, float], str]:
+    """(controller, stiffness, surface) → "overshoot / bounces / settling / sse"."""
+    vals: dict[tuple[str, float, float], list[dict[str, str]]] = defaultdict(list)
+    with path.open() as f:
+        for row in csv.DictReader(f):
+            key = (row["controller"], float(row["environment.stiffness"]),
+                   float(row["environment.surface"]))
+            vals[key].append(row)
+    out: dict[tuple[str, float, float], str] = {}
+    for key, rows in vals.items():
+        if any(r["diverged"] == "True" for r in rows):
+            out[key] = "div"
+            continue
+        if any(math.isnan(_f(r["first_contact_s"])) for r in rows):
+            out[key] = "miss"
+            continue
+        med = {c: statistics.median(_f(r[c]) for r in rows) for c in
+               ("contact_overshoot_pct", "contact_bounces", "contact_settling_s")}
+        sse = statistics.median(max(_f(r["sse_x_pct"]), _f(r["sse_y_pct"])) for r in rows)
+        settle = med["contact_settling_s"]
+        out[key] = (f"{med['contact_overshoot_pct']:.3g} / {med['contact_bounces']:.0f} / "
+                    + ("–" if math.isnan(settle) else f"{settle:.2f}")
+                    + f" / {sse:.2g}")
+    return out
+
+
+def contact_table(path: Path, nominal: float) -> None:
+    """The --contact table: rows the surface's error from ``nominal`` (m), columns k_e."""
+    cells = contact_cells(path)
+    ctrls = list(dict.fromkeys(c for c, _, _ in cells))
+    ks = sorted({k for _, k, _ in cells})
+    zs = sorted({z for _, _, z in cells})
+    print("| law | error mm | " + " | ".join(f"k_e {k:.0e}" for k in ks) + " |")
+    print("|---|---|" + "---|" * len(ks))
+    for c in ctrls:
+        for z in zs:
+            print(f"| {c} | {1e3 * (z - nominal):+.1f} | "
+                  + " | ".join(cells.get((c, k, z), "–") for k in ks) + " |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path)
     ap.add_argument("--label", default="")
+    ap.add_argument("--contact", action="store_true",
+                    help="stiffness × surface position: the contact's metrics")
+    ap.add_argument("--nominal", type=float, default=0.015,
+                    help="--contact: where the controller is told the surface is (m)")
     args = ap.parse_args()
+    if args.contact:
+        contact_table(args.results, args.nominal)
+        return
     cells = load(args.results)
     ctrls = list(dict.fromkeys(c for c, _, _ in cells))
     ks = sorted({k for _, k, _ in cells})

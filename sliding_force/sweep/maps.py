@@ -5,7 +5,9 @@ dimensions, a cell shows the worst value over them (largest error, settling time
 chattering; least stable; smallest margin). Metrics take the worse of the two axes. With a
 ``margin:`` section two more maps show |log10| of the factor the key survives (down, up).
 A random sample is drawn as a scatter instead. Dark cells: diverged (and, for settling,
-not settled).
+not settled; for the contact's maps, no contact). A unilateral contact's sweep adds three
+maps: the peak force after the first contact over |F_d|, the bounces, and the time from
+the first contact to the 2 % band.
 """
 
 from __future__ import annotations
@@ -25,7 +27,15 @@ METRICS: dict[str, tuple[str, str]] = {
     "chattering": ("chattering, peak-to-peak N (log10)", "log"),
     "stability": ("stability", "class"),
 }
-FLOOR = {"steady_state_error": 1e-6, "chattering": 1e-6}
+# a unilateral contact's (core/metrics.ContactStream), drawn when the rows have them
+CONTACT_METRICS: dict[str, tuple[str, str]] = {
+    "contact_overshoot": ("peak force after the first contact over |F_d|, % (log10)", "log"),
+    "contact_bounces": ("contact losses after the first contact (bounces)", "linear"),
+    "contact_settling": ("first contact to the 2 % band, s", "linear"),
+}
+CONTACT_COLUMN = {"contact_overshoot": "contact_overshoot_pct",
+                  "contact_bounces": "contact_bounces", "contact_settling": "contact_settling_s"}
+FLOOR = {"steady_state_error": 1e-6, "chattering": 1e-6, "contact_overshoot": 0.1}
 MARGINS = ("margin_down", "margin_up")   # shown when the spec has a margin: section
 LEAST_IS_WORST = ("stability", *MARGINS)
 
@@ -37,6 +47,11 @@ def _value(metric: str, r: dict[str, Any]) -> float:
     if metric in MARGINS:
         v = _num(r.get(metric))
         return abs(math.log10(v)) if v > 0 else math.nan
+    if metric in CONTACT_COLUMN:
+        v = _num(r.get(CONTACT_COLUMN[metric]))
+        if _truthy(r.get("diverged")) or math.isnan(v):
+            return math.nan
+        return math.log10(max(v, FLOOR[metric])) if metric in FLOOR else v
     cols = {"steady_state_error": ("sse_x_pct", "sse_y_pct"),
             "settling_time": ("settling_x_s", "settling_y_s"),
             "chattering": ("chattering_x_N", "chattering_y_N")}[metric]
@@ -55,6 +70,11 @@ def _worse(metric: str, a: float, b: float) -> float:
     return min(a, b) if metric in LEAST_IS_WORST else max(a, b)
 
 
+def _truthy(v: Any) -> bool:
+    """A row's boolean: True, or "True" read back from results.csv."""
+    return v is True or v == "True"
+
+
 def _num(v: Any) -> float:
     try:
         return float(v)
@@ -64,7 +84,8 @@ def _num(v: Any) -> float:
 
 def write_maps(spec: SweepSpec, rows: list[dict[str, Any]], out: str | Path,
                dpi: int = 80) -> dict[str, Path]:
-    """Write ``out/<metric>.png`` for the four metrics; returns their paths."""
+    """Write ``out/<metric>.png`` for the four metrics (and the contact's three where the
+    rows have a first contact); returns their paths."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -84,6 +105,8 @@ def write_maps(spec: SweepSpec, rows: list[dict[str, Any]], out: str | Path,
     cols = min(n, 4)
     nrows = math.ceil(n / cols)
     metrics = dict(METRICS)
+    if any(r.get("first_contact_s") not in (None, "") for r in rows):
+        metrics.update(CONTACT_METRICS)
     if spec.margin:
         for m, way in zip(MARGINS, ("down", "up"), strict=True):
             if any(r.get(m) not in (None, "") for r in rows):

@@ -38,8 +38,19 @@ METRIC_COLUMNS = (
     "tracking_rms_x_pct", "tracking_rms_y_pct", "tracking_max_x_pct", "tracking_max_y_pct",
     "effort_pp_1_Nm", "effort_pp_2_Nm", "effort_rate_1_Nm_s", "effort_rate_2_Nm_s",
     "env_velocity_pp_x_mps", "env_velocity_pp_y_mps",
-    "stiffness_error_pct", "sim_time_s", "wall_time_s",
+    "stiffness_error_pct",
+    # a unilateral contact (core/metrics.ContactStream; empty otherwise)
+    "first_contact_s", "contact_overshoot_pct", "contact_bounces", "contact_settling_s",
+    "impact_effort_max_Nm", "impact_effort_rate_max", "release_undershoot_pct",
+    "contact_at_end",
+    "sim_time_s", "wall_time_s",
 )
+CONTACT_COLUMNS = {  # column: key of summary(...)["contact"]
+    "first_contact_s": "first_contact_s", "contact_overshoot_pct": "overshoot_pct",
+    "contact_bounces": "bounces", "contact_settling_s": "settling_s",
+    "impact_effort_max_Nm": "effort_max_Nm", "impact_effort_rate_max": "effort_rate_max_Nm_per_s",
+    "release_undershoot_pct": "release_undershoot_pct", "contact_at_end": "touching_at_end",
+}
 MARGIN_COLUMNS = ("margin_down", "margin_up")
 
 
@@ -47,7 +58,9 @@ def evaluate(values: dict[str, Any], duration: float, window: float) -> dict[str
     """Simulate one point and return its metrics (the METRIC_COLUMNS).
 
     stability: "diverged" (left the limits), "oscillating" (bounded but outside the 2 % band
-    at the end on some axis) or "settled"; wall_time_s: the compiled loop's own time.
+    at the end on some axis) or "settled"; wall_time_s: the compiled loop's own time; the
+    contact columns (CONTACT_COLUMNS) of a unilateral contact, None otherwise (a run that
+    never touched has first_contact_s None).
     """
     res = simulate(build_scenario(values), duration=duration)
     s = summary(res, window=window, spectral=False)
@@ -73,8 +86,18 @@ def evaluate(values: dict[str, Any], duration: float, window: float) -> dict[str
         "effort_rate_1_Nm_s": rate[0], "effort_rate_2_Nm_s": rate[1],
         "env_velocity_pp_x_mps": env["x"], "env_velocity_pp_y_mps": env["y"],
         "stiffness_error_pct": s["stiffness_error_pct"],
+        **contact_columns(s.get("contact")),
         "sim_time_s": float(s["duration_s"]), "wall_time_s": res.wall_time,
     }
+
+
+def contact_columns(c: dict[str, Any] | None) -> dict[str, Any]:
+    """The CONTACT_COLUMNS of a summary's ``contact`` entry (None: no unilateral contact)."""
+    c = c or {}
+    out = {col: c.get(key) for col, key in CONTACT_COLUMNS.items()}
+    if out["contact_at_end"] is not None:
+        out["contact_at_end"] = int(out["contact_at_end"])
+    return out
 
 
 Task = tuple[str, dict[str, Any]]
