@@ -24,6 +24,13 @@ EX2 = ROOT / "config" / "scenarios" / "example2.yaml"
 RS1 = ROOT / "config" / "scenarios" / "example1_real_sensor.yaml"
 RS2 = ROOT / "config" / "scenarios" / "example2_real_sensor.yaml"
 
+# a quick approach: contact after ~0.08 s, every phase of the task within DURATION
+APPROACH_FAST = {"environment.contact": "unilateral", "environment.surface": [0.0004, 0.0004],
+                 "approach.enabled": True, "approach.surface": [0.0005, 0.0005],
+                 "approach.speed": 0.03, "approach.contact_speed": 0.01,
+                 "approach.slow_distance": 0.0003, "approach.accel_time": 0.05,
+                 "approach.handover_time": 0.04, "approach.estimate_after": 0.03,
+                 "approach.refine_time": 0.02, "approach.retract_time": 0.05}
 # One case per schema choice (file, overrides); each is run compiled and interpreted.
 CHOICES: dict[str, tuple[Path, dict]] = {
     "example1": (EX1, {}),
@@ -56,6 +63,12 @@ CHOICES: dict[str, tuple[Path, dict]] = {
                                   "environment.damping": [[30.0, 0.0], [0.0, 30.0]]}),
     "effort_limits": (EX1, {"safety.max_effort": [30.0, 30.0],
                             "safety.max_effort_rate": [0.05, 0.05]}),
+    # the task (kernel/task.py): approach with two speeds, contact, hand-over, hold, refine,
+    # release and retract, all within DURATION
+    "approach": (RS1, {**APPROACH_FAST, "reference.kind": "trapezoid",
+                       "reference.ramp_time": 0.03, "reference.hold_time": 0.05,
+                       "reference.release_time": 0.03, "reference.start": 0.1}),
+    "approach_admittance": (EX1, {**APPROACH_FAST, "controller.type": "admittance"}),
 }
 DURATION = 0.25
 
