@@ -230,15 +230,25 @@ def lockstep() -> None:
                                                         "contact", "Fd")]
     ctrl = [c for c in COLUMNS if c.split("_")[0] in ("tau", "task", "Khat", "Dk", "s", "e")]
     d = sc.sensor.delay_periods  # the controller's rows carry the sample they answer
-    same = all(np.array_equal(rows[:, COLUMNS.index(c)], ref[:, COLUMNS.index(c)],
-                              equal_nan=True) for c in plant)
-    same_c = all(np.array_equal(rows[:-d, COLUMNS.index(c)][np.isfinite(rows[:-d, COLUMNS.index(
-        c)])], ref[d:, COLUMNS.index(c)][np.isfinite(rows[:-d, COLUMNS.index(c)])])
-        for c in ctrl)
+
+    def equal(cols: list[str], shift: int) -> tuple[bool, int]:
+        """Bit for bit where the bag has the value (and how many values it lacks)."""
+        ok, missing = True, 0
+        for col in cols:
+            a = rows[:len(rows) - shift, COLUMNS.index(col)]
+            b = ref[shift:, COLUMNS.index(col)]
+            have = np.isfinite(a)
+            missing += int((~have).sum())
+            ok = ok and np.array_equal(a[have], b[have])
+        return ok, missing
+
+    same, miss = equal(plant, 0)
+    same_c, miss_c = equal(ctrl, d)
     c = SummaryStream(sc).add(rows).summary(SimResult(sc, rows)).get("contact") or {}
     print(f"\nLockstep (sliding-force run --mode lockstep --record): plant columns equal "
-          f"simulate's bit for bit: {same}; controller columns, {d} period(s) earlier (the "
-          f"sample they answer): {same_c}; from the bag: release undershoot "
+          f"simulate's bit for bit: {same} ({miss} values not in the bag); controller "
+          f"columns, {d} period(s) earlier (the sample they answer): {same_c} ({miss_c} not "
+          f"in the bag); from the bag: release undershoot "
           f"{fmt(c.get('release_undershoot_pct'))} % of F_d, touching at the end "
           f"{c.get('touching_at_end')}, bounces {c.get('bounces')}")
 
@@ -248,11 +258,15 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--lockstep", action="store_true", help="also the release through the "
                     "nodes in lockstep (ROS 2, ~30 s)")
-    ap.add_argument("--only", choices=("goals", "changes", "bounds"))
+    ap.add_argument("--only", choices=("goals", "changes", "bounds", "none"),
+                    help="one table (none: only --lockstep)")
     args = ap.parse_args()
-    for name, fn in (("goals", goals), ("changes", changes), ("bounds", bounds)):
-        if args.only in (None, name):
-            fn(args.seeds) if name != "bounds" else fn()
+    if args.only in (None, "goals"):
+        goals(args.seeds)
+    if args.only in (None, "changes"):
+        changes(args.seeds)
+    if args.only in (None, "bounds"):
+        bounds()
     if args.lockstep:
         lockstep()
 
