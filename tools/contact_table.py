@@ -62,7 +62,8 @@ CHANGES: list[tuple[str, dict[str, Any]]] = [
     ("− adaptation held through the impact", {"approach.estimate_after": 0.0}),
     ("− contact speed (20 mm/s to the surface)", {"approach.contact_speed": 0.0}),
     ("− long speed ramps (accel_time 0.1 s)", {"approach.accel_time": 0.1}),
-    ("+ eq. 18 (absorption: squared)", {"controller.absorption": "squared"}),
+    ("+ eq. 18 (absorption: squared, ε = 10⁻⁴)", {"controller.absorption": "squared"}),
+    ("+ eq. 18 as printed (absorption: paper, ‖w‖)", {"controller.absorption": "paper"}),
 ]
 RELEASE_CHANGES: list[tuple[str, dict[str, Any]]] = [
     ("**the approach design** (press_release_real_sensor.yaml)", {}),
@@ -166,17 +167,18 @@ def changes(seeds: list[int]) -> None:
     print(f"\nCells: overshoot % / bounces / first contact → 2 % band s / steady-state "
           f"error % / force p-p % / K̂_e error % / impact effort max N·m / impact effort "
           f"rate max N·m/s; median over seeds {seeds}; '–' none (not settled, no contact).\n")
-    print("| change | approach_real_sensor.yaml | the same at 50 mm/s on 10⁵ N/m |")
-    print("|---|---|---|")
+    print("| change | approach_real_sensor.yaml | the same at 50 mm/s on 10⁵ N/m | … with one "
+          "speed, 50 mm/s into the surface |")
+    print("|---|---|---|---|")
     keys = ("contact_overshoot_pct", "contact_bounces", "contact_settling_s",
             "steady_state_error_pct", "chattering_pct", "stiffness_error_pct",
             "impact_effort_max_Nm", "impact_effort_rate_max")
     for name, over in CHANGES:
         cells = []
-        for extra in ({}, STIFF):
+        for extra in ({}, STIFF, {**STIFF, "approach.contact_speed": 0.0}):
             m = medians(APPROACH, {**over, **extra}, seeds)
             cells.append("diverges" if m["diverged"] else " / ".join(fmt(m[k]) for k in keys))
-        print(f"| {name} | {cells[0]} | {cells[1]} |")
+        print(f"| {name} | " + " | ".join(cells) + " |")
     print("\nRelease (press_release_real_sensor.yaml): undershoot % of F_d / touching at the "
           "end / K̂_e drift in the release %\n")
     print("| change | release |\n|---|---|")
@@ -186,13 +188,34 @@ def changes(seeds: list[int]) -> None:
             "release_undershoot_pct", "contact_at_end", "khat_drift_pct")) + " |")
 
 
+def absorption(seeds: list[int]) -> None:
+    """Eq. 18 in example1_real_sensor.yaml (bilateral, from rest): what it does without an
+    impact, beside the approach's table rows."""
+    print(f"\nEq. 18 on example1_real_sensor.yaml (bilateral, 10 s): 2 % settling s / "
+          f"steady-state error % / effort rate max over the run N·m/s (larger joint); "
+          f"median over seeds "
+          f"{seeds}\n")
+    print("| absorption | example1_real_sensor.yaml |\n|---|---|")
+    for mode in ("squared", "paper", "off"):
+        out = []
+        for seed in seeds:
+            s, rows = run(SCEN / "example1_real_sensor.yaml", {"controller.absorption": mode},
+                          seed)
+            v = claim_values(s)
+            tau = rows[:, [COLUMNS.index("tau_1"), COLUMNS.index("tau_2")]]
+            rate = float(np.abs(np.diff(tau, axis=0)).max()) / (rows[1, 0] - rows[0, 0])
+            out.append((v["settling_time_s"], v["steady_state_error_pct"], rate))
+        med = [statistics.median(x[i] for x in out) for i in range(3)]
+        print(f"| {mode} | {fmt(med[0])} / {fmt(med[1])} / {fmt(med[2])} |")
+
+
 def bounds() -> None:
     sc = load_scenario(APPROACH)
     ks, me = sc.sensor.k_so[0], 1.0  # N/m, kg (environment.inertia)
     print(f"\nImpact bounds (sliding_force/analysis/impact.py; k_s = {ks:g} N/m, m_e = {me:g} "
           f"kg, H_r = diag(10, 20) kg at the contact pose; v per axis = speed/√2):\n")
     print(f"- an undamped surface throws the tool off without preload iff k_e/k_s > "
-          f"{bounce_ratio():.4f}, at any speed")
+          f"{bounce_ratio():.4f}, at any speed\n")
     print("| k_e N/m | speed mm/s | tool leaves | after ms | flies off µm | c_e that holds "
           "it N·s/m | peak force if the arm is stopped by the springs alone, x / y N |")
     print("|---|---|---|---|---|---|---|")
@@ -265,6 +288,8 @@ def main() -> None:
         goals(args.seeds)
     if args.only in (None, "changes"):
         changes(args.seeds)
+    if args.only in (None, "changes"):
+        absorption(args.seeds)
     if args.only in (None, "bounds"):
         bounds()
     if args.lockstep:

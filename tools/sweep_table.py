@@ -8,7 +8,8 @@ over any further grid dimension (sensor seeds); "div" where a point diverged in 
   steady-state error (%); "miss" where no contact was made.
 
     .venv/bin/python tools/sweep_table.py out/sweep_real_sensor/results.csv [--label "0.05 N"]
-    .venv/bin/python tools/sweep_table.py out/sweep_contact_20/results.csv --contact
+    .venv/bin/python tools/sweep_table.py out/sweep_contact_20/results.csv --contact \
+        [--compare sliding sliding_eq18]
 """
 
 from __future__ import annotations
@@ -96,17 +97,43 @@ def contact_table(path: Path, nominal: float) -> None:
                   + " | ".join(cells.get((c, k, z), "–") for k in ks) + " |")
 
 
+def compare(path: Path, a: str, b: str) -> None:
+    """--contact --compare A B: per point (same stiffness, surface, seed) B's overshoot less
+    A's (percentage points) and both laws' impact effort rate (N·m/s), over the sweep."""
+    pts: dict[tuple[str, ...], dict[str, dict[str, str]]] = defaultdict(dict)
+    with path.open() as f:
+        for row in csv.DictReader(f):
+            key = (row["environment.stiffness"], row["environment.surface"], row["sensor.seed"])
+            pts[key][row["controller"]] = row
+    d, ra, rb = [], [], []
+    for p in pts.values():
+        if a in p and b in p and "" not in (p[a]["contact_overshoot_pct"],
+                                           p[b]["contact_overshoot_pct"]):
+            d.append(_f(p[b]["contact_overshoot_pct"]) - _f(p[a]["contact_overshoot_pct"]))
+            ra.append(_f(p[a]["impact_effort_rate_max"]))
+            rb.append(_f(p[b]["impact_effort_rate_max"]))
+    print(f"{len(d)} points: {b} − {a} overshoot {min(d):+.2f} … {max(d):+.2f} points "
+          f"(median {statistics.median(d):+.3f}); impact effort rate max N·m/s, median / max: "
+          f"{a} {statistics.median(ra):.0f} / {max(ra):.0f}, "
+          f"{b} {statistics.median(rb):.0f} / {max(rb):.0f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path)
     ap.add_argument("--label", default="")
     ap.add_argument("--contact", action="store_true",
                     help="stiffness × surface position: the contact's metrics")
+    ap.add_argument("--compare", nargs=2, metavar=("A", "B"),
+                    help="--contact: B's overshoot less A's and both impact effort rates")
     ap.add_argument("--nominal", type=float, default=0.015,
                     help="--contact: where the controller is told the surface is (m)")
     args = ap.parse_args()
     if args.contact:
         contact_table(args.results, args.nominal)
+        if args.compare:
+            print()
+            compare(args.results, *args.compare)
         return
     cells = load(args.results)
     ctrls = list(dict.fromkeys(c for c, _, _ in cells))
