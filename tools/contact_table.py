@@ -188,6 +188,25 @@ def changes(seeds: list[int]) -> None:
             "release_undershoot_pct", "contact_at_end", "khat_drift_pct")) + " |")
 
 
+def hold(seeds: list[int]) -> None:
+    """approach.estimate_after against the design's impacts and one-speed stiff ones."""
+    cases = (("approach_real_sensor.yaml", {}), ("50 mm/s on 10⁵ N/m", STIFF),
+             ("one speed 20 mm/s on 10⁵", {**STIFF, "approach.speed": 0.02,
+                                           "approach.contact_speed": 0.0}),
+             ("one speed 50 mm/s on 10⁵", {**STIFF, "approach.contact_speed": 0.0}))
+    print(f"\napproach.estimate_after: overshoot % / bounces / first contact → 2 % band s; "
+          f"median over seeds {seeds}\n")
+    print("| estimate_after s | " + " | ".join(c for c, _ in cases) + " |")
+    print("|---|" + "---|" * len(cases))
+    for after in (0.0, 0.05, 0.1, 0.2, 0.3):
+        cells = []
+        for _, over in cases:
+            m = medians(APPROACH, {**over, "approach.estimate_after": after}, seeds)
+            cells.append("diverges" if m["diverged"] else " / ".join(fmt(m[k]) for k in (
+                "contact_overshoot_pct", "contact_bounces", "contact_settling_s")))
+        print(f"| {after:g} | " + " | ".join(cells) + " |")
+
+
 def absorption(seeds: list[int]) -> None:
     """Eq. 18 in example1_real_sensor.yaml (bilateral, from rest): what it does without an
     impact, beside the approach's table rows."""
@@ -289,6 +308,7 @@ def main() -> None:
     if args.only in (None, "changes"):
         changes(args.seeds)
     if args.only in (None, "changes"):
+        hold(args.seeds)
         absorption(args.seeds)
     if args.only in (None, "bounds"):
         bounds()
