@@ -13,7 +13,7 @@ import pytest
 
 from ros_helpers import DDS_TIMING, ROOT, cli, next_domain, start_cli
 from sliding_force.bag import BagTruncatedWarning, bag_info, read_messages
-from sliding_force.bag.suite import write_result_bag
+from sliding_force.bag.headless import write_result_bag
 from sliding_force.core.scenario import load_scenario
 from sliding_force.core.simulation import simulate
 
@@ -65,9 +65,10 @@ def test_recorder_keeps_up_with_every_topic_at_1khz(tmp_path: Path, three_second
     sent, got = _by_topic(three_seconds), _by_topic(bag)
     assert {t: len(v) for t, v in got.items()} == {t: len(v) for t, v in sent.items()}
     assert len(sent["/joint_states"]) == 3001
-    # 12 suite topics x 3001 samples, the scenario, 91 marker arrays (30 Hz) and the URDF
-    assert sum(len(v) for v in sent.values()) == 36105
-    assert "recorded 36105 messages" in out
+    # 14 suite topics x 3001 samples, the scenario, the epoch, 91 marker arrays (30 Hz) and
+    # the URDF
+    assert sum(len(v) for v in sent.values()) == 42108
+    assert "recorded 42108 messages" in out
 
 
 @pytest.mark.slow  # replay and record are in the default run (keeps_up_with_every_topic)

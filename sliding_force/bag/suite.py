@@ -1,15 +1,18 @@
-"""The suite's topics in a bag: write a headless run with them, and rebuild the time series
-(one row per sample, ``simulation.COLUMNS``) from any bag of the suite.
+"""The suite's topics in a bag: rebuild the time series (one row per sample,
+``summary.COLUMNS``) from any bag of the suite (bag/headless.py writes a headless run with
+them). No kernel here: `run`'s monitor assembles its rows with it without numba.
 
 A run's scenario travels with it on ``/sliding_force/scenario`` (std_msgs/String, YAML of the
 validated dotted values plus ``name`` and ``claims``), so `plot` can print the same metrics
-as `simulate` from the bag alone.
+as `simulate` from the bag alone. The plant's epoch (``/plant_sim/epoch``, the stamp of
+sample 0) gives the model time of a stamp: 0 in lockstep and in `simulate` bags (stamps are
+model time, as in every bag before the epoch existed), the ROS time of sample 0 in a
+realtime recording.
 """
 
 from __future__ import annotations
 
 import math
-import time
 import warnings
 from collections import deque
 from collections.abc import Iterable
@@ -19,25 +22,20 @@ from typing import Any
 
 import numpy as np
 import yaml
-from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64MultiArray, String
+from std_msgs.msg import String
 
-from sliding_force.core.arm import Arm
 from sliding_force.core.scenario import Scenario, build_scenario, validate_values
-from sliding_force.core.scene import scene
 from sliding_force.core.schema import CONTROLLER, NODE_SPECS, PLANT
-from sliding_force.core.simulation import COLUMNS, SimResult
-from sliding_force.core.urdf import arm_urdf
-from sliding_force.markers import marker_array
-from sliding_force.messages import matrix2, stamp_ns, vector3, wrench
+from sliding_force.core.summary import COLUMNS, SimResult
+from sliding_force.messages import NO_ANSWER, answer_ns
 
 from . import cdr
 from .errors import BagTruncatedWarning
 from .reader import BagError, read_messages, repaired_note
-from .writer import BagWriter
 
 P, C = f"/{PLANT}", f"/{CONTROLLER}"
 SCENARIO_TOPIC = "/sliding_force/scenario"
+EPOCH_TOPIC = f"{P}/epoch"  # builtin_interfaces/msg/Time: the stamp of sample 0 (latched)
 # topic -> (type name, key, stamped, COLUMNS it fills)
 SUITE: dict[str, tuple[str, str, bool, tuple[str, ...]]] = {
     "/joint_states": ("sensor_msgs/msg/JointState", "js", True, ("q_1", "q_2", "dq_1", "dq_2")),
@@ -100,11 +98,13 @@ def scenario_message(scenario: Scenario, outcome: dict[str, Any] | None = None) 
     return String(data=yaml.safe_dump(doc, sort_keys=True))
 
 
-def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: bool = True
-                ) -> list[str]:
+def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: bool = True,
+                unseen: int = 0) -> list[str]:
     """What the metrics of a suite bag lack, from message counts per topic: a needed topic
     with no messages, or with fewer than ``samples`` (default: the most of the wrench and
-    joint-state topics). [] for a bag holding no suite topic at all."""
+    joint-state topics). [] for a bag holding no suite topic at all. The controller's topics
+    may lack the ``unseen`` last samples: a sensor delay of that many periods keeps them
+    from the controller (they hold the last effort)."""
     if not any(counts.get(t) for t in (*SUITE, SCENARIO_TOPIC)):
         return []
     have = {key: counts.get(topic, 0) for key, topic in TOPIC_OF.items()}
@@ -115,77 +115,12 @@ def metric_gaps(counts: dict[str, int], samples: int | None = None, sliding: boo
             continue
         got = max(have[k] for k in keys)
         names = " or ".join(TOPIC_OF[k] for k in keys)
+        owed = n - unseen if keys in (("tau",), ("Khat",)) else n
         if got == 0:
             out.append(f"no {names} messages: no {what}")
-        elif got < n:
+        elif got < owed:
             out.append(f"{names}: {got} messages for {n} samples: {what} from part of the run")
     return out
-
-
-def write_result_bag(result: SimResult, path: str | Path, chunk_size: int = 1 << 20) -> Path:
-    """A headless run as a rosbag2 bag with the nodes' topics (the markers and the URDF
-    too), stamped with model time (log time = model time, so `replay --clock` matches the
-    stamps), and its outcome."""
-    sc = result.scenario
-    names = list(sc.values.get("arm.joint_names", ("joint1", "joint2")))
-    outcome = {"diverged_at_s": result.diverged_at, "reason": result.divergence_reason or None}
-    # no wall clock ran the model: when it was computed is metadata, not a time base
-    made = {WALL_CLOCK_KEY: str(time.time_ns())}
-    with BagWriter(path, chunk_size=chunk_size, custom_data=made) as bag:
-        bag.add_topic(SCENARIO_TOPIC, "std_msgs/msg/String")
-        for topic, (type_name, *_rest) in SUITE.items():
-            bag.add_topic(topic, type_name)
-        bag.add_topic(MARKERS_TOPIC, "visualization_msgs/msg/MarkerArray")
-        bag.add_topic(DESCRIPTION_TOPIC, "std_msgs/msg/String")
-        bag.write(SCENARIO_TOPIC, scenario_message(sc, outcome), 0)
-        bag.write(DESCRIPTION_TOPIC, String(data=arm_urdf(sc.arm, names)), 0)
-        arm = Arm(sc.arm)
-        every = max(1, round(sc.control_rate / BY_NAME_NODE["viz.rate"].default))
-        col = {c: result.col(c) for c in COLUMNS}
-        prev_tau = (0.0, 0.0)
-        for k in range(len(result.data)):
-            ns = round(float(col["t"][k]) * 1e9)
-            st = stamp_ns(ns)
-
-            row = {c: float(col[c][k]) for c in COLUMNS}
-            v = row.__getitem__
-            js = JointState()
-            js.header.stamp = st
-            js.name = names
-            js.position = [v("q_1"), v("q_2")]
-            js.velocity = [v("dq_1"), v("dq_2")]
-            js.effort = list(prev_tau)
-            bag.write("/joint_states", js, ns)
-            bag.write("/ft_sensor/wrench", wrench(st, FRAME, (v("Fm_x"), v("Fm_y"))),
-                      ns)
-            bag.write(f"{P}/ground_truth/wrench",
-                      wrench(st, FRAME, (v("F_x"), v("F_y"))), ns)
-            bag.write(f"{P}/ground_truth/deformation",
-                      vector3(st, "environment", (v("xe_x"), v("xe_y"))), ns)
-            bag.write(f"{P}/ground_truth/deformation_rate",
-                      vector3(st, "environment", (v("dxe_x"), v("dxe_y"))), ns)
-            bag.write(f"{P}/ground_truth/stiffness",
-                      matrix2(v(c) for c in ("K_11", "K_12", "K_21", "K_22")), ns)
-            bag.write(f"{P}/ground_truth/contact",
-                      vector3(st, "environment", (v("contact_x"), v("contact_y"))), ns)
-            tau = [v("tau_1"), v("tau_2")]
-            bag.write("/effort_controller/commands", Float64MultiArray(data=tau), ns)
-            for topic, cols in ((f"{C}/state/desired_force", ("Fd_x", "Fd_y")),
-                                (f"{C}/state/sliding_surface", ("s_x", "s_y")),
-                                (f"{C}/state/estimator_error", ("e_x", "e_y")),
-                                (f"{C}/state/task", ("task_phase", "task_losses"))):
-                bag.write(topic, vector3(st, FRAME, (v(cols[0]), v(cols[1]))), ns)
-            bag.write(f"{C}/state/stiffness_estimate",
-                      matrix2(v(c) for c in ("Khat_11", "Khat_12", "Khat_21", "Khat_22")), ns)
-            bag.write(f"{C}/state/uncertainty_bound",
-                      matrix2(v(c) for c in ("Dk_11", "Dk_12", "Dk_21", "Dk_22")), ns)
-            prev_tau = tuple(tau)
-            if k % every == 0:  # the plant's markers at its default viz.* values
-                drawn = scene(arm, (v("q_1"), v("q_2")), (v("xe_x"), v("xe_y")),
-                              (v("Fm_x"), v("Fm_y")), (v("Fd_x"), v("Fd_y")))
-                bag.write(MARKERS_TOPIC, marker_array(
-                    drawn, st, BY_NAME_NODE["viz.force_scale"].default), ns)
-    return Path(path)
 
 
 def payload(key: str, msg: Any) -> tuple[float, ...]:
@@ -206,14 +141,14 @@ def raw_payload(key: str, data: bytes) -> tuple[int | None, tuple[float, ...]] |
     ``test_run_stream.py`` checks it against ``payload(deserialize_message(...))``."""
     if data[:2] != cdr.LE:
         return None
+    if key == "tau":  # the effort: the stamp of the sample its label says it answers
+        return answer_ns(cdr.array_label(data)), cdr.float64_array(data)
     if not KEYS[key][0]:
         return None, cdr.float64_array(data)
     if key != "js":  # force / vector x, y
         sec, nsec, x, y = cdr.stamped_xy(data)
         return sec * 1_000_000_000 + nsec, (x, y)
-    sec, nsec, pos = cdr.header_stamp(data)
-    q, pos = cdr.doubles(data, cdr.strings_end(data, cdr.align(pos, 4)), 2)  # position[:2]
-    dq, _ = cdr.doubles(data, pos, 2)  # velocity[:2]
+    sec, nsec, q, dq = cdr.joint_state(data, 2)  # position[:2], velocity[:2]
     return sec * 1_000_000_000 + nsec, q + dq
 
 
@@ -222,6 +157,16 @@ KEYS: dict[str, tuple[bool, list[int]]] = {
     key: (stamped, [COLUMNS.index(c) for c in cols]) for _, key, stamped, cols in SUITE.values()
 }
 BASES = ("F", "Fm", "js")  # the topic whose stamps define the samples, in order of preference
+# at the end, a sample without its effort holds the previous one, as the plant did: the last
+# samples of a run with a sensor delay, which the controller never sees (their F_d stays
+# NaN: nothing was asked for them, and the metrics judge only what was)
+HELD = ("tau",)
+
+
+def effort_answer(msg: Any) -> int | None:
+    """:func:`messages.answer_ns` of a decoded effort (Float64MultiArray)."""
+    dims = msg.layout.dim
+    return answer_ns(dims[0].label) if dims else None
 
 
 class RowAssembler:
@@ -234,10 +179,16 @@ class RowAssembler:
     or when more than ``max_pending`` samples wait; missing values are NaN. So at most
     ``max_pending`` samples, and about as many messages per key, are held whatever the run's
     length (``max_pending=None``: no bound, for a whole bag). Without ground truth the true
-    force columns repeat the sensor's.
+    force columns repeat the sensor's. An effort whose label names no sample, or one already
+    answered (the controller's safe, idle and shutdown efforts), answers nothing and is left
+    out; at the end (``take(finish=True)``) a sample left without an effort holds the
+    previous one (:data:`HELD`). A row's time is its stamp's offset from ``epoch_ns``
+    (the plant's epoch); with ``epoch_ns=None`` rows wait for :meth:`set_epoch` (at most
+    ``max_pending`` samples: then the first waiting stamp is taken as the epoch).
     """
 
-    def __init__(self, keys: Iterable[str], max_pending: int | None = 2000) -> None:
+    def __init__(self, keys: Iterable[str], max_pending: int | None = 2000,
+                 epoch_ns: int | None = 0) -> None:
         keys = set(keys)
         self.base = next((k for k in BASES if k in keys), None)
         if self.base is None:
@@ -253,6 +204,10 @@ class RowAssembler:
         self.last_base = self.last_emitted = -1
         self.ready: list[np.ndarray] = []
         self.copy_sensor = "F" not in keys and "Fm" in keys
+        self.epoch_ns = epoch_ns
+        self.answered: dict[str, int] = {}  # ordered key -> newest stamp an effort answered
+        self.non_answers = 0  # efforts that answered nothing (safe, idle, shutdown)
+        self._held: dict[str, tuple[float, ...]] = {}  # HELD key -> its last value
         self.dropped = 0  # messages that matched no sample (out of order, beyond the bound)
 
     def add(self, key: str, stamp: int | None, payload: tuple[float, ...]) -> None:
@@ -272,6 +227,11 @@ class RowAssembler:
                 return
             held[stamp] = payload
         elif key in self.ordered:
+            if stamp is not None:  # an effort that names the sample it answers
+                if stamp == NO_ANSWER or stamp <= self.answered.get(key, NO_ANSWER):
+                    self.non_answers += 1
+                    return
+                self.answered[key] = stamp
             queue = self.ordered[key]
             if self.owed[key]:  # the value of a sample that already left without it
                 self.owed[key] -= 1
@@ -281,6 +241,11 @@ class RowAssembler:
                 self.dropped += 1
                 return
             queue.append(payload)
+        self._emit(False)
+
+    def set_epoch(self, epoch_ns: int) -> None:
+        """The stamp of sample 0 (ns): rows' times are offsets from it."""
+        self.epoch_ns = epoch_ns
         self._emit(False)
 
     def held(self) -> int:
@@ -293,15 +258,24 @@ class RowAssembler:
                 and all(self.ordered.values()))
 
     def _emit(self, force: bool) -> None:
+        over = self.max_pending is not None and len(self.pending) > self.max_pending
+        if self.epoch_ns is None:
+            if not (force or over) or not self.pending:
+                return
+            self.epoch_ns = self.pending[0][0]  # no epoch came: time from the first sample
         while self.pending and (force or self._known(self.pending[0][0]) or (
                 self.max_pending is not None and len(self.pending) > self.max_pending)):
             stamp, payload = self.pending.popleft()
             self.last_emitted = stamp
             row = np.full(len(COLUMNS), math.nan)
-            row[0] = stamp * 1e-9
+            row[0] = (stamp - self.epoch_ns) * 1e-9
             row[KEYS[self.base][1]] = payload
             for k, held in self.stamped.items():
                 value = held.pop(stamp, None)
+                if value is None and k in HELD and force:
+                    value = self._held.get(k)
+                elif k in HELD:
+                    self._held[k] = value
                 if value is not None:
                     row[KEYS[k][1]] = value
                 while held and next(iter(held)) < stamp:  # stamps no sample has: drop
@@ -309,9 +283,13 @@ class RowAssembler:
                     self.dropped += 1
             for k, queue in self.ordered.items():
                 if queue:
-                    row[KEYS[k][1]] = queue.popleft()
+                    row[KEYS[k][1]] = value = queue.popleft()
+                    if k in HELD:
+                        self._held[k] = value
                 else:
                     self.owed[k] += 1
+                    if force and k in self._held:
+                        row[KEYS[k][1]] = self._held[k]
             if self.copy_sensor:
                 row[KEYS["F"][1]] = row[KEYS["Fm"][1]]
             self.ready.append(row)
@@ -326,7 +304,7 @@ class RowAssembler:
 
 
 def assemble(stamped: dict[str, dict[int, tuple[float, ...]]],
-             ordered: dict[str, list[tuple[float, ...]]]) -> np.ndarray:
+             ordered: dict[str, list[tuple[float, ...]]], epoch_ns: int = 0) -> np.ndarray:
     """Rows in COLUMNS order from messages grouped by SUITE key (see RowAssembler).
 
     ``stamped[key]`` maps a header stamp (ns) to the payload; ``ordered[key]`` lists the
@@ -336,7 +314,7 @@ def assemble(stamped: dict[str, dict[int, tuple[float, ...]]],
     keys = [k for k, v in (*stamped.items(), *ordered.items()) if v]
     if not any(k in BASES for k in keys):
         return np.full((0, len(COLUMNS)), math.nan)
-    rows = RowAssembler(keys, max_pending=None)
+    rows = RowAssembler(keys, max_pending=None, epoch_ns=epoch_ns)
     for key, held in stamped.items():
         if key != rows.base:
             for stamp, payload in held.items():
@@ -353,13 +331,20 @@ def group(records: Iterable[tuple[str, Any]]) -> tuple[dict, dict]:
     """(stamped, ordered) payloads per SUITE key from (topic, decoded message) pairs."""
     stamped: dict[str, dict[int, tuple[float, ...]]] = {}
     ordered: dict[str, list[tuple[float, ...]]] = {}
+    answered = NO_ANSWER
     for topic, msg in records:
         _, key, is_stamped, _ = SUITE[topic]
         if is_stamped:
             s = msg.header.stamp
             stamped.setdefault(key, {})[s.sec * 1_000_000_000 + s.nanosec] = payload(key, msg)
-        else:
-            ordered.setdefault(key, []).append(payload(key, msg))
+            continue
+        if key == "tau":  # a safe, idle or shutdown effort answers nothing (RowAssembler)
+            named = effort_answer(msg)
+            if named is not None:
+                if named <= answered:
+                    continue
+                answered = named
+        ordered.setdefault(key, []).append(payload(key, msg))
     return stamped, ordered
 
 
@@ -396,15 +381,16 @@ def read_run(path: str | Path) -> RunData:
     scenario's duration."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", BagTruncatedWarning)
-        messages = list(read_messages(path, topics=[SCENARIO_TOPIC, *SUITE]))
+        messages = list(read_messages(path, topics=[SCENARIO_TOPIC, EPOCH_TOPIC, *SUITE]))
     truncated = [w for w in caught if issubclass(w.category, BagTruncatedWarning)]
     if truncated and not messages:
         why = truncated[0].message
         raise BagError(Path(path), f"truncated, no complete chunk to read ({why}); "
                        "try `sliding-force bag repair`")
     docs = [yaml.safe_load(m.message.data) for m in messages if m.topic == SCENARIO_TOPIC]
+    epochs = [m.message for m in messages if m.topic == EPOCH_TOPIC]
     stamped, ordered = group((m.topic, m.message) for m in messages
-                             if m.topic != SCENARIO_TOPIC)
+                             if m.topic not in (SCENARIO_TOPIC, EPOCH_TOPIC))
     if not ({"js", "F", "Fm"} & set(stamped)):
         raise BagError(Path(path), "no /joint_states or wrench messages: not a sliding_force bag")
     scenario, outcome = None, None
@@ -414,7 +400,7 @@ def read_run(path: str | Path) -> RunData:
         scenario = build_scenario(values, doc.get("name", "bag"), str(path),
                                   claims=doc.get("claims") or {})
         outcome = doc.get("outcome") if isinstance(doc.get("outcome"), dict) else None
-    data = assemble(stamped, ordered)
+    data = assemble(stamped, ordered, _epoch(epochs, stamped))
     problems = [f"truncated: {w.message}" for w in truncated]
     repaired = repaired_note(path)
     if repaired:
@@ -423,7 +409,8 @@ def read_run(path: str | Path) -> RunData:
     for m in messages:
         counts[m.topic] = counts.get(m.topic, 0) + 1
     sliding = scenario is None or scenario.controller_type == "sliding"
-    problems += metric_gaps(counts, len(data), sliding)
+    unseen = scenario.sensor.delay_periods if scenario is not None else 0
+    problems += metric_gaps(counts, len(data), sliding, unseen)
     if scenario is not None and len(data) and outcome is None:  # a recording: did it end?
         end = float(data[-1, 0])
         if end < scenario.duration - 0.5 * scenario.period:
@@ -431,3 +418,16 @@ def read_run(path: str | Path) -> RunData:
                             f"{scenario.duration:g} s (stopped, killed or diverged)")
     return RunData(data, scenario, problems, outcome)
 
+
+WALL_CLOCK_NS = 10**17  # stamps beyond ~3 years after 1970 are on a wall clock, not model time
+
+
+def _epoch(epochs: list[Any], stamped: dict[str, dict[int, Any]]) -> int | None:
+    """The bag's epoch (ns): its epoch message; without one 0 (bags before the epoch existed
+    and `simulate` bags are stamped in model time), unless the stamps are on a wall clock (a
+    realtime recording without the epoch topic): then None, the first sample's stamp."""
+    if epochs:
+        e = epochs[-1]
+        return e.sec * 1_000_000_000 + e.nanosec
+    first = min((min(v) for v in stamped.values() if v), default=0)
+    return None if first > WALL_CLOCK_NS else 0

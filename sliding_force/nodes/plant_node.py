@@ -1,6 +1,8 @@
 """``plant_sim``: the arm, F/T sensor and environment of a scenario, as a ROS 2 node.
 
-Publishes, once per control period and stamped with the model time of the sample:
+Publishes, once per control period, stamped epoch + k·T for sample k (the epoch, latched on
+``~/epoch``, is 0 in lockstep, where the plant publishes ``/clock``, and the ROS time of sample
+0 in realtime, so the stamps are the node's clock):
 ``joint_states`` (JointState: position rad, velocity rad/s, effort N·m being applied),
 ``ft_sensor/wrench`` (WrenchStamped, frame ``ft_sensor``, measured force N) and the ground
 truth ``~/ground_truth/{wrench,deformation,deformation_rate,stiffness}``; in lockstep mode
@@ -19,6 +21,7 @@ import math
 import sys
 import time
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 from builtin_interfaces.msg import Time
@@ -29,42 +32,69 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, UInt64
 
-from sliding_force.core import scenario as sc_mod
 from sliding_force.core import simulation
 from sliding_force.core.faults import FaultInjector, SensorOutput
 from sliding_force.core.kernel import layout
 from sliding_force.core.lockstep import Handshake
 from sliding_force.core.plant import Plant
+from sliding_force.core.scene import drawn_surface
 from sliding_force.core.schema import PLANT
 from sliding_force.core.sensor import Sensor
-from sliding_force.nodes import heap, params, runtime, wire
+from sliding_force.messages import SampleTimes, stamp_ns
+from sliding_force.nodes import heap, params, runtime, warm, wire
+from sliding_force.nodes.param_thread import ParameterThread
 from sliding_force.nodes.stats import Deadlines, Histogram, WallPeriods, percentiles
 from sliding_force.nodes.viz import PlantViz
 
 EXIT_DIVERGED = 2
+EXIT_NO_CONTROLLER = 1  # realtime: the controller never answered the first sample
+# realtime: s from seeing the controller connected to publishing sample 0. The plant sees
+# the controller's readers matched before the controller has matched the plant's writers;
+# sample 0 sent in between waited for a resend (two processes: the first answer took
+# 50-90 ms, and every stamp then trailed the clock by that much)
+SETTLE_S = 0.5
+UNDECLARED_DELAY = (  # logged once at the start of a realtime run of such a design
+    "this design declares no actuation delay (simulation.actuation_delay_periods: 0): in "
+    "realtime an effort that misses its period acts a period late, a delay it was not "
+    "designed for (it may diverge); run it in lockstep, or use a design that declares one "
+    "(config/example1_real_sensor.yaml)")
 
 
 class PlantNode(Node):
     """Integrates the model one period per sample; all physics is in ``core``."""
 
     def __init__(self) -> None:
-        super().__init__(PLANT)
+        # the parameter services answer from their own thread (nodes/param_thread.py)
+        super().__init__(PLANT, start_parameter_services=False)
+        self.param_thread: ParameterThread | None = None
+        self._deferred: deque[Callable[[], None]] = deque()  # live sets, for the loop thread
         try:
             self._setup()
         except ValueError as exc:  # a parameter or a combination of them: one FATAL line
             raise runtime.fatal(self, exc) from None
+        self.param_thread = ParameterThread(self)
+
+    def _apply_sets(self) -> None:
+        """Install the live parameter sets accepted since the last call (loop thread)."""
+        while self._deferred:
+            self._deferred.popleft()()
+
+    def destroy_node(self) -> None:
+        if self.param_thread is not None:
+            self.param_thread.close()
+            self.param_thread = None
+        super().destroy_node()
 
     def _setup(self) -> None:
         self.specs = params.node_specs(PLANT)
         self.values: dict[str, Any] = params.declare_all(self, self.specs)
-        self.scenario = sc_mod.build_scenario(sc_mod.validate_values(
-            {k: v for k, v in self.values.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
+        self.scenario = params.scenario_of(self.values, PLANT)
         self.plant, _ = simulation.build_loop(self.scenario)
-        runtime.warm_up(self.scenario)  # the compiled kernel, before any sample
+        warm.warm_up(self.scenario)  # the compiled kernel, before any sample
         self.faults = FaultInjector(self.scenario.faults, self.scenario.control_rate,
                                     self.scenario.sensor.delay_periods)
         self.mode, self.executor_kind = params.start_validation(
-            self, self.specs, self.values, self._rebuild)
+            self, self.specs, self.values, self._rebuild, self._deferred.append)
         self.finished: int | None = None
         self.x = self.plant.initial_state()
         self.k = 0
@@ -74,6 +104,7 @@ class PlantNode(Node):
         self._answers: deque[tuple[int, tuple[float, float]]] = deque()  # (sample, effort)
         self.started = False
         self.handshake = Handshake(time.perf_counter)  # lockstep: which effort answers
+        self.times = SampleTimes(self.scenario.control_rate)  # stamps; epoch set at the start
         self.deadlines = Deadlines(self.values["deadline_periods"]  # realtime: on time?
                                    or self.scenario.actuation_delay + 1)
         self.wall = WallPeriods(self.scenario.period, time.monotonic)  # realtime ticks
@@ -86,6 +117,9 @@ class PlantNode(Node):
         self.jitter = Histogram()  # s, |time between effort arrivals - period|
         self._wall0 = 0.0
         self._wall_end: float | None = None  # when the model finished (not the shutdown)
+        self._first_answer_s: float | None = None  # realtime: sample 0 published -> answered
+        self._connected_at: float | None = None  # monotonic s the controller was first seen
+        self._t_sample0: float | None = None  # monotonic s sample 0 was taken (realtime)
         names = self.values["arm.joint_names"]
         self.joint_names = list(names)
         # the sensor messages as bytes, built once; each sample writes its stamp and values
@@ -101,7 +135,7 @@ class PlantNode(Node):
                                       ["vector.x", "vector.y"])
         self._gt_m = wire.CdrTemplate(runtime.matrix2((0.0,) * 4),
                                       [f"data[{i}]" for i in range(4)])
-        q = runtime.sensor_qos(self.mode)
+        q = runtime.sensor_qos(self.mode, self.values["sensor_reliability"])
         self.pub_js = self.create_publisher(JointState, runtime.JOINT_STATES, q)
         self.pub_wrench = self.create_publisher(WrenchStamped, runtime.WRENCH, q)
         gt = "~/ground_truth/"
@@ -115,9 +149,11 @@ class PlantNode(Node):
                                                 self.pub_gt_dxe, self.pub_gt_k,
                                                 self.pub_gt_contact])
         self.viz = PlantViz(self, self.plant.arm, self.values, self.scenario.control_rate,
-                            self.mode)  # ~/markers, robot_description
+                            self.mode, drawn_surface(self.scenario.environment))
+        # ~/markers, robot_description
         self.pub_misses = self.create_publisher(UInt64, "~/deadline_misses", runtime.COMMAND_QOS)
         self.pub_done = self.create_publisher(UInt64, "~/done", runtime.LATCHED_QOS)
+        self.pub_epoch = self.create_publisher(Time, runtime.EPOCH, runtime.LATCHED_QOS)
         self.pub_clock = (self.create_publisher(ClockMsg, runtime.CLOCK, runtime.CLOCK_QOS)
                           if self.mode == "lockstep" else None)
         self.sub_effort = self.create_subscription(Float64MultiArray, runtime.EFFORT,
@@ -133,8 +169,7 @@ class PlantNode(Node):
 
     # -- parameters ---------------------------------------------------------------------
     def _rebuild(self, new: dict[str, Any], changed: set[str]):
-        scen = sc_mod.build_scenario(sc_mod.validate_values(
-            {k: v for k, v in new.items() if k in sc_mod.BY_NAME}, PLANT), PLANT, PLANT)
+        scen = params.scenario_of(new, PLANT)
         # build_scenario refuses a stiffness step whose environment would not be passive
         plant = Plant(self.plant.arm, Sensor(scen.sensor), scen.environment, scen.limits)
 
@@ -157,7 +192,7 @@ class PlantNode(Node):
     def _on_effort(self, raw: bytes) -> None:
         data, answers = wire.effort(raw)
         stamp = (None if answers is None
-                 else runtime.index_of(*answers, self.scenario.control_rate))
+                 else self.times.index(answers[0] * 1_000_000_000 + answers[1]))
         self.unnamed += stamp is None
         valid = len(data) == 2 and all(math.isfinite(v) for v in data)
         self.handshake.reply(valid, stamp)
@@ -191,7 +226,12 @@ class PlantNode(Node):
                 and self.handshake.answered)
 
     def _start_ticks(self) -> None:
-        self.wall.start()
+        """The answer to the first sample arrived: the world's clock runs from when that
+        sample was taken (its stamp is the epoch), so every stamp is on the wall clock's grid;
+        the periods that ended while it was answered are integrated at the first tick, with
+        that answer held (a slow first answer costs deadlines, never the stamps)."""
+        self._first_answer_s = time.perf_counter() - self._wall0  # sample 0 out -> answer
+        self.wall.start(self._t_sample0)
         self.tick_timer = self.create_timer(self.scenario.period, self._tick, clock=self.steady)
 
     def _tick(self) -> None:
@@ -199,6 +239,7 @@ class PlantNode(Node):
         world does not wait: every period that ended is integrated, the effort held)."""
         if self.finished is not None:
             return
+        self._apply_sets()
         if self.values["paused"]:
             self.wall.pause()
             return
@@ -214,12 +255,26 @@ class PlantNode(Node):
         """Slow steady-clock timer: start the loop, resume lockstep after a pause."""
         if self.finished is not None:
             return
+        self._apply_sets()
         if not self.started:
             if self.values["paused"] or not self._controller_connected():
+                self._connected_at = None
                 return
+            now = time.monotonic()
+            if self._connected_at is None:
+                self._connected_at = now
+            if self.mode == "realtime" and now - self._connected_at < SETTLE_S:
+                return  # discovery completes both ways: sample 0 is not held up by it
             self.started = True
             self._wall0 = time.perf_counter()
+            # stamps: model time in lockstep (the /clock published), else ROS time from now
+            epoch = 0 if self.mode == "lockstep" else self.get_clock().now().nanoseconds
+            self._t_sample0 = time.monotonic()  # realtime: the world's period 0 began
+            self.times = SampleTimes(self.scenario.control_rate, epoch)
+            self.pub_epoch.publish(stamp_ns(epoch))
             self.get_logger().info("controller connected: loop closed")
+            if self.mode == "realtime" and self.scenario.actuation_delay == 0:
+                self.get_logger().warning(UNDECLARED_DELAY)
             if not self._publish_sample():  # the sensor's delay line fills: nothing to answer
                 self._step(until_published=True)
         elif self.mode == "lockstep" and not self.values["paused"]:
@@ -232,10 +287,13 @@ class PlantNode(Node):
                     f"going on with the held effort ({hs.stalls} so far)")
                 self._step()
         elif (self.mode == "realtime" and self.tick_timer is None
-              and time.perf_counter() - self._wall0 > 1.0):
-            self.get_logger().warning("no effort within 1 s of the first sample; starting "
-                                      "the realtime clock anyway")
-            self._start_ticks()
+              and time.perf_counter() - self._wall0 > self.values["start_timeout"]):
+            # the world never starts uncontrolled: no answer, no run
+            self.get_logger().error(
+                f"no effort answered the first sample within {self.values['start_timeout']:g} "
+                "s (start_timeout) of the controller connecting; the world was not started")
+            self.finished = EXIT_NO_CONTROLLER
+            self._publish_done()
 
     def _controller_connected(self) -> bool:
         return (self.sub_effort.get_publisher_count() >= 1
@@ -250,6 +308,7 @@ class PlantNode(Node):
         still in the sensor's delay line): a sample that did not reach the sensor topics
         (dropout, delay filling) expects no answer, so the plant goes on at once with the
         held effort."""
+        self._apply_sets()
         while self.finished is None:
             if self.k >= self.n_samples:
                 self.finished, self._wall_end = 0, time.perf_counter()
@@ -284,8 +343,8 @@ class PlantNode(Node):
             self._publish_done()
             return False
         Fm = self.plant.sensor.measure(F, self.k)
-        stamp = runtime.stamp_of(self.k, sc.control_rate)
-        if self.pub_clock is not None:
+        stamp = stamp_ns(self.times.ns(self.k))
+        if self.pub_clock is not None:  # lockstep: the epoch is 0, the stamp is model time
             self.pub_clock.publish(ClockMsg(clock=stamp))
         out, events = self.faults.apply(self.k, (x[0], x[1], x[2], x[3], *self.applied), Fm)
         for line in events:
@@ -318,8 +377,8 @@ class PlantNode(Node):
         return out is not None
 
     def _publish_sensor(self, out: SensorOutput) -> None:
-        """Joint state and wrench of sample ``out.k`` (stamped with its own model time)."""
-        sec, nsec = runtime.stamp_parts(out.k, self.scenario.control_rate)
+        """Joint state and wrench of sample ``out.k`` (with its own stamp)."""
+        sec, nsec = self.times.parts(out.k)
         self.pub_js.publish(self._js.fill(out.joint[:6], sec, nsec))
         self.pub_wrench.publish(self._w.fill(out.wrench[:2], sec, nsec))
         self.sensor_sent += 1
@@ -345,6 +404,8 @@ class PlantNode(Node):
             "deadline_met_pct": (100.0 * (1.0 - self.misses / self.k)
                                  if self.mode == "realtime" and self.k else None),
             "late_ticks": self.wall.late_ticks if self.mode == "realtime" else None,
+            "first_answer_us": (None if self._first_answer_s is None
+                                else self._first_answer_s * 1e6),
             "caught_up_periods": self.wall.caught_up if self.mode == "realtime" else None,
             "rejected_commands": self.rejected, "unnamed_efforts": self.unnamed,
             "cpu_s": time.process_time(),
