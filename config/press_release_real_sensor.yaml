@@ -1,4 +1,6 @@
 # Node parameters for scenario 'press_release_real_sensor' (generated from config/scenarios/press_release_real_sensor.yaml by `sliding-force param export`; do not edit)
+# mode realtime: the design declares 1 period of actuation delay, so an effort has 2 periods to
+# arrive
 /**/plant_sim:
   ros__parameters:
     arm:
@@ -65,6 +67,8 @@
     thread_priority: 0
     cpu_affinity: []
     deadline_periods: 0
+    sensor_reliability: reliable
+    start_timeout: 30.0
     paused: false
     viz:
       rate: 30.0
@@ -194,5 +198,6 @@
     executor: events
     thread_priority: 0
     cpu_affinity: []
+    sensor_reliability: reliable
     reference_timeout_periods: 100
     exit_when_plant_done: false
