@@ -100,3 +100,43 @@ def test_contact_stream_known_answers() -> None:
         assert r["effort_max_Nm"] == 1.0
         assert r["effort_rate_max_Nm_per_s"] == pytest.approx(1000.0)
         assert r["release_undershoot_pct"] == pytest.approx(100 * 0.5 / 10)
+
+
+def test_a_requested_release_brings_the_force_down_then_retracts() -> None:
+    """SampledController.release (the controller node's ~/release) in contact: the law
+    takes the force to 0 over the hand-over time with the estimate held, then the task
+    retracts and the tool leaves the surface; the effort never jumps. Driven sample by
+    sample as the node drives it (build_loop, Plant.advance)."""
+    from sliding_force.core.law import Sample
+    from sliding_force.core.reference import ReferenceSignal
+    from sliding_force.core.simulation import build_loop
+
+    sc = load_scenario(SCENARIOS / "approach_real_sensor.yaml")
+    plant, ctrl = build_loop(sc)
+    x = plant.initial_state()
+    reference = ReferenceSignal(sc.reference)
+    seen, force, taus = [], [], []
+    asked_at = int(round(3.0 * sc.control_rate))
+    for k in range(int(round(5.0 * sc.control_rate))):
+        t = k * sc.period
+        if k == asked_at:
+            assert ctrl.phase == "contact" and ctrl.release_refused() is None
+            ctrl.release()
+        F = plant.contact_force(x)
+        out = ctrl.update(t, Sample((x[0], x[1]), (x[2], x[3]), F),
+                          reference(t + ctrl.lead_time))
+        seen.append(ctrl.phase)
+        force.append(np.hypot(*F))
+        taus.append(out.tau)
+        x = plant.advance(x, out.tau, sc.period, sc.integration_step)
+    seen, force, taus = np.array(seen), np.array(force), np.array(taus)
+    assert force[asked_at - 1] > 10.0 and seen[asked_at - 1] == "contact"
+    retract = asked_at + int(np.flatnonzero(seen[asked_at:] == "retract")[0])
+    # not at once: first the force comes down (below the release level at the retract)
+    assert retract - asked_at >= int(round(sc.approach.handover_time * sc.control_rate))
+    assert force[retract] < sc.approach.release_level + 0.2
+    assert force[-500:].max() < 0.1  # off the surface (the sensor holds the tool's weight)
+    # no jump in the effort at the request or at the retract: steps like the hold's
+    steps = np.abs(np.diff(taus, axis=0)).max(axis=1)
+    calm = steps[asked_at - 500:asked_at - 1].max()
+    assert steps[asked_at - 1:retract + 50].max() < 10 * calm + 0.05, calm

@@ -245,6 +245,8 @@ S_FIT = _s(2 * FIT_SIZE)   # the contact's line F(x_r), axis i at S_FIT + i·FIT
 S_FIT_V = _s(2)            # ẋ_r of the last sample the line took, m/s
 S_REFINED = _s()           # the refined surface is in (the damping estimate restarted then)
 S_EST_HOLD = _s()          # the estimator's adaptation is held (the release: kernel/task.py)
+S_REL_SEEN = _s()          # a requested release (S_RELEASE) is bringing the force down
+S_REL_T = _s()             # ... since this time, s
 S_SIZE = _s.size
 
 # -- FS: the fault stage's state; a fifo row ---------------------------------------------------

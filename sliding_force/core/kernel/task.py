@@ -125,6 +125,8 @@ from .layout import (
     S_PRESSED,
     S_PREV,
     S_REFINED,
+    S_REL_SEEN,
+    S_REL_T,
     S_RELEASE,
     S_SVF_F,
     S_SVF_HAS,
@@ -533,7 +535,8 @@ def supervise(C, S, t: float, H_r, C_r, g_r, x_r, dx_r, F1: float, F2: float, Fd
             return False, faded(C, S, t, servo(C, H_r, C_r, g_r, x_r, dx_r, F, xt, vt, at))
     if S[S_PHASE] == PH_CONTACT:
         asked = Fd[0] * n[0] + Fd[1] * n[1]
-        if asked > thr and t - S[S_CONTACT_T] > C[C_AP_HANDOVER]:
+        # (a requested release brings the force down on purpose: no loss then)
+        if asked > thr and t - S[S_CONTACT_T] > C[C_AP_HANDOVER] and S[S_REL_SEEN] == 0.0:
             S[S_PRESSED] = 1.0
             S[S_PH_COUNT] = S[S_PH_COUNT] + 1.0 if Fn < 0.5 * thr else 0.0
             if S[S_PH_COUNT] >= C[C_AP_DEBOUNCE]:  # lost: approach again from here
@@ -544,7 +547,17 @@ def supervise(C, S, t: float, H_r, C_r, g_r, x_r, dx_r, F1: float, F2: float, Fd
                 return False, faded(C, S, t, servo(C, H_r, C_r, g_r, x_r, dx_r, F, xt, vt,
                                                    at))
         S[S_EST_HOLD] = 1.0 if estimate_held(C, S, t, asked) else 0.0
-        if S[S_RELEASE] != 0.0 or (S[S_PRESSED] != 0.0 and asked < thr and released(C, S, Fn)):
+        if S[S_RELEASE] != 0.0 and C[C_AP_RELEASE] > 0.0:
+            # a requested release: the law brings the force down to 0 over the hand-over
+            # time (handed_over), then the retract once it is below the release level
+            if S[S_REL_SEEN] == 0.0:
+                S[S_REL_SEEN], S[S_REL_T], S[S_PH_COUNT] = 1.0, t, 0.0
+            S[S_EST_HOLD] = 1.0
+            down = t - S[S_REL_T] >= C[C_AP_HANDOVER] and released(C, S, Fn)
+        else:
+            down = S[S_RELEASE] != 0.0 or (S[S_PRESSED] != 0.0 and asked < thr
+                                           and released(C, S, Fn))
+        if down:
             S[S_EST_HOLD] = 0.0
             _enter(S, PH_RETRACT, t, x_r)
         else:
@@ -576,7 +589,22 @@ def braked(f0: float, df0: float, T: float, tau: float) -> tuple[float, float, f
 @jit
 def handed_over(C, S, t: float, Fd, dFd, ddFd):
     """The law's reference in contact: from the force at contact (at rest, or at its rate
-    there braked over S_BRAKE) to the task's over the hand-over time."""
+    there braked over S_BRAKE) to the task's over the hand-over time; after a requested
+    release (S_REL_SEEN) crossed from that to 0 over the hand-over time."""
+    Fd, dFd, ddFd = _handed(C, S, t, Fd, dFd, ddFd)
+    if S[S_REL_SEEN] == 0.0:
+        return Fd, dFd, ddFd
+    T = C[C_AP_HANDOVER]
+    tau = t - S[S_REL_T]
+    s, ds, dds = smoothstep(min(max(tau, 0.0) / T, 1.0), T) if T > 0.0 else (1.0, 0.0, 0.0)
+    x = crossed(Fd[0], dFd[0], ddFd[0], 0.0, 0.0, 0.0, s, ds, dds)
+    y = crossed(Fd[1], dFd[1], ddFd[1], 0.0, 0.0, 0.0, s, ds, dds)
+    return (x[0], y[0]), (x[1], y[1]), (x[2], y[2])
+
+
+@jit
+def _handed(C, S, t: float, Fd, dFd, ddFd):
+    """The hand-over at contact (:func:`handed_over`)."""
     T = C[C_AP_HANDOVER]
     tau = t - S[S_CONTACT_T]
     if T <= 0.0 or tau >= T:
