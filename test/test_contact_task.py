@@ -17,10 +17,16 @@ EX1 = SCENARIOS / "example1.yaml"
 APPROACH = {"environment.contact": "unilateral", "environment.surface": [0.005, 0.005],
             "approach.enabled": True, "approach.surface": [0.003, 0.003],
             "approach.speed": 0.02}
+# the first design of the task (commit 0f97a84): every later switch off
+FIRST = {"approach.start_moving": False, "approach.handover_rate": False,
+         "approach.seed_stiffness": False, "approach.refine_time": 0.0,
+         "approach.release_level": 0.0, "approach.hold_estimate": 0.0,
+         "approach.estimate_after": 0.0, "approach.contact_speed": 0.0,
+         "approach.accel_time": 0.1, "approach.touch_on_arm": False}
 
 
-def run(over: dict, duration: float):
-    sc = load_scenario(EX1, {**APPROACH, **over})
+def run(over: dict, duration: float, path=EX1):
+    sc = load_scenario(path, {**APPROACH, **FIRST, **over})
     a = LoopArrays.of(sc)
     n = int(round(duration * sc.control_rate))
     rows = np.empty((n + 1, len(COLUMNS)))
@@ -84,7 +90,7 @@ def test_contact_stream_known_answers() -> None:
         s = ContactStream(n)
         for i in range(0, len(t), piece):
             sl = slice(i, i + piece)
-            s.add(t[sl], F[sl], contact[sl], phase[sl], tau[sl])
+            s.add(t[sl], F[sl], np.full_like(F[sl], 10.0), contact[sl], phase[sl], tau[sl])
         r = s.result(10 * np.sqrt(2), 0.4)
         assert r["first_contact_s"] == pytest.approx(0.1)
         assert r["bounces"] == 1
@@ -94,3 +100,43 @@ def test_contact_stream_known_answers() -> None:
         assert r["effort_max_Nm"] == 1.0
         assert r["effort_rate_max_Nm_per_s"] == pytest.approx(1000.0)
         assert r["release_undershoot_pct"] == pytest.approx(100 * 0.5 / 10)
+
+
+def test_a_requested_release_brings_the_force_down_then_retracts() -> None:
+    """SampledController.release (the controller node's ~/release) in contact: the law
+    takes the force to 0 over the hand-over time with the estimate held, then the task
+    retracts and the tool leaves the surface; the effort never jumps. Driven sample by
+    sample as the node drives it (build_loop, Plant.advance)."""
+    from sliding_force.core.law import Sample
+    from sliding_force.core.reference import ReferenceSignal
+    from sliding_force.core.simulation import build_loop
+
+    sc = load_scenario(SCENARIOS / "approach_real_sensor.yaml")
+    plant, ctrl = build_loop(sc)
+    x = plant.initial_state()
+    reference = ReferenceSignal(sc.reference)
+    seen, force, taus = [], [], []
+    asked_at = int(round(3.0 * sc.control_rate))
+    for k in range(int(round(5.0 * sc.control_rate))):
+        t = k * sc.period
+        if k == asked_at:
+            assert ctrl.phase == "contact" and ctrl.release_refused() is None
+            ctrl.release()
+        F = plant.contact_force(x)
+        out = ctrl.update(t, Sample((x[0], x[1]), (x[2], x[3]), F),
+                          reference(t + ctrl.lead_time))
+        seen.append(ctrl.phase)
+        force.append(np.hypot(*F))
+        taus.append(out.tau)
+        x = plant.advance(x, out.tau, sc.period, sc.integration_step)
+    seen, force, taus = np.array(seen), np.array(force), np.array(taus)
+    assert force[asked_at - 1] > 10.0 and seen[asked_at - 1] == "contact"
+    retract = asked_at + int(np.flatnonzero(seen[asked_at:] == "retract")[0])
+    # not at once: first the force comes down (below the release level at the retract)
+    assert retract - asked_at >= int(round(sc.approach.handover_time * sc.control_rate))
+    assert force[retract] < sc.approach.release_level + 0.2
+    assert force[-500:].max() < 0.1  # off the surface (the sensor holds the tool's weight)
+    # no jump in the effort at the request or at the retract: steps like the hold's
+    steps = np.abs(np.diff(taus, axis=0)).max(axis=1)
+    calm = steps[asked_at - 500:asked_at - 1].max()
+    assert steps[asked_at - 1:retract + 50].max() < 10 * calm + 0.05, calm

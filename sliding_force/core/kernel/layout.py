@@ -169,6 +169,17 @@ C_E_HLO, C_E_HHI = _c(), _c()  # Ĥ_e kept within these factors of controller.H_
 C_E_AMIN = _c()      # |ẍ_f| below which the sample carries no information on m (3σ of noise), m/s²
 C_DOB_W = _c()       # the joint-disturbance observer's bandwidth, rad/s (0: off)
 C_DOB_DEAD = _c()    # ... its deadband: |δ̂| below this is not compensated, N·m
+C_AP_MOVING = _c()   # the observer and estimator's filters start moving at contact (0: at rest)
+C_AP_RATE = _c()     # the hand-over starts at the contact's force rate, braked (0: at rest)
+C_AP_SEED = _c()     # K̂_e's diagonal starts from the touch's slope (0: kept)
+C_AP_REFINE = _c()   # the surface refined in contact, moved in over this time, s (0: off)
+C_AP_RELEASE = _c()  # the retract waits for the force along n below this, N (0: at once)
+C_AP_HOLD = _c()     # K̂_e, Ĉ_e held once the task asks less than this part of its force (0: off)
+C_AP_ACCEL = _c()    # the approach's speed changes by a smoothstep over this time, s
+C_AP_CSPEED = _c()   # the approach's final speed, m/s (0: approach.speed all the way)
+C_AP_SLOW = _c()     # ... from this far before the told surface, m
+C_AP_ARMFIT = _c()   # the touch's line against the arm's x_r (0: the tool's x_r − K_s⁻¹F)
+C_AP_EST_AFTER = _c()  # K̂_e, Ĉ_e held for this long after a contact, s (0: off)
 C_SIZE = _c.size
 
 # -- blocks of S repeated per signal or per axis -----------------------------------------------
@@ -201,6 +212,10 @@ _h = Slots()         # the least squares of (k, c, m) of one axis (law.inertia_u
 HLS_THETA = _h(3)    # θ = (k, c, m)
 HLS_P = _h(6)        # its covariance: pkk, pkc, pkm, pcc, pcm, pmm
 HLS_SIZE = _h.size
+_g = Slots()         # least-squares sums of a line of the force against x_r (task.refine)
+FIT_N, FIT_X, FIT_F, FIT_XX, FIT_XF, FIT_A, FIT_XA = _g.each(("n", "x", "F", "xx", "xF",
+                                                           "a", "xa"))
+FIT_SIZE = _g.size
 
 UH_ROWS = 10         # Cartesian forces kept for the predictor (a ring)
 
@@ -252,6 +267,16 @@ S_DOB_K = _s(2)            # ... and its known momentum rate −JᵀF̂ − g + 
 S_DOB_T = _s()             # ... its time, s
 S_DOB_HAS = _s()           # ... exists
 S_TH = _s(2 * UH_ROWS)     # the joint efforts commanded with each u of S_UH (same head), N·m
+S_CONTACT_DF = _s(2)       # the force's rate at contact (the touch's slope in time), N/s
+S_CONTACT_K = _s(2)        # the touch's stiffness (its line's slope; 0: none), N/m
+S_BRAKE = _s(2)            # the hand-over's braking time per axis, s
+S_TOUCH_XS = _s(2)         # the surface as the touch located it, m
+S_FIT = _s(2 * FIT_SIZE)   # the contact's line F(x_r), axis i at S_FIT + i·FIT_SIZE
+S_FIT_V = _s(2)            # ẋ_r of the last sample the line took, m/s
+S_REFINED = _s()           # the refined surface is in (the damping estimate restarted then)
+S_EST_HOLD = _s()          # the estimator's adaptation is held (the release: kernel/task.py)
+S_REL_SEEN = _s()          # a requested release (S_RELEASE) is bringing the force down
+S_REL_T = _s()             # ... since this time, s
 S_SIZE = _s.size
 
 # -- FS: the fault stage's state; a fifo row ---------------------------------------------------
