@@ -34,17 +34,18 @@ FIRST = {"approach.start_moving": False, "approach.handover_rate": False,
          "approach.release_level": 0.0, "approach.hold_estimate": 0.0,
          "approach.estimate_after": 0.0, "approach.contact_speed": 0.0,
          "approach.accel_time": 0.1, "approach.touch_on_arm": False}
-# sha256 (first 16 hex digits) of 1.5 s of rows at commit 0f97a84, from its own defaults
+# sha256 (first 16 hex digits) of 1.5 s of rows at commit 0f97a84, from its own defaults; the
+# sliding real-sensor cases re-recorded at the merge of issue 23's steps 11–14 (the law changed)
 FIRST_ROWS = {
     "pi": ((RS1, {"controller.type": "pi"}), "d6558cc0abc85bc2"),
     "admittance": ((RS1, {"controller.type": "admittance"}), "c34794813e2e8213"),
     "ideal": ((EX1, {}), "a3072a6684ea962f"),
-    "real": ((RS1, {}), "fe5c6e02832bced3"),
+    "real": ((RS1, {}), "751dd6b407f8b8b3"),
     "release": ((RS1, {"reference.kind": "trapezoid", "reference.ramp_time": 0.5,
                        "reference.hold_time": 0.3, "reference.release_time": 0.5}),
-                "95ef0991633fb726"),
+                "4862de1067a5daac"),
     "stiff": ((RS1, {"environment.stiffness": [[1e5, 0], [0, 1e5]], "approach.speed": 0.05}),
-              "504b6e4c81304f20"),
+              "671fa9c0a78699d4"),
 }
 
 

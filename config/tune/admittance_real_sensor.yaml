@@ -17,5 +17,8 @@ params:
   admittance.K_pd: {bounds: [5.0, 20000.0], scale: log}
   admittance.K_dd: {bounds: [2.0, 400.0], scale: log}
 cost: {steady_state_error_pct: 1.0, settling_time_s: 1.0, chattering_N: 1.0}
+# The hand design's own effort and ẋ_e peak-to-peak (the default constraint, factor 1) left
+# no candidate feasible over this set (tuned = hand, worst cost 19.26); 20 % above them:
+constraints: {effort_pp_Nm: {hand: 1.2}, environment_velocity_pp: {hand: 1.2}}
 optimizer: {popsize: 10, generations: 16, sigma0: 0.25, seed: 1}
 margin: {bracket: [0.1, 10.0], steps: 3}
