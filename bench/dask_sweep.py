@@ -1,4 +1,4 @@
-"""Sweeps on Dask against the plain local run (issue 14; results in docs/benchmarks.md,
+"""Sweeps on Dask against the plain local run (issue 14; results in docs/benchmarks_earlier.md,
 "Sweeps on Dask").
 
     .venv/bin/python bench/dask_sweep.py [--repeats 5] [--skip-idle] [--skip-overhead]

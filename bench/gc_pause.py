@@ -1,4 +1,4 @@
-"""Collector pauses of a node process, before and after ``nodes.heap.freeze`` (docs/benchmarks.md,
+"""Collector pauses of a node process, before and after ``nodes.heap.freeze`` (docs/benchmarks_earlier.md,
 "Collector pauses").
 
     .venv/bin/python bench/gc_pause.py [--repeats 5]

@@ -1,6 +1,6 @@
 """What one publish costs: a typed WrenchStamped against the same message as raw CDR bytes
 (nodes/wire.py), with no reader and with a best-effort reader in another process (issue 11;
-docs/benchmarks.md, "Raw CDR for the loop's messages").
+docs/benchmarks_earlier.md, "Raw CDR for the loop's messages").
 
     ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=94 .venv/bin/python \\
         bench/publish_cost.py [--count 5000] [--rounds 3]

@@ -1,4 +1,4 @@
-"""Realtime runs in a row: does the loop hold on this box's clock? (issue 11; docs/benchmarks.md,
+"""Realtime runs in a row: does the loop hold on this box's clock? (issue 11; docs/benchmarks_earlier.md,
 "Realtime runs in a row").
 
     ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=93 .venv/bin/python \\

@@ -1,5 +1,5 @@
 """The box's own timing floor: a bare Python loop that sleeps to each 1 ms deadline and
-records how late it woke (no ROS, no work), like cyclictest (issue 11; docs/benchmarks.md,
+records how late it woke (no ROS, no work), like cyclictest (issue 11; docs/benchmarks_earlier.md,
 "Realtime runs in a row"). A 1 kHz realtime loop in Python cannot be more punctual than
 this on the same box.
 

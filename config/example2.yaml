@@ -1,7 +1,7 @@
 # Node parameters for scenario 'example2' (generated from config/scenarios/example2.yaml by `sliding-force param export`; do not edit)
 # mode lockstep: the design declares no actuation delay (simulation.actuation_delay_periods: 0),
 # so one late effort is a delay it was not designed for; in realtime it can diverge
-# (docs/benchmarks.md). Override with mode:=realtime to try
+# (docs/usage.md). Override with mode:=realtime to try
 /**/plant_sim:
   ros__parameters:
     arm:

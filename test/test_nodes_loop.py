@@ -44,7 +44,7 @@ def test_realtime_run_is_paced_by_the_wall_clock_and_counts_its_deadlines(tmp_pa
     stays bounded, the plant is paced by the wall clock (never faster than real time) and
     every period is counted as on time or missed. Whether realtime meets the headless
     accuracy depends on the box's load: bench/realtime_runs.py measures it (its
-    ``sse_minus_headless``), docs/benchmarks.md ("Realtime runs in a row")."""
+    ``sse_minus_headless``), docs/benchmarks_earlier.md ("Realtime runs in a row")."""
     scenario = tmp_path / "pi.yaml"
     scenario.write_text(EXAMPLE1.read_text().replace("controller:\n",
                                                      "controller:\n  type: pi\n", 1))

@@ -168,7 +168,7 @@ def test_the_1khz_design_diverges_on_the_real_sensor() -> None:
 
 
 def test_the_1khz_design_has_no_margin_for_one_period_of_actuation_delay() -> None:
-    """Why example1.yaml cannot hold in realtime here (docs/benchmarks.md, "Realtime runs in
+    """Why example1.yaml cannot hold in realtime here (docs/benchmarks_earlier.md, "Realtime runs in
     a row"): a late effort is a held one, i.e. a period of delay, and one period of delay on
     every sample diverges; the real-sensor design declares it and meets its goal."""
     s = summary(simulate(load_scenario(SCENARIOS / "example1.yaml",
@@ -179,7 +179,7 @@ def test_the_1khz_design_has_no_margin_for_one_period_of_actuation_delay() -> No
 def test_a_held_effort_after_settling_leaves_the_real_sensor_design_settled() -> None:
     """20 ms without a sample (the controller idle, the effort held) after the force settled
     leaves it within its 2 % band and the error within its goal: the realtime runs' late
-    excursions do not come from the hold itself (docs/benchmarks.md, "Realtime runs in a
+    excursions do not come from the hold itself (docs/benchmarks_earlier.md, "Realtime runs in a
     row")."""
     path = SCENARIOS / "example1_real_sensor.yaml"
     base = summary(simulate(load_scenario(path, {"simulation.duration": 8.0})))

@@ -87,7 +87,7 @@ def default_mode(scenario: Scenario) -> tuple[str, str]:
     return "lockstep", ("lockstep: the design declares no actuation delay "
                         "(simulation.actuation_delay_periods: 0), so one late effort is a "
                         "delay it was not designed for; in realtime it can diverge "
-                        "(docs/benchmarks.md). Override with mode:=realtime to try")
+                        "(docs/usage.md). Override with mode:=realtime to try")
 
 
 def export_scenario(path: str | Path) -> str:

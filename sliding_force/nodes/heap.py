@@ -2,7 +2,7 @@
 
 A node process holds ~130,000 long-lived Python objects once rclpy, numpy and the compiled
 kernel are loaded; a full (generation-2) collection walks all of them and stops the spin
-loop for 30–280 ms on this box (docs/benchmarks.md, "Collector pauses") — tens of periods of
+loop for 30–280 ms on this box (docs/benchmarks_earlier.md, "Collector pauses") — tens of periods of
 a 1 kHz loop. :func:`freeze` moves everything alive after start-up into the collector's
 permanent generation (``gc.freeze``), so later collections walk only what the run itself
 allocates; :class:`Pauses` times every collection through ``gc.callbacks`` into a bounded

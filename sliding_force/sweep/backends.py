@@ -17,7 +17,7 @@ engine (pickling, scheduling, a round trip) is paid once per batch.
 
 Every Dask worker, at start and whenever one (re)joins, imports the sweep code and loads the
 compiled kernel from numba's cache (dask_plugin.py), so no task pays for it; a LocalCluster
-also runs Dask's periodic housekeeping less often (``QUIET_HOUSEKEEPING``: docs/benchmarks.md,
+also runs Dask's periodic housekeeping less often (``QUIET_HOUSEKEEPING``: docs/benchmarks_earlier.md,
 "Sweeps on Dask", for what each costs on two cores).
 """
 
@@ -32,7 +32,7 @@ from typing import Any
 
 from .warm import warm
 
-# A LocalCluster's Dask configuration (docs/benchmarks.md, "Sweeps on Dask", measures each):
+# A LocalCluster's Dask configuration (docs/benchmarks_earlier.md, "Sweeps on Dask", measures each):
 # - the periodic work of every scheduler, nanny and worker, by default an event-loop
 #   watchdog every 20 ms, a memory monitor every 100 ms and a system monitor every 500 ms:
 #   idle, 8.8 % of a core on a LocalCluster of 2, 1.9 % at these periods; the statistical
