@@ -2,8 +2,9 @@
 
 The whole model is two-dimensional (a planar arm, forces in the plane). For these sizes
 numpy's per-call overhead (~1 µs) dominates the arithmetic, so the hot path uses tuples:
-a vector is ``(x, y)``, a matrix is ``(a, b, c, d)`` meaning ``[[a, b], [c, d]]``.
-``bench/numpy_vs_scalar.py`` measures the difference.
+a vector is ``(x, y)``, a matrix is ``(a, b, c, d)`` meaning ``[[a, b], [c, d]]`` (numpy
+2x2 arrays with ``np.linalg.solve`` took 14x the time for the plant's right-hand side;
+docs/benchmarks_earlier.md).
 """
 
 from __future__ import annotations
