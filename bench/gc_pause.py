@@ -1,5 +1,5 @@
-"""Collector pauses of a node process, before and after ``nodes.heap.freeze`` (docs/benchmarks_earlier.md,
-"Collector pauses").
+"""Collector pauses of a node process, before and after ``nodes.heap.freeze``
+(docs/benchmarks_earlier.md, "Collector pauses").
 
     .venv/bin/python bench/gc_pause.py [--repeats 5]
 

@@ -1,5 +1,5 @@
-"""Realtime runs in a row: does the loop hold on this box's clock? (issue 11; docs/benchmarks_earlier.md,
-"Realtime runs in a row").
+"""Realtime runs in a row: does the loop hold on this box's clock? (issue 11;
+docs/benchmarks_earlier.md, "Realtime runs in a row").
 
     ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=93 .venv/bin/python \\
         bench/realtime_runs.py config/scenarios/example1_real_sensor.yaml \\

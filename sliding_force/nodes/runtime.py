@@ -3,8 +3,8 @@
 The spin loop drives the events executor with ``spin_until_future_complete`` on a future that
 never completes, 50 ms a call: its queue runs in C++ for that long, where ``spin_once``
 returned to Python after every event and asked ``Context.ok()`` each time (8 % of the composed
-process's samples in py-spy; docs/benchmarks_earlier.md). Between calls the loop checks its end, so a
-finished node or Ctrl-C ends the process within 50 ms. ``EventsExecutor.spin()`` is not
+process's samples in py-spy; docs/benchmarks_earlier.md). Between calls the loop checks its
+end, so a finished node or Ctrl-C ends the process within 50 ms. ``EventsExecutor.spin()`` is not
 used (no way to stop it from the loop; an earlier session saw it deliver nothing across
 processes). The single-threaded executor keeps ``spin_once``.
 Ctrl-C and an external shutdown end it quietly. :func:`run_nodes` holds several nodes in one

@@ -17,8 +17,8 @@ engine (pickling, scheduling, a round trip) is paid once per batch.
 
 Every Dask worker, at start and whenever one (re)joins, imports the sweep code and loads the
 compiled kernel from numba's cache (dask_plugin.py), so no task pays for it; a LocalCluster
-also runs Dask's periodic housekeeping less often (``QUIET_HOUSEKEEPING``: docs/benchmarks_earlier.md,
-"Sweeps on Dask", for what each costs on two cores).
+also runs Dask's periodic housekeeping less often (``QUIET_HOUSEKEEPING``:
+docs/benchmarks_earlier.md, "Sweeps on Dask", for what each costs on two cores).
 """
 
 from __future__ import annotations
