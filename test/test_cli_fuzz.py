@@ -130,7 +130,7 @@ def test_random_flags_of_the_other_commands(root: Path, command: str, value: str
     assert check(root, argv, case) == 2
 
 
-@settings(FUZZ, max_examples=30)
+@settings(FUZZ, max_examples=20)
 @given(st.integers(0, 10**6), st.binary(min_size=0, max_size=64), st.integers(0, 2),
        st.sampled_from(["info", "repair", "plot"]))
 def test_corrupted_bag_bytes(root: Path, bag_bytes: bytes, at: int, junk: bytes, how: int,

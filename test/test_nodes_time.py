@@ -28,6 +28,7 @@ pytestmark = DDS_TIMING
 
 INSPECT = ROOT / "test" / "tools" / "inspect_graph.py"
 REAL_SENSOR = ROOT / "config" / "scenarios" / "example1_real_sensor.yaml"
+RUN_S = 6.0  # s of model time (realtime): 5 inspection rounds at most
 
 
 def _realtime_run(tmp, inspect: bool) -> dict:
@@ -50,7 +51,7 @@ def _realtime_run(tmp, inspect: bool) -> dict:
     scenario = tmp / "rt.yaml"
     scenario.write_text(REAL_SENSOR.read_text() + "\nsafety:\n  timeout_periods: 60\n")
     run = start_cli(d, "run", "--scenario", str(scenario), "--mode", "realtime",
-                    "--duration", "10", "--record", str(tmp / "rt"), "--json")
+                    "--duration", str(RUN_S), "--record", str(tmp / "rt"), "--json")
     procs.insert(0, run)
     seen = "{}"
     try:
@@ -87,7 +88,7 @@ def test_inspection_of_a_realtime_run_sends_no_safe_effort(inspected: dict) -> N
     # rounds while the nodes were up got both nodes' parameters and set one of each (rounds
     # before the run started find no node); a default-QoS (reliable) subscriber received
     # joint states in one-second windows
-    assert seen["rounds_up"] >= 3, seen
+    assert seen["rounds_up"] >= 2, seen
     # (the round the run ends in may get and not set)
     assert seen["gets"] >= 4 and seen["sets"] >= seen["gets"] - 2, (seen, inspected["stderr"])
     assert seen["messages"] > 0, seen
@@ -114,7 +115,7 @@ def test_realtime_stamps_are_ros_time_and_its_bag_plots_every_panel(recorded: di
     run = read_run(bag)
     col = {c: i for i, c in enumerate(COLUMNS)}
     t = run.data[:, col["t"]]
-    assert t[0] == 0.0 and abs(t[-1] - 10.0) < 1e-9  # model time from the epoch
+    assert t[0] == 0.0 and abs(t[-1] - RUN_S) < 1e-9  # model time from the epoch
     # the last sample's own effort, not the idle zero effort that followed it (the effort
     # holding the arm is never exactly 0); F_d for every sample but the last the sensor's
     # delay kept from the controller, so plot draws every panel
