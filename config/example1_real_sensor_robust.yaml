@@ -117,12 +117,12 @@
       accel_noise: 0.0
       delay_periods: 2
       damping: 63.0
-      input_ramp: false
-      model_change_variance: false
-      reference_model: false
-      reference_damping: 0.0
-      reference_stiffness_time: 0.0
-      reference_absorption: false
+      input_ramp: true
+      model_change_variance: true
+      reference_model: true
+      reference_damping: 3.0
+      reference_stiffness_time: 0.1
+      reference_absorption: true
       disturbance_bandwidth: 30.0
       disturbance_deadband: 0.01
     estimator:

@@ -6,10 +6,11 @@
 #   - the link masses: +-20 %, and a payload of 0 ... 2 kg at the tool the model lacks;
 #   - joint friction: Coulomb up to 1 N m and viscous up to 0.5 N m s/rad per joint, unmodelled;
 #   - a first-order torque lag of the drives up to 2 ms (5 ms measured too), unmodelled.
-# The changes over example1_real_sensor.yaml are marked "model error". What the margin
-# costs with model = truth (this file as it is; seeds 1-3): steady-state error 0.0122 %
-# instead of 0.0103 %, p-p 0.109 % instead of 0.101 %, settling 1.05 s as before, x_e' p-p
-# 0.130 instead of 0.119 mm/s (docs/real_sensor.md, "Model error"). Not meant for a much
+# The changes over example1_real_sensor.yaml are marked "model error"; it has that design's
+# tracking steps 11-14 too (issue 23). What the margin costs with model = truth (this file as
+# it is; seeds 1-3, 2026-12-21): steady-state error 0.0121 % instead of 0.0102 %, p-p 0.108 %
+# instead of 0.101 %, settling 0.88 s, x_e' p-p 0.128 instead of 0.119 mm/s
+# (docs/real_sensor.md, "Model error"). Not meant for a much
 # noisier sensor: at 0.5 N the inertia estimate lets the stiffest environments diverge.
 name: example1_real_sensor_robust
 description: Example 1's real-sensor design with an on-line tool inertia and a joint disturbance observer, for a stated model error.
@@ -53,6 +54,12 @@ observer:
   force_drift: 3.0e-5              # real sensor: environment-force random walk (N^2/s)
   delay_periods: 2                 # real sensor: predict across the loop's delay (sensor 1 + actuation 1)
   damping: 63.0                    # real sensor: damps the environment mode (N s/m)
+  input_ramp: true                 # real sensor: x_r over the period as a ramp in the filter's discretisation (no velocity bias)
+  model_change_variance: true      # real sensor: a 1 % move of K_hat_e or C_hat_e inflates f_e's variance by its effect
+  reference_model: true            # real sensor: damping on x_e' relative to the reference's own environment motion (tracking)
+  reference_damping: 3.0           # real sensor: the reference model's free motion damped by 3 N s/m at least, C_e_hat included
+  reference_stiffness_time: 0.1    # real sensor: the reference model's K_hat_e lags the estimator's by 0.1 s (s)
+  reference_absorption: true       # real sensor: eq. 18 absorbs the robot's motion relative to the reference's
   disturbance_bandwidth: 30.0      # model error: joints' disturbance observer (rad/s): friction, arm model, lag
   disturbance_deadband: 0.01       # model error: ... compensated beyond +-0.01 N m (about its noise at rest)
 estimator:
