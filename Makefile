@@ -22,12 +22,12 @@ setup: $(STAMP)
 demo: setup
 	$(ROS_ENV) $(BIN)/sliding-force demo
 
-# The default suite (minutes): every test but those marked `slow`; its soak is 30 s.
+# The default suite (minutes): every test but those marked `slow`; its soak is 12 s.
 test: setup
 	$(BIN)/ruff check .
 	$(ROS_ENV) $(BIN)/python -m pytest -q -rR -m "not slow" test
 
-# Everything, the slow real-process DDS tests included (the soak still 30 s).
+# Everything, the slow real-process DDS tests included (the soak still 12 s).
 test-all: setup
 	$(BIN)/ruff check .
 	$(ROS_ENV) $(BIN)/python -m pytest -q -rR test

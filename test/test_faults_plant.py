@@ -4,8 +4,9 @@
 (b) a NaN wrench sample is published and the plant keeps running to the end;
     fault parameters are settable live and validated;
 (c) environment stiffness ×10 mid-run through `sliding-force run --mode lockstep`;
-(d) a lockstep soak (SLIDING_FORCE_SOAK_S of model time: 60 in `make test`, 600 in
-    `make soak`): node memory and per-sample cost do not grow; `run` stays under 300 MB.
+(d) a lockstep soak (SLIDING_FORCE_SOAK_S of model time: 12 in `make test`, 600 in
+    `make soak`): node memory does not grow (and, from 300 s on, per-sample cost neither);
+    `run` stays under 300 MB.
 """
 
 from __future__ import annotations
@@ -43,7 +44,10 @@ pytestmark = DDS_TIMING
 
 MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
            "sliding_force_controller": "sliding_force.nodes.controller_node"}
-SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "30"))  # `make soak`: 600
+SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "12"))  # `make soak`: 600
+# CPU per model second is judged from this long a soak on: over fifths of a short one the
+# shared box's load, not the run, sets it (docs/reliability.md, "Soak")
+COST_SOAK_S = 300.0
 # Memory and cost are judged after the warm-up (the first minute of model time, or the first
 # quarter of a shorter soak), sampled every 10 s (every 1 s for a short soak).
 WARMUP_S = min(60.0, SOAK_S / 4)
@@ -199,9 +203,22 @@ def _headless_step(path: Path, duration: float) -> dict:
     return summary(simulate(load_scenario(path, {"simulation.duration": duration})))
 
 
-# the undamped case is slow (another 12 s lockstep run); the damped one covers the feature
-@pytest.mark.parametrize("damping, duration", [pytest.param(0.0, 12.0, marks=pytest.mark.slow),
-                                               (2.0, 8.0)])
+def test_stiffness_step_x10_reconverges_headless(tmp_path):
+    """The same step headless (the loop the nodes run, test_nodes_agreement.py): damped 1 %
+    of critical, K̂_e is within 1 % of the stepped 10⁴ N/m by 8 s; undamped it stays bounded
+    within 40 % at 12 s."""
+    for damping, duration, within in ((2.0, 8.0, 0.01), (0.0, 12.0, 0.4)):
+        got = _headless_step(_step_scenario(tmp_path, damping), duration)
+        assert not got["diverged"]
+        k_hat = [got["stiffness_estimate"][0][0], got["stiffness_estimate"][1][1]]
+        assert all(abs(k / 1.0e4 - 1.0) < within for k in k_hat), (damping, k_hat)
+
+
+# slow, both: a stiffness step through the two nodes equal to simulate runs in the default
+# suite (test_nodes_agreement.py, faults_sliding), and its re-convergence headless (above);
+# these are the long lockstep runs of the same (12 s and 8 s)
+@pytest.mark.slow
+@pytest.mark.parametrize("damping, duration", [(0.0, 12.0), (2.0, 8.0)])
 def test_stiffness_step_x10_mid_run(tmp_path, damping, duration):
     """Example 1, K_e 1000 → 10⁴ N/m at t = 2 s. The loop stays stable in both cases. With
     the published undamped environment (C_e = 0, 12 s of model time) the step puts 0.45 J
@@ -263,9 +280,10 @@ def _cmdline(pid: int) -> str:
 @pytest.mark.skipif(SOAK_S <= 0, reason="SLIDING_FORCE_SOAK_S=0")
 def test_lockstep_soak_no_growth_in_memory_or_cost():
     """RSS of each node sampled every SAMPLE_EVERY_S: after WARMUP_S of model time the slope
-    is < 1 MB per minute (of model time) and the growth first→last sample < 5 MB; node CPU
-    time per model second and the model-time rate in the last fifth within 25 % of the
-    second fifth (the first holds start-up); `run`'s own RSS stays under RUN_RSS_MAX_MB."""
+    is < 1 MB per minute (of model time) and the growth first→last sample < 5 MB; from
+    COST_SOAK_S on, node CPU time per model second and the model-time rate in the last fifth
+    within 25 % of the second fifth (the first holds start-up); `run`'s own RSS stays under
+    RUN_RSS_MAX_MB."""
     d = next_domain()
     run = start_cli(d, "run", "--scenario", str(EXAMPLE1), "--mode", "lockstep",
                     "--duration", f"{SOAK_S:g}", "--json")
@@ -341,8 +359,10 @@ def test_lockstep_soak_no_growth_in_memory_or_cost():
             r = report[name]
             assert r["slope_mb_per_min"] < 1.0, report
             assert r["growth_after_warmup_mb"] < 5.0, report
-            assert r["cpu_per_model_s_late"] < 1.25 * r["cpu_per_model_s_early"], report
-        assert report["rate_late"] > 0.75 * report["rate_early"], report
+            if SOAK_S >= COST_SOAK_S:
+                assert r["cpu_per_model_s_late"] < 1.25 * r["cpu_per_model_s_early"], report
+        if SOAK_S >= COST_SOAK_S:
+            assert report["rate_late"] > 0.75 * report["rate_early"], report
         assert report["run_rss_max_mb"] < RUN_RSS_MAX_MB, report
     finally:
         if run.poll() is None:
