@@ -153,6 +153,10 @@ def test_nan_wrench_is_published_and_the_plant_keeps_running(nan_then_dropout):
     assert summary["faults"]["nan"] == 1 and summary["samples"] == 1501
 
 
+# slow: live sets through the parameter services, refusals included, run in the default suite
+# (test_nodes_params.py::test_live_sets_through_the_param_command, real processes); this adds
+# five concurrent clients and a live dropout's effect (a 12-s test)
+@pytest.mark.slow
 def test_fault_parameters_are_live_and_validated(tmp_path):
     """Fault parameters set through the parameter service (invalid ones refused, nothing
     changed); a dropout set live takes effect."""
