@@ -117,7 +117,9 @@ def test_guard_fires_on_ill_posed_law(overrides: dict, term: str) -> None:
 
 
 def test_wall_time_guard() -> None:
-    res = simulate_continuous(scenario(SMOOTH, "smooth"), max_wall_s=0.05)
+    # a bound the first step exceeds on any machine: with 0.05 s a fast moment of this box
+    # reached the printed law's non-finite state first (1 of 6 make test runs, 2026-12-21)
+    res = simulate_continuous(scenario(SMOOTH, "smooth"), max_wall_s=1e-6)
     assert res.diverged and "wall time" in res.divergence_reason
     assert res.extra["solver"]["status"] == "wall time"
 
