@@ -69,12 +69,15 @@ INFLATE_TIME = 0.05  # s, over which that variance enters
 
 
 @jit
-def expm_taylor(A, T: float):
-    """(e^{AT}, ∫₀ᵀ e^{As} ds) of a small square matrix by 20 terms of the Taylor series
-    (accurate for ‖AT‖ ≲ 1), with explicit loops (the same bits compiled or interpreted)."""
+def taylor_series(A, T: float):
+    """(e^{AT}, ∫₀ᵀ e^{As} ds, ∫₀ᵀ e^{A(T−s)} (s/T) ds) of a small square matrix from one
+    Taylor series of 20 terms t_i = (AT)ⁱ/i! (accurate for ‖AT‖ ≲ 1): Σ t_i, T Σ t_i/(i+1)
+    and T Σ t_i/((i+1)(i+2)), the last the response to an input rising from 0 to 1 over T;
+    explicit loops, so the same bits compiled or interpreted."""
     n = A.shape[0]
     Ad = np.eye(n)
     Gd = np.eye(n) * T
+    W = np.eye(n) * (T / 2.0)
     term = np.eye(n)
     new = np.zeros((n, n))
     for i in range(1, 20):
@@ -89,29 +92,21 @@ def expm_taylor(A, T: float):
                 term[r, c] = new[r, c]
                 Ad[r, c] += term[r, c]
                 Gd[r, c] += term[r, c] * T / (i + 1)
+                W[r, c] += term[r, c] * T / ((i + 1) * (i + 2))
+    return Ad, Gd, W
+
+
+@jit
+def expm_taylor(A, T: float):
+    """(e^{AT}, ∫₀ᵀ e^{As} ds) of :func:`taylor_series`."""
+    Ad, Gd, _ = taylor_series(A, T)
     return Ad, Gd
 
 
 @jit
 def ramp_taylor(A, T: float):
-    """W = Σ_i Aⁱ Tⁱ⁺¹/(i + 2)! (20 terms, as expm_taylor): ∫₀ᵀ e^{A(T−s)} (s/T) ds, the
-    response to an input rising from 0 to 1 over T."""
-    n = A.shape[0]
-    W = np.eye(n) * (T / 2.0)
-    term = np.eye(n)
-    new = np.zeros((n, n))
-    for i in range(1, 20):
-        for r in range(n):
-            for c in range(n):
-                acc = 0.0
-                for m in range(n):
-                    acc += term[r, m] * A[m, c] * T
-                new[r, c] = acc / i
-        for r in range(n):
-            for c in range(n):
-                term[r, c] = new[r, c]
-                W[r, c] += term[r, c] * T / ((i + 1) * (i + 2))
-    return W
+    """∫₀ᵀ e^{A(T−s)} (s/T) ds of :func:`taylor_series`."""
+    return taylor_series(A, T)[2]
 
 
 @jit
@@ -125,10 +120,9 @@ def _model(C, S, b: int, ks: float, m: float, k: float, cd: float = 0.0) -> None
     A[2, 1] = k
     if cd != 0.0:  # ḟ_e = k ẋ_e + cd ẍ_e, ẍ_e from the contact model
         A[2, 0], A[2, 2] = -cd * ks / m, -cd / m
-    Ad, Gd = expm_taylor(A, T)
+    Ad, Gd, W = taylor_series(A, T)  # one series for the three
     qc1, qc2 = C[C_OBS_SV], C[C_OBS_SF]
     if C[C_OBS_RAMP] != 0:  # x_r(s) = x̄ + (s/T − 1/2) Δx: Br = (W − Gd/2) B
-        W = ramp_taylor(A, T)
         for r in range(3):
             S[b + OBS_BR + r] = (W[r, 1] - 0.5 * Gd[r, 1]) * ks / m
             if cd != 0.0:
