@@ -109,6 +109,18 @@ def none_alive(pids: list[int], timeout: float = 0.5) -> bool:
     return True
 
 
+def interrupt_all(procs: list[subprocess.Popen], timeout: float = 10.0) -> None:
+    """SIGINT each process still running and wait up to ``timeout`` s for it, else kill it."""
+    for p in procs:
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+            try:
+                p.wait(timeout)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+
+
 def kill_all(pids: list[int]) -> None:
     for pid in pids:
         if alive(pid):

@@ -11,15 +11,14 @@ import math
 import numpy as np
 import pytest
 
-from helpers import SCENARIOS
+from helpers import SCENARIOS, run_rows
 from sliding_force.analysis.impact import bounce_ratio, critical_damping, tool_contact
 from sliding_force.analysis.report import check_claims
 from sliding_force.core.kernel import layout, task
-from sliding_force.core.kernel import loop as kloop
 from sliding_force.core.metrics import ContactStream
 from sliding_force.core.pack import controller_state, pack_controller
 from sliding_force.core.scenario import load_scenario
-from sliding_force.core.simulation import COLUMNS, LoopArrays, simulate, summary
+from sliding_force.core.simulation import simulate, summary
 from sliding_force.sweep.runner import evaluate
 
 EX1 = SCENARIOS / "example1.yaml"
@@ -64,13 +63,7 @@ def test_every_new_switch_off_gives_the_first_designs_rows(name: str) -> None:
 
 
 def run(path, over: dict, duration: float):
-    sc = load_scenario(path, over)
-    a = LoopArrays.of(sc)
-    n = int(round(duration * sc.control_rate))
-    rows = np.empty((n + 1, len(COLUMNS)))
-    m, code = kloop.run_loop(a.P, a.C, a.S, a.x, a.FS, a.fifo, n, rows)
-    assert code == 0
-    return rows[:m], a.S
+    return run_rows(path, over, duration)
 
 
 NOISE_FREE = {"sensor.noise_std": 0.0, "sensor.quantum": 0.0}

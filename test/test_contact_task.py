@@ -6,12 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from helpers import SCENARIOS
+from helpers import SCENARIOS, run_rows
 from sliding_force.core.kernel import layout
-from sliding_force.core.kernel import loop as kloop
 from sliding_force.core.metrics import ContactStream
 from sliding_force.core.scenario import load_scenario
-from sliding_force.core.simulation import COLUMNS, LoopArrays, simulate
+from sliding_force.core.simulation import COLUMNS, simulate
 
 EX1 = SCENARIOS / "example1.yaml"
 APPROACH = {"environment.contact": "unilateral", "environment.surface": [0.005, 0.005],
@@ -26,13 +25,7 @@ FIRST = {"approach.start_moving": False, "approach.handover_rate": False,
 
 
 def run(over: dict, duration: float, path=EX1):
-    sc = load_scenario(path, {**APPROACH, **FIRST, **over})
-    a = LoopArrays.of(sc)
-    n = int(round(duration * sc.control_rate))
-    rows = np.empty((n + 1, len(COLUMNS)))
-    m, code = kloop.run_loop(a.P, a.C, a.S, a.x, a.FS, a.fifo, n, rows)
-    assert code == 0
-    return rows[:m], a.S
+    return run_rows(path, {**APPROACH, **FIRST, **over}, duration)
 
 
 def phases(rows: np.ndarray) -> list[tuple[float, str]]:

@@ -30,6 +30,7 @@ from ros_helpers import (
     alive,
     children,
     cli,
+    interrupt_all,
     kill_all,
     next_domain,
     ros_env,
@@ -74,17 +75,6 @@ def _summary(out: str) -> dict:
                            if m and m[1] == "plant_sim"))
 
 
-def _stop(procs: list[subprocess.Popen]) -> None:
-    for p in procs:
-        if p.poll() is None:
-            p.send_signal(2)
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-
-
 def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **values):
     """Plant + controller (lockstep) and a listener process; returns (listener JSON, plant
     exit code, plant output). The plant starts paused; ``before(domain)``, if given, runs
@@ -116,7 +106,7 @@ def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **valu
         got = json.loads(listener.communicate(timeout=160)[0])
         return got, plant.returncode, plant_out
     finally:
-        _stop(procs)
+        interrupt_all(procs)
 
 
 @pytest.fixture(scope="module")

@@ -10,7 +10,15 @@ import subprocess
 import sys
 from pathlib import Path
 
-from ros_helpers import DDS_TIMING, ROOT, cli, next_domain, ros_env, wait_for_line
+from ros_helpers import (
+    DDS_TIMING,
+    ROOT,
+    cli,
+    interrupt_all,
+    next_domain,
+    ros_env,
+    wait_for_line,
+)
 from sliding_force.core.scenario import load_scenario
 from sliding_force.nodes.export import params_yaml
 
@@ -34,17 +42,6 @@ def _suite(tmp_path: Path, scenario: str, duration: float):
     return d, procs
 
 
-def _stop(procs) -> None:
-    for p in procs:
-        if p.poll() is None:
-            p.send_signal(2)
-            try:
-                p.wait(10)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-
-
 def test_release_over_dds_brings_the_force_down_and_retracts(tmp_path: Path) -> None:
     d, (ctrl, plant) = _suite(tmp_path, "approach_real_sensor.yaml", 30.0)
     try:
@@ -59,7 +56,7 @@ def test_release_over_dds_brings_the_force_down_and_retracts(tmp_path: Path) -> 
         assert "surface located at" in again
         assert "contact -> approach" not in again, again
     finally:
-        _stop([plant, ctrl])
+        interrupt_all([plant, ctrl])
 
 
 def test_release_without_an_approach_is_refused_with_the_reason(tmp_path: Path) -> None:
@@ -70,4 +67,4 @@ def test_release_without_an_approach_is_refused_with_the_reason(tmp_path: Path) 
         assert r.returncode == 1, (r.stdout, r.stderr)
         assert "approach.enabled is false" in r.stdout + r.stderr
     finally:
-        _stop([plant, ctrl])
+        interrupt_all([plant, ctrl])
