@@ -6,6 +6,8 @@ import argparse
 import os
 import sys
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import rclpy
@@ -64,27 +66,46 @@ def coerce(text: str, declared: int) -> ParameterValue:
     return value
 
 
-def call(args: argparse.Namespace) -> int:
+@contextmanager
+def client_node(kind: str) -> Iterator[Node]:
+    """A throwaway node for one CLI call (rclpy without its signal handlers), shut down after."""
     os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
     rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
-    node = Node(f"_sliding_force_param_{os.getpid()}")
+    node = Node(f"_sliding_force_{kind}_{os.getpid()}")
     try:
-        target = args.node if args.node.startswith("/") else "/" + args.node
-        client = AsyncParameterClient(node, target)
-        deadline = time.monotonic() + args.timeout
-        while not client.services_are_ready():
-            if time.monotonic() > deadline:
-                print("Node not found", file=sys.stderr)
-                return 1
-            rclpy.spin_once(node, timeout_sec=0.05)
-        return VERB[args.verb](node, client, target, args)
-    except TimeoutError as exc:
-        print(f"Exception while calling the parameter service of '{args.node}': {exc}",
-              file=sys.stderr)
-        return 1
+        yield node
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+def absolute(name: str) -> str:
+    """A node name as a fully qualified one."""
+    return name if name.startswith("/") else "/" + name
+
+
+def wait_ready(node: Node, ready: Callable[[], bool], deadline: float) -> bool:
+    """Spin ``node`` until ``ready()`` or the monotonic ``deadline`` (s); whether it got ready."""
+    while not ready():
+        if time.monotonic() > deadline:
+            return False
+        rclpy.spin_once(node, timeout_sec=0.05)
+    return True
+
+
+def call(args: argparse.Namespace) -> int:
+    with client_node("param") as node:
+        target = absolute(args.node)
+        client = AsyncParameterClient(node, target)
+        if not wait_ready(node, client.services_are_ready, time.monotonic() + args.timeout):
+            print("Node not found", file=sys.stderr)
+            return 1
+        try:
+            return VERB[args.verb](node, client, target, args)
+        except TimeoutError as exc:
+            print(f"Exception while calling the parameter service of '{args.node}': {exc}",
+                  file=sys.stderr)
+            return 1
 
 
 def _list(node: Node, client: AsyncParameterClient, target: str, args: Any) -> int:

@@ -8,7 +8,6 @@ Prints the service's answer; exit 0 when the release was taken, 1 when the node 
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 
@@ -26,23 +25,18 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def main(args: argparse.Namespace) -> int:
     import rclpy
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
     from std_srvs.srv import Trigger
 
-    os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
-    rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
-    node = Node(f"_sliding_force_release_{os.getpid()}")
-    try:
-        target = args.node if args.node.startswith("/") else "/" + args.node
+    from sliding_force.cli.param_client import absolute, client_node, wait_ready
+
+    with client_node("release") as node:
+        target = absolute(args.node)
         client = node.create_client(Trigger, f"{target}/release")
         deadline = time.monotonic() + args.timeout
-        while not client.service_is_ready():
-            if time.monotonic() > deadline:
-                print(f"{target}/release: no such service (is the controller running?)",
-                      file=sys.stderr)
-                return 1
-            rclpy.spin_once(node, timeout_sec=0.05)
+        if not wait_ready(node, client.service_is_ready, deadline):
+            print(f"{target}/release: no such service (is the controller running?)",
+                  file=sys.stderr)
+            return 1
         future = client.call_async(Trigger.Request())
         rclpy.spin_until_future_complete(node, future, timeout_sec=max(
             0.1, deadline - time.monotonic()))
@@ -52,6 +46,3 @@ def main(args: argparse.Namespace) -> int:
         res = future.result()
         print(("released: " if res.success else "refused: ") + res.message)
         return 0 if res.success else 1
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
