@@ -109,6 +109,18 @@ def none_alive(pids: list[int], timeout: float = 0.5) -> bool:
     return True
 
 
+NODE_MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
+                "sliding_force_controller": "sliding_force.nodes.controller_node"}
+
+
+def start_node(name: str, params_file: Path, domain: int) -> subprocess.Popen:
+    """One node process (``NODE_MODULES``) on a parameter file, its log on stdout (text)."""
+    return subprocess.Popen([sys.executable, "-m", NODE_MODULES[name], "--ros-args",
+                             "--params-file", str(params_file)], env=ros_env(domain),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            cwd=ROOT, start_new_session=True)
+
+
 def interrupt_all(procs: list[subprocess.Popen], timeout: float = 10.0) -> None:
     """SIGINT each process still running and wait up to ``timeout`` s for it, else kill it."""
     for p in procs:

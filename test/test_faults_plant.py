@@ -35,6 +35,7 @@ from ros_helpers import (
     next_domain,
     ros_env,
     start_cli,
+    start_node,
     wait_for_line,
 )
 from sliding_force.cli.launcher import SUMMARY
@@ -43,8 +44,6 @@ from sliding_force.nodes.export import params_yaml
 
 pytestmark = DDS_TIMING
 
-MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
-           "sliding_force_controller": "sliding_force.nodes.controller_node"}
 SOAK_S = float(os.environ.get("SLIDING_FORCE_SOAK_S", "12"))  # `make soak`: 600
 # CPU per model second is judged from this long a soak on: over fifths of a short one the
 # shared box's load, not the run, sets it (docs/reliability.md, "Soak")
@@ -60,13 +59,6 @@ def _scenario(duration: float, **values):
     sc = load_scenario(EXAMPLE1)
     return build_scenario(dict(sc.values, **{"simulation.duration": duration}, **values),
                           sc.name)
-
-
-def _node(name: str, pfile: Path, domain: int) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", MODULES[name], "--ros-args",
-                             "--params-file", str(pfile)], env=ros_env(domain),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            cwd=ROOT, start_new_session=True)
 
 
 def _summary(out: str) -> dict:
@@ -91,9 +83,9 @@ def _lockstep_with_listener(tmp_path: Path, duration: float, before=None, **valu
     procs = [listener]
     try:
         wait_for_line(listener.stderr, "listening", 30)
-        ctrl = _node("sliding_force_controller", pfile, d)
+        ctrl = start_node("sliding_force_controller", pfile, d)
         procs.append(ctrl)
-        plant = _node("plant_sim", pfile, d)
+        plant = start_node("plant_sim", pfile, d)
         procs.append(plant)
         head = wait_for_line(plant.stdout, "waiting for the controller", 30)
         if before is not None:

@@ -6,8 +6,6 @@ without DDS (test_contact_task.py)."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 from ros_helpers import (
@@ -16,7 +14,7 @@ from ros_helpers import (
     cli,
     interrupt_all,
     next_domain,
-    ros_env,
+    start_node,
     wait_for_line,
 )
 from sliding_force.core.scenario import load_scenario
@@ -24,8 +22,6 @@ from sliding_force.nodes.export import params_yaml
 
 pytestmark = DDS_TIMING
 
-MODULES = {"plant_sim": "sliding_force.nodes.plant_node",
-           "sliding_force_controller": "sliding_force.nodes.controller_node"}
 
 
 def _suite(tmp_path: Path, scenario: str, duration: float):
@@ -34,11 +30,7 @@ def _suite(tmp_path: Path, scenario: str, duration: float):
                        {"simulation.duration": duration})
     pfile = tmp_path / "p.yaml"
     pfile.write_text(params_yaml(sc, node_values={"mode": "lockstep"}))
-    procs = [subprocess.Popen([sys.executable, "-m", MODULES[name], "--ros-args",
-                               "--params-file", str(pfile)], env=ros_env(d),
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                              cwd=ROOT, start_new_session=True)
-             for name in ("sliding_force_controller", "plant_sim")]
+    procs = [start_node(name, pfile, d) for name in ("sliding_force_controller", "plant_sim")]
     return d, procs
 
 
